@@ -1,0 +1,31 @@
+"""Where the package's data lives: robot descriptions and bundled scenarios."""
+
+from pathlib import Path
+
+MODELS_PACKAGE_NAME = "drake_walk_models"
+
+_PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def models_dir() -> Path:
+    """The folder of the `drake_walk_models` package (the repository's `models/`).
+
+    A wheel carries it inside the package (see pyproject's package-dir); a source
+    checkout or an editable install has it beside the package.
+    """
+    for candidate in (_PACKAGE_DIR / "models", _PACKAGE_DIR.parent / "models"):
+        if (candidate / "package.xml").is_file():
+            return candidate
+    raise FileNotFoundError(
+        f"the drake_walk_models package (package.xml) is in neither "
+        f"{_PACKAGE_DIR / 'models'} nor {_PACKAGE_DIR.parent / 'models'}")
+
+
+def repository_relative(path: Path) -> str:
+    """`path` relative to the folder that holds models/ (e.g. 'models/humanoid/x.urdf')."""
+    return Path(path).resolve().relative_to(models_dir().parent).as_posix()
+
+
+def scenarios_dir() -> Path:
+    """The folder of the bundled scenario files."""
+    return _PACKAGE_DIR / "scenarios"

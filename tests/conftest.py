@@ -1,0 +1,5 @@
+"""Shared pytest setup: a non-interactive matplotlib backend."""
+
+import matplotlib
+
+matplotlib.use("Agg")
