@@ -1,0 +1,155 @@
+"""The `drake-walk` command line.
+
+Each subcommand parses its arguments here and hands plain values to a library function;
+bad input (an InputError or a usage error) prints one line and exits with status 2.
+"""
+
+import argparse
+import math
+import sys
+
+from drake_walk.errors import InputError
+
+EXIT_USAGE = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with usage errors as a single line and exit status 2."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a number > 0")
+    return value
+
+
+def _non_negative_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a number >= 0")
+    return value
+
+
+def _finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
+    return value
+
+
+def _step_count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 0")
+    return value
+
+
+def _run_plan(args) -> None:
+    from drake_walk.plan_command import write_plan
+    from drake_walk.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    write_plan(scenario, out_dir=args.out, steps=args.steps, periodic=args.periodic,
+               dt=args.dt)
+
+
+def _run_diagrams(args) -> None:
+    from drake_walk.graphs import write_all_diagrams
+    from drake_walk.scenario import load_scenario
+
+    write_all_diagrams(load_scenario(args.scenario), args.out)
+
+
+def _run_dance(args) -> None:
+    from drake_walk.dancing import run_dance
+    from drake_walk.scenario import load_scenario
+
+    metrics = run_dance(load_scenario(args.scenario), args.out, duration=args.duration,
+                        compensate=not args.no_compensation, replay=not args.no_replay)
+    print(f"dance: CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
+          f"ZMP {1000 * metrics['zmp_max_deviation_m']:.1f} mm; "
+          f"{metrics['real_time_factor']:.2f}x real time; wrote {args.out}")
+
+
+def _run_report(args) -> None:
+    from drake_walk.report import report_folder
+
+    metrics = report_folder(args.dir)
+    print(f"report: recomputed metrics.json and plots of a {metrics['kind']} run in "
+          f"{args.dir}")
+
+
+def _make_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="drake-walk",
+        description="Humanoid walking and dancing in Drake by the kinematic resolution "
+                    "of the CoM Jacobian with embedded motion (Choi, Kim and You).")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    plan = commands.add_parser(
+        "plan", help="plan a gait: desired ZMP and CoM, plots like the paper's Fig. 3")
+    plan.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    plan.add_argument("--steps", type=_step_count,
+                      help="number of steps (or of periods with --periodic); "
+                           "default: the scenario's")
+    plan.add_argument("--periodic", action="store_true",
+                      help="the paper's periodic solution, Eq. (4)-(13), from t = 0")
+    plan.add_argument("--dt", type=_positive_float, default=0.005,
+                      help="sample period [s] (default 0.005)")
+    plan.add_argument("--out", required=True, help="output folder")
+    plan.set_defaults(run=_run_plan)
+
+    dance = commands.add_parser(
+        "dance", help="simulate the dual-arm dance with the legs keeping the CoM still "
+                      "(paper Figs. 5, 6)")
+    dance.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    dance.add_argument("--duration", type=_positive_float,
+                       help="length of the dance [s] (default: the scenario's, 12 s)")
+    dance.add_argument("--no-compensation", action="store_true",
+                       help="hold the legs at the nominal posture (the baseline)")
+    dance.add_argument("--no-replay", action="store_true",
+                       help="skip the Meshcat recording (replay.html)")
+    dance.add_argument("--out", required=True, help="output folder")
+    dance.set_defaults(run=_run_dance)
+
+    report = commands.add_parser(
+        "report", help="recompute metrics.json and the plots of a saved run from log.npz")
+    report.add_argument("dir", help="a folder written by 'drake-walk dance' or 'walk'")
+    report.set_defaults(run=_run_report)
+
+    diagrams = commands.add_parser(
+        "diagrams", help="write .dot and .svg graphs of every diagram the project builds")
+    diagrams.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    diagrams.add_argument("--out", required=True, help="output folder")
+    diagrams.set_defaults(run=_run_diagrams)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _make_parser().parse_args(argv)
+    try:
+        args.run(args)
+    except InputError as e:
+        print(f"drake-walk {args.command}: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,37 @@
+"""Exporting the graphs of the project's diagrams: `drake-walk diagrams`."""
+
+import shutil
+import subprocess
+from pathlib import Path
+
+from drake_walk.errors import InputError
+from drake_walk.output import atomic_output_dir
+from drake_walk.scenario import Scenario
+
+
+def write_diagram_graph(diagram, folder: Path, name: str, max_depth: int = 1) -> None:
+    """Writes folder/name.dot (Graphviz source) and folder/name.svg (rendered by dot)."""
+    dot_source = diagram.GetGraphvizString(max_depth=max_depth)
+    (folder / f"{name}.dot").write_text(dot_source)
+    subprocess.run(["dot", "-Tsvg", "-o", str(folder / f"{name}.svg")],
+                   input=dot_source.encode(), check=True)
+
+
+def project_diagrams(scenario: Scenario) -> dict:
+    """Every diagram the project builds, by file name."""
+    from drake_walk.plan_command import build_planning_diagram
+
+    diagrams = {"gait_planning": build_planning_diagram(scenario)[0]}
+    return diagrams
+
+
+def write_all_diagrams(scenario: Scenario, out_dir: str | Path) -> list[str]:
+    """Writes a .dot and an .svg for each of `project_diagrams`; returns their names."""
+    if shutil.which("dot") is None:
+        raise InputError("Graphviz's 'dot' is not on PATH: install graphviz "
+                         "(e.g. apt-get install graphviz) to render the SVG graphs")
+    diagrams = project_diagrams(scenario)
+    with atomic_output_dir(out_dir) as staging:
+        for name, diagram in diagrams.items():
+            write_diagram_graph(diagram, staging, name)
+    return sorted(diagrams)

@@ -1,0 +1,75 @@
+"""The simulated robot: the humanoid in a MultibodyPlant on the ground, with joint servos.
+
+The paper's "real robot" (Sec. V) has local joint servos; here every joint actuator is
+one of Drake's PD-controlled actuators (gains from the scenario, effort limits from the
+model), fed through the plant's desired-state input port.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import Box, HalfSpace
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlant
+from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_walk.robot import Humanoid, add_humanoid, make_humanoid
+from drake_walk.scenario import Scenario
+
+GROUND_FRICTION = 1.0
+SOLE_BODY_NAMES = ("left_foot", "right_foot")
+
+
+@dataclass
+class SimulatedHumanoid:
+    """Handles on the simulated robot inside a diagram being built."""
+
+    plant: MultibodyPlant
+    scene_graph: object
+    humanoid: Humanoid
+
+    def actuated_v_indices(self) -> np.ndarray:
+        """The velocity index of each actuated joint, in actuator order (the order of
+        the plant's desired-state input port)."""
+        plant = self.plant
+        return np.array([
+            plant.get_joint_actuator(index).joint().velocity_start()
+            for index in plant.GetJointActuatorIndices(self.humanoid.model_instance)])
+
+    def desired_state_input(self):
+        return self.plant.get_desired_state_input_port(self.humanoid.model_instance)
+
+
+def add_ground(plant: MultibodyPlant) -> None:
+    """A flat, rigid ground at z = 0 with friction (half-space), and a slab to see."""
+    friction = CoulombFriction(GROUND_FRICTION, GROUND_FRICTION)
+    world = plant.world_body()
+    plant.RegisterCollisionGeometry(world, RigidTransform(), HalfSpace(), "ground",
+                                    friction)
+    plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, -0.01]),
+                                 Box(8.0, 4.0, 0.02), "ground_visual",
+                                 np.array([0.75, 0.75, 0.72, 1.0]))
+
+
+def add_simulated_humanoid(builder: DiagramBuilder, scenario: Scenario
+                           ) -> SimulatedHumanoid:
+    """Adds the plant (scenario.plant config), the ground and the servoed humanoid."""
+    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
+    add_ground(plant)
+    model_instance = add_humanoid(plant)
+    plant.Finalize()
+    servos = scenario.robot.servos
+    for index in plant.GetJointActuatorIndices(model_instance):
+        actuator = plant.get_joint_actuator(JointActuatorIndex(int(index)))
+        is_leg = "leg" in _limb_kind(actuator.joint().name())
+        gains = (PdControllerGains(p=servos.leg_kp, d=servos.leg_kd) if is_leg
+                 else PdControllerGains(p=servos.arm_kp, d=servos.arm_kd))
+        actuator.set_controller_gains(gains)
+    return SimulatedHumanoid(plant=plant, scene_graph=scene_graph,
+                             humanoid=make_humanoid(plant, model_instance))
+
+
+def _limb_kind(joint_name: str) -> str:
+    leg_words = ("hip", "knee", "ankle")
+    return "leg" if any(word in joint_name for word in leg_words) else "arm"

@@ -1,0 +1,218 @@
+"""The KinematicResolver system: CoM velocity commands to joint servo commands.
+
+Each control tick resolves the CoM Jacobian with embedded motion (`com_jacobian`,
+paper Eq. 14-27) on a kinematic model of the humanoid held in the system's discrete
+state, integrates the resolved joint velocities, and emits joint position and velocity
+commands for the plant's joint servos. The model is anchored at the base sole: after
+each step its floating base is placed so the base sole sits exactly at its anchor pose,
+so the planted foot never drifts; the embedded limbs (the other foot, the arms) track
+their references with closed-loop kinematics (task-space error fed back into the
+embedded velocities), so integration does not drift either.
+"""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_walk.com_jacobian import JointVelocity, LimbVelocity, body_kinematics, resolve
+from drake_walk.resolver_gains import ResolverGains
+
+LEG_OF_SIDE = ("left_leg", "right_leg")  # base_limb 0 is the left leg, 1 the right
+ARM_NAMES = ("left_arm", "right_arm")
+SUPPORT_DOUBLE, SUPPORT_LEFT, SUPPORT_RIGHT = 0, 1, 2
+
+
+def rotation_error(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """The world-frame rotation vector taking R to R_desired (angle times axis)."""
+    aa = RotationMatrix(R_desired @ R.T).ToAngleAxis()
+    return aa.angle() * aa.axis()
+
+
+class KinematicResolver(LeafSystem):
+    """Resolves CoM and limb motions to joint commands (paper Sec. IV, Eq. 14-27).
+
+    The base limb is the support leg (`support_phase` 1: left, 2: right); in double
+    support (0) the last base is kept. When the base changes, the new base sole is
+    anchored where the model has it, so the commands do not jump.
+
+    .. pydrake_system::
+
+        name: KinematicResolver
+        input_ports:
+        - com_velocity_command          # [m/s], (x, y); z holds the CoM height
+        - body_orientation_desired      # [rad], roll, pitch, yaw of the body center
+        - left_sole_pose_desired        # RigidTransform, in world
+        - left_sole_velocity_desired    # [rad/s, m/s], (omega; v) in world
+        - right_sole_pose_desired
+        - right_sole_velocity_desired
+        - arm_positions_desired         # [rad], left arm then right arm (12)
+        - arm_velocities_desired        # [rad/s] (12)
+        - support_phase                 # 0 double, 1 left, 2 right
+        output_ports:
+        - q_desired                     # the commanded model's configuration (nq)
+        - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
+        - com_commanded                 # [m], CoM of the commanded model, world
+        - base_sole_pose                # RigidTransform, anchor of the base sole
+        - base_limb                     # 0 left leg, 1 right leg
+        - damping                       # largest damped-least-squares lambda used
+    """
+
+    def __init__(self, humanoid, initial_q: np.ndarray, control_period: float,
+                 com_height: float, initial_base: int = 1,
+                 gains: ResolverGains | None = None, actuated_v_indices=None):
+        """`humanoid` must live in a plant of its own (a kinematic model); its q and v
+        layout is the simulated humanoid's. `actuated_v_indices` lists the velocity
+        index of each actuated joint in actuator order (default: the limbs' joints)."""
+        super().__init__()
+        self._humanoid = humanoid
+        self._plant = humanoid.plant
+        self._context = self._plant.CreateDefaultContext()
+        self._dt = control_period
+        self._com_height = com_height
+        self._gains = gains if gains is not None else ResolverGains()
+        self._pelvis = self._plant.GetBodyByName(
+            humanoid.body_center_frame().body().name(), humanoid.model_instance)
+        if actuated_v_indices is None:
+            actuated_v_indices = np.concatenate(
+                [limb.v_indices for limb in humanoid.limbs.values()])
+        self._actuated_v = np.asarray(actuated_v_indices, dtype=int)
+        # Joints are 1-DOF revolute: position index = velocity index + 1 (quaternion).
+        self._actuated_q = self._actuated_v + 1
+        for limb in humanoid.limbs.values():
+            assert np.array_equal(limb.q_indices, limb.v_indices + 1)
+
+        nq, nv = self._plant.num_positions(), self._plant.num_velocities()
+        self._plant.SetPositions(self._context, initial_q)
+        anchor = humanoid.end_frame(LEG_OF_SIDE[initial_base]).CalcPoseInWorld(
+            self._context)
+        self._q_index = self.DeclareDiscreteState(np.asarray(initial_q, dtype=float))
+        self._v_index = self.DeclareDiscreteState(nv)
+        self._base_index = self.DeclareDiscreteState([float(initial_base)])
+        self._anchor_index = self.DeclareDiscreteState(_pose_to_vector(anchor))
+        self._damping_index = self.DeclareDiscreteState(1)
+        self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
+
+        self._com_port = self.DeclareVectorInputPort("com_velocity_command", 2)
+        self._rpy_port = self.DeclareVectorInputPort("body_orientation_desired", 3)
+        self._sole_pose_ports, self._sole_velocity_ports = [], []
+        for side in ("left", "right"):
+            self._sole_pose_ports.append(self.DeclareAbstractInputPort(
+                f"{side}_sole_pose_desired", AbstractValue.Make(RigidTransform())))
+            self._sole_velocity_ports.append(
+                self.DeclareVectorInputPort(f"{side}_sole_velocity_desired", 6))
+        self._arm_q_port = self.DeclareVectorInputPort("arm_positions_desired", 12)
+        self._arm_v_port = self.DeclareVectorInputPort("arm_velocities_desired", 12)
+        self._support_port = self.DeclareVectorInputPort("support_phase", 1)
+
+        state_only = {self.xd_ticket()}
+        self.DeclareVectorOutputPort(
+            "q_desired", nq,
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._q_index).value()),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "servo_state_desired", 2 * len(self._actuated_v), self._calc_servo_state,
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "com_commanded", 3, self._calc_com, prerequisites_of_calc=state_only)
+        self.DeclareAbstractOutputPort(
+            "base_sole_pose", lambda: AbstractValue.Make(RigidTransform()),
+            lambda context, out: out.set_value(_vector_to_pose(
+                context.get_discrete_state(self._anchor_index).value())),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "base_limb", 1,
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._base_index).value()),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "damping", 1,
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._damping_index).value()),
+            prerequisites_of_calc=state_only)
+
+    def _calc_servo_state(self, context, output: BasicVector):
+        q = context.get_discrete_state(self._q_index).value()
+        v = context.get_discrete_state(self._v_index).value()
+        output.SetFromVector(np.concatenate([q[self._actuated_q], v[self._actuated_v]]))
+
+    def _calc_com(self, context, output: BasicVector):
+        self._plant.SetPositions(
+            self._context, context.get_discrete_state(self._q_index).value())
+        output.SetFromVector(self._plant.CalcCenterOfMassPositionInWorld(self._context))
+
+    def _update(self, context, discrete_state):
+        plant, humanoid, gains = self._plant, self._humanoid, self._gains
+        q = context.get_discrete_state(self._q_index).value().copy()
+        base = int(context.get_discrete_state(self._base_index).value()[0])
+        anchor = _vector_to_pose(context.get_discrete_state(self._anchor_index).value())
+        plant.SetPositions(self._context, q)
+
+        support = int(round(self._support_port.Eval(context)[0]))
+        wanted_base = {SUPPORT_LEFT: 0, SUPPORT_RIGHT: 1}.get(support, base)
+        if wanted_base != base:
+            base = wanted_base
+            anchor = humanoid.end_frame(LEG_OF_SIDE[base]).CalcPoseInWorld(self._context)
+
+        kin = body_kinematics(humanoid, self._context)
+        u = self._com_port.Eval(context)
+        com_velocity = np.array(
+            [u[0], u[1], gains.com_height * (self._com_height - kin.com[2])])
+        R_body = RollPitchYaw(self._rpy_port.Eval(context)).ToRotationMatrix().matrix()
+        body_angular_velocity = gains.body_orientation * rotation_error(
+            R_body, kin.body_rotation)
+
+        motions = {}
+        other = 1 - base
+        limb = kin.limbs[LEG_OF_SIDE[other]]
+        X_desired = self._sole_pose_ports[other].Eval(context)
+        V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
+        motions[LEG_OF_SIDE[other]] = LimbVelocity(np.concatenate([
+            V_desired[3:] + gains.foot_position * (
+                X_desired.translation() - limb.end_position),
+            V_desired[:3] + gains.foot_orientation * rotation_error(
+                X_desired.rotation().matrix(), limb.end_rotation)]))
+        arm_q = self._arm_q_port.Eval(context)
+        arm_v = self._arm_v_port.Eval(context)
+        for k, name in enumerate(ARM_NAMES):
+            rows = slice(6 * k, 6 * k + 6)
+            q_arm = q[humanoid.limbs[name].q_indices]
+            motions[name] = JointVelocity(
+                arm_v[rows] + gains.arm_joints * (arm_q[rows] - q_arm))
+
+        result = resolve(kin, LEG_OF_SIDE[base], com_velocity, body_angular_velocity,
+                         motions)
+        v = np.zeros(plant.num_velocities())
+        v[humanoid.floating_v_indices()] = np.concatenate(
+            [result.body_velocity[3:], result.body_velocity[:3]])
+        for name, qdot in result.qdot.items():
+            limb_indices = humanoid.limbs[name]
+            v[limb_indices.v_indices] = qdot
+            q[limb_indices.q_indices] += self._dt * qdot
+        q = self._anchored(q, base, anchor)
+
+        discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
+        discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
+        discrete_state.get_mutable_vector(self._base_index).SetFromVector([float(base)])
+        discrete_state.get_mutable_vector(self._anchor_index).SetFromVector(
+            _pose_to_vector(anchor))
+        discrete_state.get_mutable_vector(self._damping_index).SetFromVector(
+            [max(result.damping.values())])
+
+    def _anchored(self, q: np.ndarray, base: int, anchor: RigidTransform) -> np.ndarray:
+        """q with its floating base moved so that the base sole sits at `anchor`."""
+        self._plant.SetPositions(self._context, q)
+        X_PS = self._plant.CalcRelativeTransform(
+            self._context, self._humanoid.body_center_frame(),
+            self._humanoid.end_frame(LEG_OF_SIDE[base]))
+        self._plant.SetFreeBodyPose(self._context, self._pelvis, anchor @ X_PS.inverse())
+        return self._plant.GetPositions(self._context)
+
+
+def _pose_to_vector(pose: RigidTransform) -> np.ndarray:
+    return np.concatenate([pose.rotation().matrix().ravel(), pose.translation()])
+
+
+def _vector_to_pose(vector: np.ndarray) -> RigidTransform:
+    return RigidTransform(RotationMatrix(vector[:9].reshape(3, 3)), vector[9:])

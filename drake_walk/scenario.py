@@ -1,0 +1,256 @@
+"""Scenarios: everything a user would change, as dataclasses loaded from YAML.
+
+The defaults are the paper's Sec. VI values. A scenario file only names what differs from
+them; `load_scenario` reads it with `pydrake.common.yaml.yaml_load_typed` after checking
+every key against the schema, so an unknown or misspelled field is named in the error.
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_load, yaml_load_typed
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
+
+from drake_walk.dance import DanceConfig
+from drake_walk.errors import InputError
+from drake_walk.gait import GaitParameters
+from drake_walk.resolver_gains import ResolverGains
+
+
+@dataclass
+class ControllerConfig:
+    """Gains of the walking controller, Eq. (31), per axis (x, y)."""
+
+    k_p: list[float] = field(default_factory=lambda: [3.0, 1.8])  # ZMP gains [1/s]
+    k_c: list[float] = field(default_factory=lambda: [6.6, 3.8])  # CoM gains [1/s]
+    # Low-pass time constant of the measured ZMP fed back (see estimators.ZmpFilter).
+    zmp_filter_time_constant: float = 0.25  # [s]
+
+    def validate(self) -> None:
+        for name in ("k_p", "k_c"):
+            value = getattr(self, name)
+            if len(value) != 2 or not all(math.isfinite(k) for k in value):
+                raise InputError(
+                    f"controller.{name} = {value!r}: must be two finite numbers "
+                    f"[x, y] in 1/s")
+        tau = self.zmp_filter_time_constant
+        if not (math.isfinite(tau) and tau >= 0):
+            raise InputError(f"controller.zmp_filter_time_constant = {tau!r}: must be "
+                             f">= 0 s")
+
+
+@dataclass
+class FootstepRow:
+    """One explicit footstep: the swing foot's landing pose in world."""
+
+    side: str = "left"  # "left" or "right"
+    x: float = 0.0  # [m]
+    y: float = 0.0  # [m]
+    yaw: float = 0.0  # [rad]
+
+
+@dataclass
+class PushConfig:
+    """A lateral push on the pelvis during the walk (force 0: no push)."""
+
+    force: float = 0.0  # [N], along world +y (negative pushes to the right)
+    start_time: float = 5.0  # [s]
+    duration: float = 0.1  # [s]
+
+    def validate(self) -> None:
+        for name in ("force", "start_time", "duration"):
+            if not math.isfinite(getattr(self, name)):
+                raise InputError(f"walk.push.{name} = {getattr(self, name)!r}: must be "
+                                 f"a finite number")
+        if self.duration <= 0 or self.start_time < 0:
+            raise InputError(
+                f"walk.push: start_time = {self.start_time!r} must be >= 0 s and "
+                f"duration = {self.duration!r} > 0 s")
+
+
+@dataclass
+class WalkConfig:
+    """The footstep plan: generated (straight, turning, sideways) or listed."""
+
+    steps: int = 10
+    first_swing: str = "left"  # which foot takes the first step
+    step_height: float = 0.05  # swing-foot apex above the ground [m]
+    yaw_per_step: float = 0.0  # turning [rad per step]; 0 walks straight
+    sideways_step: float = 0.0  # lateral displacement per step [m] (no forward motion)
+    # Standing at rest before the first weight shift (the robot settles onto its
+    # servos from the nominal posture) and after the last.
+    initial_standing_time: float = 1.0  # [s]
+    final_standing_time: float = 1.0  # [s]
+    # When not empty, these footsteps replace the generated ones.
+    footsteps: list[FootstepRow] = field(default_factory=list)
+    push: PushConfig = field(default_factory=PushConfig)
+
+    def validate(self) -> None:
+        if self.steps < 0:
+            raise InputError(f"walk.steps = {self.steps!r}: must be an integer >= 0")
+        if self.first_swing not in ("left", "right"):
+            raise InputError(
+                f"walk.first_swing = {self.first_swing!r}: must be 'left' or 'right'")
+        if not (math.isfinite(self.step_height) and self.step_height > 0):
+            raise InputError(
+                f"walk.step_height = {self.step_height!r}: must be > 0 m")
+        self.push.validate()
+        for name in ("initial_standing_time", "final_standing_time"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise InputError(f"walk.{name} = {value!r}: must be >= 0 s")
+        for i, row in enumerate(self.footsteps):
+            if row.side not in ("left", "right"):
+                raise InputError(
+                    f"walk.footsteps[{i}].side = {row.side!r}: must be 'left' or "
+                    f"'right'")
+            for name in ("x", "y", "yaw"):
+                if not math.isfinite(getattr(row, name)):
+                    raise InputError(
+                        f"walk.footsteps[{i}].{name} = {getattr(row, name)!r}: must "
+                        f"be a finite number")
+
+
+@dataclass
+class ServoConfig:
+    """Joint servos: Drake's PD-controlled actuators (effort limits from the model)."""
+
+    leg_kp: float = 20000.0  # [N m / rad]
+    leg_kd: float = 300.0  # [N m s / rad]
+    arm_kp: float = 300.0  # [N m / rad]
+    arm_kd: float = 10.0  # [N m s / rad]
+
+    def validate(self) -> None:
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if not (math.isfinite(value) and value >= 0):
+                raise InputError(f"robot.servos.{f.name} = {value!r}: must be >= 0")
+
+
+@dataclass
+class RobotConfig:
+    """The robot description and its joint servos."""
+
+    model_url: str = "package://drake_walk_models/humanoid/humanoid.urdf"
+    servos: ServoConfig = field(default_factory=ServoConfig)
+
+
+def _default_plant_config() -> MultibodyPlantConfig:
+    return MultibodyPlantConfig(
+        time_step=1e-3,
+        discrete_contact_approximation="sap",
+        contact_model="point",
+    )
+
+
+def _default_simulator_config() -> SimulatorConfig:
+    return SimulatorConfig(publish_every_time_step=False)
+
+
+@dataclass
+class Scenario:
+    """A whole run: gait, footsteps, gains, robot, control period, plant, simulator."""
+
+    gait: GaitParameters = field(default_factory=GaitParameters)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    walk: WalkConfig = field(default_factory=WalkConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    resolver: ResolverGains = field(default_factory=ResolverGains)
+    dance: DanceConfig = field(default_factory=DanceConfig)
+    control_period: float = 0.005  # resolver and controller update period [s]
+    log_period: float = 0.01  # logger sampling period [s]
+    plant: MultibodyPlantConfig = field(default_factory=_default_plant_config)
+    simulator: SimulatorConfig = field(default_factory=_default_simulator_config)
+    random_seed: int = 0
+
+    def validate(self) -> None:
+        """Raises InputError naming the first field out of its valid range."""
+        self.gait.validate()
+        self.controller.validate()
+        self.walk.validate()
+        self.robot.servos.validate()
+        self.resolver.validate()
+        self.dance.validate()
+        for name in ("control_period", "log_period"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise InputError(f"{name} = {value!r}: must be > 0 s")
+        if not self.plant.time_step > 0:
+            raise InputError(
+                f"plant.time_step = {self.plant.time_step!r}: must be > 0 s (the joint "
+                f"servos need a discrete plant)")
+        if self.control_period < self.plant.time_step:
+            raise InputError(
+                f"control_period = {self.control_period!r}: must be >= plant.time_step "
+                f"= {self.plant.time_step!r} s")
+
+
+def _check_keys(data, schema, where: str) -> None:
+    """Names any key of `data` unknown to the dataclass `schema`, with the valid ones."""
+    if dataclasses.is_dataclass(schema):
+        fields = {f.name: f for f in dataclasses.fields(schema)}
+    elif hasattr(schema, "__fields__"):  # a pydrake config struct
+        fields = {f.name: f for f in schema.__fields__}
+    else:
+        return
+    if not isinstance(data, dict):
+        raise InputError(
+            f"{where or 'scenario'}: expected a mapping of fields, got {data!r}")
+    for key, value in data.items():
+        name = f"{where}.{key}" if where else key
+        if key not in fields:
+            raise InputError(
+                f"unknown scenario field '{name}': valid fields here are "
+                f"{', '.join(sorted(fields))}")
+        field_type = fields[key].type
+        if isinstance(field_type, type):
+            _check_keys(value, field_type, name)
+        elif getattr(field_type, "__origin__", None) is list and isinstance(value, list):
+            (item_type,) = field_type.__args__
+            for i, item in enumerate(value):
+                _check_keys(item, item_type, f"{name}[{i}]")
+
+
+def load_scenario(filename: str | Path | None = None) -> Scenario:
+    """The scenario in `filename` (YAML) over the defaults; the defaults if None."""
+    if filename is None:
+        scenario = Scenario()
+    else:
+        path = Path(filename)
+        if not path.is_file():
+            raise InputError(f"scenario file '{path}' does not exist or is not a file")
+        text = path.read_text()
+        try:
+            raw = yaml_load(data=text) if text.strip() else {}
+        except Exception as e:
+            raise InputError(f"scenario file '{path}' is not valid YAML: "
+                             f"{str(e).splitlines()[0]}") from None
+        _check_keys(raw if raw is not None else {}, Scenario, "")
+        try:
+            scenario = yaml_load_typed(schema=Scenario, data=text or "{}")
+        except Exception as e:
+            raise InputError(f"scenario file '{path}': {type(e).__name__}: "
+                             f"{str(e).splitlines()[0] if str(e) else 'bad value'}"
+                             ) from None
+    scenario.validate()
+    return scenario
+
+
+def scenario_as_dict(scenario: Scenario) -> dict:
+    """A JSON-ready dictionary of the scenario as run (for metrics.json)."""
+    def convert(value):
+        if dataclasses.is_dataclass(value):
+            return {f.name: convert(getattr(value, f.name))
+                    for f in dataclasses.fields(value)}
+        if isinstance(value, (list, tuple)):
+            return [convert(v) for v in value]
+        if isinstance(value, (MultibodyPlantConfig, SimulatorConfig)):
+            return {name: convert(getattr(value, name))
+                    for name in dir(value)
+                    if not name.startswith("_")
+                    and not callable(getattr(value, name))}
+        return value
+    return convert(scenario)
