@@ -91,6 +91,7 @@ class KinematicResolver(LeafSystem):
         self._base_index = self.DeclareDiscreteState([float(initial_base)])
         self._anchor_index = self.DeclareDiscreteState(_pose_to_vector(anchor))
         self._damping_index = self.DeclareDiscreteState(1)
+        self._update_time_index = self.DeclareDiscreteState(1)
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
 
         self._com_port = self.DeclareVectorInputPort("com_velocity_command", 2)
@@ -113,7 +114,7 @@ class KinematicResolver(LeafSystem):
             prerequisites_of_calc=state_only)
         self.DeclareVectorOutputPort(
             "servo_state_desired", 2 * len(self._actuated_v), self._calc_servo_state,
-            prerequisites_of_calc=state_only)
+            prerequisites_of_calc={self.xd_ticket(), self.time_ticket()})
         self.DeclareVectorOutputPort(
             "com_commanded", 3, self._calc_com, prerequisites_of_calc=state_only)
         self.DeclareAbstractOutputPort(
@@ -133,9 +134,15 @@ class KinematicResolver(LeafSystem):
             prerequisites_of_calc=state_only)
 
     def _calc_servo_state(self, context, output: BasicVector):
+        # Between ticks the joint commands move on at the resolved velocity (a first-
+        # order hold), so the servos see a continuous position command: a held one
+        # would step every tick and kick the feet with a torque impulse each time.
         q = context.get_discrete_state(self._q_index).value()
         v = context.get_discrete_state(self._v_index).value()
-        output.SetFromVector(np.concatenate([q[self._actuated_q], v[self._actuated_v]]))
+        elapsed = context.get_time() - context.get_discrete_state(
+            self._update_time_index).value()[0]
+        q_joints = q[self._actuated_q] + max(elapsed, 0.0) * v[self._actuated_v]
+        output.SetFromVector(np.concatenate([q_joints, v[self._actuated_v]]))
 
     def _calc_com(self, context, output: BasicVector):
         self._plant.SetPositions(
@@ -199,6 +206,8 @@ class KinematicResolver(LeafSystem):
             _pose_to_vector(anchor))
         discrete_state.get_mutable_vector(self._damping_index).SetFromVector(
             [max(result.damping.values())])
+        discrete_state.get_mutable_vector(self._update_time_index).SetFromVector(
+            [context.get_time()])
 
     def _anchored(self, q: np.ndarray, base: int, anchor: RigidTransform) -> np.ndarray:
         """q with its floating base moved so that the base sole sits at `anchor`."""

@@ -136,6 +136,10 @@ class RobotConfig:
 
     model_url: str = "package://drake_walk_models/humanoid/humanoid.urdf"
     servos: ServoConfig = field(default_factory=ServoConfig)
+    # Add the static torque for gravity and the planned ground reaction to the servos
+    # (see drake_walk.feedforward); without it the load shared in double support is set
+    # by the servos' sag.
+    servo_feedforward: bool = True
 
 
 def _default_plant_config() -> MultibodyPlantConfig:

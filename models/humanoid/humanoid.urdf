@@ -165,6 +165,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
     <collision name="left_foot_sole_toe_right">
@@ -173,6 +175,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
     <collision name="left_foot_sole_heel_left">
@@ -181,6 +185,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
     <collision name="left_foot_sole_heel_right">
@@ -189,6 +195,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
   </link>
@@ -378,6 +386,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
     <collision name="right_foot_sole_toe_right">
@@ -386,6 +396,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
     <collision name="right_foot_sole_heel_left">
@@ -394,6 +406,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
     <collision name="right_foot_sole_heel_right">
@@ -402,6 +416,8 @@
       <drake:proximity_properties>
         <drake:mu_dynamic value="1.0"/>
         <drake:mu_static value="1.0"/>
+        <drake:point_contact_stiffness value="300000"/>
+        <drake:hunt_crossley_dissipation value="20"/>
       </drake:proximity_properties>
     </collision>
   </link>

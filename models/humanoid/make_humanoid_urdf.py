@@ -34,6 +34,12 @@ TORSO_CENTER = (0.0, 0.0, 0.20)  # in the pelvis frame
 NECK_Z = 0.36           # pelvis origin up to the neck
 
 MU = 1.0                # Coulomb friction of the sole spheres
+# Rubber soles: each corner sphere's contact stiffness [N/m] and Hunt-Crossley
+# dissipation [s/m]. Standing, the 8 spheres deflect about 3 mm under the robot's weight
+# (4 spheres, 6 mm, on one foot), so the load shared between two planted feet follows
+# the CoM instead of millimetre errors of stiff position servos.
+SOLE_STIFFNESS = 3.0e5
+SOLE_DISSIPATION = 20.0
 LEG_DAMPING = 0.3       # [N m s/rad]
 ARM_DAMPING = 0.1
 
@@ -173,6 +179,8 @@ def _link_xml(link: Link) -> str:
                     "      <drake:proximity_properties>",
                     f'        <drake:mu_dynamic value="{MU}"/>',
                     f'        <drake:mu_static value="{MU}"/>',
+                    f'        <drake:point_contact_stiffness value="{SOLE_STIFFNESS:g}"/>',
+                    f'        <drake:hunt_crossley_dissipation value="{SOLE_DISSIPATION:g}"/>',
                     "      </drake:proximity_properties>",
                     "    </collision>"]
     out.append("  </link>")
