@@ -1,0 +1,184 @@
+"""What the robot measures: the ZMP from foot forces, the CoM from joint encoders.
+
+zmp_on_ground is pure math (exact); ComEstimator is checked alone with fixed inputs; both
+estimators are then checked in a contact simulation of the humanoid standing still, where
+statics fixes the answer: the feet carry m g, half each, and the ZMP is under the CoM.
+"""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.systems.analysis import Simulator
+
+from drake_walk.dancing import build_dance_diagram
+from drake_walk.estimators import MIN_NORMAL_FORCE, ComEstimator, zmp_on_ground
+from drake_walk.gait import GRAVITY
+from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.scenario import Scenario
+
+MASS = 67.68  # [kg], the paper's robot and ours
+
+
+# ----- zmp_on_ground (pure) ---------------------------------------------------------
+
+def test_equal_forces_at_two_points_give_the_midpoint():
+    points = np.array([[0.1, 0.0, 0.0], [0.3, 0.2, 0.0]])
+    forces = np.array([[0.0, 0.0, 100.0], [0.0, 0.0, 100.0]])
+    zmp, fz = zmp_on_ground(points, forces)
+    assert_allclose(zmp, [0.2, 0.1], rtol=0, atol=1e-15)
+    assert fz == 200.0
+
+
+def test_unequal_forces_weight_the_points():
+    points = np.array([[0.0, 0.0, 0.0], [1.0, -1.0, 0.0]])
+    forces = np.array([[0.0, 0.0, 300.0], [0.0, 0.0, 100.0]])
+    zmp, fz = zmp_on_ground(points, forces)
+    assert_allclose(zmp, [0.25, -0.25], rtol=0, atol=1e-15)
+    assert fz == 400.0
+
+
+def test_tangential_force_on_the_ground_does_not_move_the_zmp():
+    points = np.array([[0.1, 0.05, 0.0], [-0.1, -0.05, 0.0]])
+    normal = np.array([[0.0, 0.0, 100.0], [0.0, 0.0, 100.0]])
+    sheared = normal + np.array([[30.0, -20.0, 0.0], [-5.0, 40.0, 0.0]])
+    assert_allclose(zmp_on_ground(points, sheared)[0], zmp_on_ground(points, normal)[0],
+                    rtol=0, atol=1e-15)
+
+
+def test_tangential_force_above_the_ground_moves_the_zmp():
+    # A force (f_x, 0, f_z) at height h: its moment about y is h f_x - x f_z, so the
+    # point on z = 0 with the same moment is x - h f_x / f_z.
+    zmp, _ = zmp_on_ground(np.array([[0.2, 0.0, 0.1]]), np.array([[50.0, 0.0, 500.0]]))
+    assert_allclose(zmp, [0.2 - 0.1 * 50.0 / 500.0, 0.0], atol=1e-15)
+
+
+def test_below_the_minimum_force_the_zmp_is_nan():
+    points = np.array([[0.1, 0.0, 0.0]])
+    zmp, fz = zmp_on_ground(points, np.array([[0.0, 0.0, 0.5 * MIN_NORMAL_FORCE]]))
+    assert np.all(np.isnan(zmp))
+    assert fz == 0.5 * MIN_NORMAL_FORCE
+    zmp, fz = zmp_on_ground(points, np.array([[0.0, 0.0, -50.0]]))  # pulling: unloaded
+    assert np.all(np.isnan(zmp)) and fz == 0.0
+    zmp, fz = zmp_on_ground(np.zeros((0, 3)), np.zeros((0, 3)))
+    assert np.all(np.isnan(zmp)) and fz == 0.0
+
+
+# ----- ComEstimator (one system) ----------------------------------------------------
+
+@pytest.fixture(scope="module")
+def model():
+    _, humanoid = make_humanoid_plant()
+    return humanoid, nominal_posture(humanoid)
+
+
+def test_com_estimator_is_anchored_at_the_base_sole(model):
+    humanoid, q0 = model
+    plant = humanoid.plant
+    estimator = ComEstimator(humanoid, plant.num_positions(), plant.num_velocities())
+    assert estimator.GetOutputPort("com_measured").size() == 3
+    context = estimator.CreateDefaultContext()
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, q0)
+    soles = [humanoid.end_frame(leg).CalcPoseInWorld(plant_context)
+             for leg in ("left_leg", "right_leg")]
+    # The floating base in the state is ignored (encoders do not measure it): move it.
+    q_wrong_base = q0.copy()
+    q_wrong_base[humanoid.floating_q_indices()] = [np.cos(0.3), 0, 0, np.sin(0.3),
+                                                   1.0, -2.0, 0.3]
+    state = np.concatenate([q_wrong_base, np.zeros(plant.num_velocities())])
+    estimator.GetInputPort("plant_state").FixValue(context, state)
+    for base in (0, 1):
+        estimator.GetInputPort("base_limb").FixValue(context, [float(base)])
+        estimator.GetInputPort("base_sole_pose").FixValue(
+            context, AbstractValue.Make(soles[base]))
+        assert_allclose(estimator.GetOutputPort("com_measured").Eval(context),
+                        [0.0, 0.0, 0.687], atol=1e-6)  # nominal_posture's tolerance
+    # Anchored at a moved and turned sole, the CoM moves and turns with it.
+    X_new = RigidTransform(RollPitchYaw(0, 0, 0.5), [0.4, 0.1, 0.0])
+    estimator.GetInputPort("base_limb").FixValue(context, [1.0])
+    estimator.GetInputPort("base_sole_pose").FixValue(
+        context, AbstractValue.Make(X_new @ soles[1]))
+    assert_allclose(estimator.GetOutputPort("com_measured").Eval(context),
+                    X_new @ np.array([0.0, 0.0, 0.687]), atol=1e-6)
+
+
+# ----- both estimators while standing (closed loop) ---------------------------------
+
+def _stand(compensate, times):
+    """The humanoid standing on its servos (no dance): root context snapshots by time."""
+    scenario = Scenario()
+    scenario.dance.waves = []
+    built = build_dance_diagram(scenario, compensate=compensate)
+    simulator = Simulator(built.diagram)
+    root = simulator.get_mutable_context()
+    built.plant.SetPositions(built.plant.GetMyMutableContextFromRoot(root),
+                             built.initial_q)
+    simulator.Initialize()
+    readings = {}
+    zmp_estimator = built.diagram.GetSubsystemByName("zmp_estimator")
+    for t in times:
+        simulator.AdvanceTo(t)
+        plant_context = built.plant.GetMyContextFromRoot(root)
+        zmp_context = zmp_estimator.GetMyContextFromRoot(root)
+        reading = dict(
+            com=built.plant.CalcCenterOfMassPositionInWorld(plant_context),
+            mass=built.plant.CalcTotalMass(plant_context),
+            speed=np.abs(built.plant.GetVelocities(plant_context)).max(),
+            **{name: zmp_estimator.GetOutputPort(name).Eval(zmp_context).copy()
+               for name in ("zmp_measured", "zmp_valid", "left_cop", "right_cop",
+                            "foot_normal_forces")})
+        if compensate:
+            com_estimator = built.diagram.GetSubsystemByName("com_estimator")
+            reading["com_estimate"] = com_estimator.GetOutputPort("com_measured").Eval(
+                com_estimator.GetMyContextFromRoot(root)).copy()
+        readings[t] = reading
+    return readings
+
+
+@pytest.fixture(scope="module")
+def standing():
+    return _stand(compensate=False, times=(0.5, 2.0))
+
+
+def test_standing_feet_carry_the_weight(standing):
+    weight = MASS * GRAVITY
+    for t, reading in standing.items():
+        assert reading["mass"] == pytest.approx(MASS)
+        left, right = reading["foot_normal_forces"]
+        # Statics: the feet carry m g (2 %: the small settling sway at 0.5 s), and by
+        # the robot's left-right symmetry, half each.
+        assert left + right == pytest.approx(weight, rel=0.02), f"t = {t}"
+        assert left == pytest.approx(weight / 2, rel=0.02)
+        assert right == pytest.approx(weight / 2, rel=0.02)
+        assert reading["zmp_valid"][0] == 1.0
+    # Settled, the weight is carried to the round-off of the contact solver.
+    assert sum(standing[2.0]["foot_normal_forces"]) == pytest.approx(weight, rel=1e-3)
+
+
+def test_standing_zmp_is_under_the_com(standing):
+    early, settled = standing[0.5], standing[2.0]
+    # At 0.5 s the robot still sways a little on its servos from the nominal posture
+    # (the ZMP leads the CoM by c_z cddot / g, a few mm).
+    assert_allclose(early["zmp_measured"], early["com"][:2], atol=1e-2)
+    # Settled (speeds < 1e-3), the ZMP is the CoM's projection (statics); what is left
+    # of the sway, c_z cddot / g, is some 10 um (0.1 mm allowed).
+    assert settled["speed"] < 1e-3
+    assert_allclose(settled["zmp_measured"], settled["com"][:2], atol=1e-4)
+    # Each foot's center of pressure is under that foot (soles at y = +-0.09 m).
+    for reading in standing.values():
+        assert reading["left_cop"][1] == pytest.approx(0.09, abs=0.01)
+        assert reading["right_cop"][1] == pytest.approx(-0.09, abs=0.01)
+        assert_allclose(np.mean([reading["left_cop"], reading["right_cop"]], axis=0),
+                        reading["zmp_measured"], atol=1e-3)  # equal loads
+
+
+def test_com_estimator_matches_the_true_com_when_standing():
+    readings = _stand(compensate=True, times=(0.5, 1.5))
+    for t, reading in readings.items():
+        # Encoders plus the planted-sole assumption: off by the soles' contact
+        # penetration (a fraction of a mm) and servo deflection, not more than 2 mm.
+        assert_allclose(reading["com_estimate"], reading["com"], atol=2e-3,
+                        err_msg=f"t = {t}")
+        assert np.linalg.norm(reading["com_estimate"][:2] - reading["com"][:2]) < 1e-3
