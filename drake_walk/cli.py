@@ -87,6 +87,43 @@ def _run_dance(args) -> None:
           f"{metrics['real_time_factor']:.2f}x real time; wrote {args.out}")
 
 
+def _run_walk(args) -> None:
+    from drake_walk.scenario import load_scenario
+    from drake_walk.walking import run_walk
+
+    metrics = run_walk(load_scenario(args.scenario), args.out, steps=args.steps,
+                       feedforward_only=args.feedforward_only,
+                       replay=not args.no_replay)
+    zmp = ", ".join(f"{100 * e:.2f}" for e in metrics["zmp_rms_error_m"])
+    com = ", ".join(f"{100 * e:.2f}" for e in metrics["com_rms_error_m"])
+    print(f"walk: {metrics['steps_completed']}/{metrics['steps_planned']} steps, "
+          f"{'FELL' if metrics['fell'] else 'no fall'}; ZMP RMS error (x, y) [{zmp}] cm, "
+          f"CoM [{com}] cm; {metrics['real_time_factor']:.2f}x real time; "
+          f"wrote {args.out}")
+
+
+def _run_iss(args) -> None:
+    from drake_walk.stability import run_iss, run_iss_map
+
+    if args.map:
+        run_iss_map(out_dir=args.out)
+        print(f"iss: wrote the gain-region map to {args.out}")
+        return
+    if args.kp is None or args.kc is None:
+        raise InputError("--kp and --kc are required (or --map for the gain map)")
+    metrics = run_iss(args.kp, args.kc, axis=args.axis, disturbance=args.disturbance,
+                      out_dir=args.out)
+    print(f"iss: k_p = {args.kp}, k_c = {args.kc} ({args.axis}): "
+          f"{'stable' if metrics['stable'] else 'NOT stable'}; wrote {args.out}")
+
+
+def _run_bench(args) -> None:
+    from drake_walk.bench import run_bench
+
+    run_bench(quick=args.quick, out_dir=args.out)
+    print(f"bench: wrote {args.out}/bench.json and bench.md")
+
+
 def _run_report(args) -> None:
     from drake_walk.report import report_folder
 
@@ -128,6 +165,37 @@ def _make_parser() -> argparse.ArgumentParser:
     dance.add_argument("--out", required=True, help="output folder")
     dance.set_defaults(run=_run_dance)
 
+    walk = commands.add_parser(
+        "walk", help="simulate closed-loop walking (paper Fig. 4, Fig. 7)")
+    walk.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    walk.add_argument("--steps", type=_step_count,
+                      help="number of steps (default: the scenario's, 10)")
+    walk.add_argument("--feedforward-only", action="store_true",
+                      help="feedback gains at zero, u = cdot^d (the baseline)")
+    walk.add_argument("--no-replay", action="store_true",
+                      help="skip the Meshcat recording (replay.html)")
+    walk.add_argument("--out", required=True, help="output folder")
+    walk.set_defaults(run=_run_walk)
+
+    iss = commands.add_parser(
+        "iss", help="the walking controller around the rolling-sphere model (Sec. V)")
+    iss.add_argument("--kp", type=_finite_float, help="ZMP gain k_p [1/s]")
+    iss.add_argument("--kc", type=_finite_float, help="CoM gain k_c [1/s]")
+    iss.add_argument("--axis", choices=("x", "y"), default="x",
+                     help="which axis's reference to track (default x)")
+    iss.add_argument("--disturbance", type=_non_negative_float, default=0.01,
+                     help="amplitude of the velocity disturbance eps [m/s] (default 0.01)")
+    iss.add_argument("--map", action="store_true",
+                     help="map the (k_p, k_c) plane: theorem, Remark 1, exact, simulated")
+    iss.add_argument("--out", required=True, help="output folder")
+    iss.set_defaults(run=_run_iss)
+
+    bench = commands.add_parser(
+        "bench", help="benchmarks against Drake's ZmpPlanner and whole-body resolutions")
+    bench.add_argument("--quick", action="store_true", help="a short smoke run (< 1 min)")
+    bench.add_argument("--out", required=True, help="output folder")
+    bench.set_defaults(run=_run_bench)
+
     report = commands.add_parser(
         "report", help="recompute metrics.json and the plots of a saved run from log.npz")
     report.add_argument("dir", help="a folder written by 'drake-walk dance' or 'walk'")
@@ -144,6 +212,9 @@ def _make_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = _make_parser().parse_args(argv)
     try:
+        if getattr(args, "out", None) is not None:
+            from drake_walk.output import check_output_dir
+            check_output_dir(args.out)
         args.run(args)
     except InputError as e:
         print(f"drake-walk {args.command}: error: {e}", file=sys.stderr)

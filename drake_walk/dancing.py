@@ -8,6 +8,7 @@ Without compensation the same arm motion is played with the legs held at the nom
 posture: the baseline that shows what the resolver buys.
 """
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -186,6 +187,7 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
     from drake_walk.report import save_log, true_com, write_report
     from drake_walk.run_output import scenario_text, simulate, write_replay
 
+    scenario = copy.deepcopy(scenario)  # the caller's stays as it was
     if duration is not None:
         scenario.dance.duration = duration
         scenario.dance.ramp_time = min(scenario.dance.ramp_time, duration / 2)

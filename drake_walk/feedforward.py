@@ -34,7 +34,8 @@ def load_share_left(zmp: np.ndarray, left: np.ndarray, right: np.ndarray,
 
 
 class ServoFeedforward(LeafSystem):
-    """Static joint torques holding the commanded posture under the planned load.
+    """Static joint torques holding the commanded posture under the planned load,
+    recomputed each control period (a plant step would not need more).
 
     tau = -(tau_g(q^d) + sum_feet J_v,foot(q^d)^T f_foot) on the actuated joints, where
     f_foot = share * m (cddot^d + g) acts at the sole center.
@@ -51,8 +52,9 @@ class ServoFeedforward(LeafSystem):
         - actuation_feedforward      # [N m], actuated joints in actuator order
     """
 
-    def __init__(self, humanoid, actuated_v_indices):
-        """`humanoid` lives in a kinematic plant of its own (the commanded model)."""
+    def __init__(self, humanoid, actuated_v_indices, period: float):
+        """`humanoid` lives in a kinematic plant of its own (the commanded model). The
+        torques are recomputed every `period` [s] (the control period) and held."""
         super().__init__()
         self._humanoid = humanoid
         self._plant = humanoid.plant
@@ -65,10 +67,11 @@ class ServoFeedforward(LeafSystem):
         self._acceleration_port = self.DeclareVectorInputPort(
             "com_acceleration_desired", 3)
         self._support_port = self.DeclareVectorInputPort("support_phase", 1)
-        self.DeclareVectorOutputPort(
-            "actuation_feedforward", len(self._actuated_v), self._calc)
+        self._torques = self.DeclareDiscreteState(len(self._actuated_v))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.DeclareStateOutputPort("actuation_feedforward", self._torques)
 
-    def _calc(self, context, output):
+    def _update(self, context, discrete_state):
         plant, world = self._plant, self._plant.world_frame()
         plant.SetPositions(self._context, self._q_port.Eval(context))
         generalized = plant.CalcGravityGeneralizedForces(self._context)
@@ -83,4 +86,5 @@ class ServoFeedforward(LeafSystem):
             J = plant.CalcJacobianTranslationalVelocity(
                 self._context, JacobianWrtVariable.kV, sole, np.zeros(3), world, world)
             generalized = generalized + J.T @ (fraction * reaction)
-        output.SetFromVector(-generalized[self._actuated_v])
+        discrete_state.get_mutable_vector(self._torques).SetFromVector(
+            -generalized[self._actuated_v])

@@ -24,20 +24,20 @@ class GaitParameters:
     def validate(self) -> None:
         """Raises InputError naming the first field that is out of its valid range."""
         T, t_d = self.step_period, self.double_support_change_time
-        if not T > 0:
-            raise InputError(f"gait.step_period = {T!r}: must be > 0 s")
-        if not 0 < t_d < T / 2:
+        if not (math.isfinite(T) and T > 0):
+            raise InputError(f"gait.step_period = {T!r}: must be a finite number > 0 s")
+        if not (math.isfinite(t_d) and 0 < t_d < T / 2):
             raise InputError(
                 f"gait.double_support_change_time = {t_d!r}: must be in (0, "
                 f"step_period/2) = (0, {T / 2:g}) s")
-        if not self.half_step_width >= 0:
+        if not (math.isfinite(self.half_step_width) and self.half_step_width >= 0):
             raise InputError(
-                f"gait.half_step_width = {self.half_step_width!r}: must be >= 0 m")
-        if not self.half_step_length >= 0:
+                f"gait.half_step_width = {self.half_step_width!r}: must be a finite number >= 0 m")
+        if not (math.isfinite(self.half_step_length) and self.half_step_length >= 0):
             raise InputError(
-                f"gait.half_step_length = {self.half_step_length!r}: must be >= 0 m")
-        if not self.com_height > 0:
-            raise InputError(f"gait.com_height = {self.com_height!r}: must be > 0 m")
+                f"gait.half_step_length = {self.half_step_length!r}: must be a finite number >= 0 m")
+        if not (math.isfinite(self.com_height) and self.com_height > 0):
+            raise InputError(f"gait.com_height = {self.com_height!r}: must be a finite number > 0 m")
 
 
 # ---------------------------------------------------------------------------------------

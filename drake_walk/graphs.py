@@ -19,10 +19,24 @@ def write_diagram_graph(diagram, folder: Path, name: str, max_depth: int = 1) ->
 
 def project_diagrams(scenario: Scenario) -> dict:
     """Every diagram the project builds, by file name."""
+    from drake_walk.dancing import build_dance_diagram
+    from drake_walk.gait import natural_frequency
     from drake_walk.plan_command import build_planning_diagram
+    from drake_walk.stability import build_iss_diagram
+    from drake_walk.walking import build_walk_diagram
 
-    diagrams = {"gait_planning": build_planning_diagram(scenario)[0]}
-    return diagrams
+    gains = scenario.controller
+    return {
+        "gait_planning": build_planning_diagram(scenario)[0],
+        "walk": build_walk_diagram(scenario).diagram,
+        "walk_feedforward_only": build_walk_diagram(
+            scenario, feedforward_only=True).diagram,
+        "dance": build_dance_diagram(scenario).diagram,
+        "dance_without_compensation": build_dance_diagram(
+            scenario, compensate=False).diagram,
+        "iss_x": build_iss_diagram(gains.k_p[0], gains.k_c[0], axis="x",
+                                   gait=scenario.gait)[0],
+    }
 
 
 def write_all_diagrams(scenario: Scenario, out_dir: str | Path) -> list[str]:

@@ -8,7 +8,7 @@ model), fed through the plant's desired-state input port.
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.geometry import Box, HalfSpace
+from pydrake.geometry import Box
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
@@ -42,11 +42,15 @@ class SimulatedHumanoid:
 
 
 def add_ground(plant: MultibodyPlant) -> None:
-    """A flat, rigid ground at z = 0 with friction (half-space), and a slab to see."""
+    """A flat, rigid ground with its top at z = 0 and friction, and a slab to see.
+
+    A large box rather than a HalfSpace: the same contact for the soles' spheres,
+    without Drake's warning that half spaces take no part in deformable contact."""
     friction = CoulombFriction(GROUND_FRICTION, GROUND_FRICTION)
     world = plant.world_body()
-    plant.RegisterCollisionGeometry(world, RigidTransform(), HalfSpace(), "ground",
-                                    friction)
+    depth = 1.0
+    plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -depth / 2]),
+                                    Box(200.0, 200.0, depth), "ground", friction)
     plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, -0.01]),
                                  Box(8.0, 4.0, 0.02), "ground_visual",
                                  np.array([0.75, 0.75, 0.72, 1.0]))

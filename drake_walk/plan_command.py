@@ -5,11 +5,22 @@ from pathlib import Path
 import numpy as np
 
 from drake_walk.gait import natural_frequency, periodic_footsteps, periodic_reference
+from drake_walk.errors import InputError
 from drake_walk.footsteps import footstep_array
 from drake_walk.output import atomic_output_dir
 from drake_walk.planners import make_gait_plan
 from drake_walk.plots import plot_top_view, plot_zmp_com_against_time
 from drake_walk.scenario import Scenario
+
+
+MAX_SAMPLES = 10_000_000
+
+
+def _check_sample_count(duration: float, dt: float) -> None:
+    if duration / dt > MAX_SAMPLES:
+        raise InputError(
+            f"--dt {dt!r}: {duration:g} s would take {duration / dt:.3g} samples; "
+            f"choose dt >= {duration / MAX_SAMPLES:.3g} s")
 
 
 def sample_plan(scenario: Scenario, steps: int | None, periodic: bool, dt: float
@@ -19,6 +30,7 @@ def sample_plan(scenario: Scenario, steps: int | None, periodic: bool, dt: float
     omega_n = natural_frequency(gait.com_height)
     if periodic:
         periods = scenario.walk.steps if steps is None else steps
+        _check_sample_count(periods * gait.step_period, dt)
         t = np.arange(0.0, periods * gait.step_period - 0.5 * dt, dt)
         sample = periodic_reference(gait, t)
         height = np.full((len(t), 1), gait.com_height)
@@ -30,6 +42,7 @@ def sample_plan(scenario: Scenario, steps: int | None, periodic: bool, dt: float
             com_acceleration_desired=np.hstack([sample.com_acceleration, zeros]),
             footsteps=periodic_footsteps(gait, periods), omega_n=np.float64(omega_n))
     footsteps, plan = make_gait_plan(scenario, steps)
+    _check_sample_count(plan.duration, dt)
     t = np.arange(0.0, plan.duration + 0.5 * dt, dt)
     t = t[t <= plan.duration]
     return dict(

@@ -209,13 +209,33 @@ def _check_keys(data, schema, where: str) -> None:
             raise InputError(
                 f"unknown scenario field '{name}': valid fields here are "
                 f"{', '.join(sorted(fields))}")
-        field_type = fields[key].type
-        if isinstance(field_type, type):
-            _check_keys(value, field_type, name)
-        elif getattr(field_type, "__origin__", None) is list and isinstance(value, list):
-            (item_type,) = field_type.__args__
-            for i, item in enumerate(value):
-                _check_keys(item, item_type, f"{name}[{i}]")
+        _check_value(value, fields[key].type, name)
+
+
+_SCALAR_KINDS = {float: "a number", int: "a whole number", bool: "true or false",
+                 str: "a string"}
+
+
+def _check_value(value, field_type, name: str) -> None:
+    """Names a value whose kind does not fit its field (a number given as text, a
+    mapping where a list belongs, ...), before yaml_load_typed sees it."""
+    if field_type in _SCALAR_KINDS:
+        fits = {
+            float: isinstance(value, (int, float)) and not isinstance(value, bool),
+            int: isinstance(value, int) and not isinstance(value, bool),
+            bool: isinstance(value, bool),
+            str: isinstance(value, str),
+        }[field_type]
+        if not fits:
+            raise InputError(f"{name} = {value!r}: must be {_SCALAR_KINDS[field_type]}")
+    elif getattr(field_type, "__origin__", None) is list:
+        if not isinstance(value, list):
+            raise InputError(f"{name} = {value!r}: must be a list")
+        (item_type,) = field_type.__args__
+        for i, item in enumerate(value):
+            _check_value(item, item_type, f"{name}[{i}]")
+    elif isinstance(field_type, type):
+        _check_keys(value, field_type, name)
 
 
 def load_scenario(filename: str | Path | None = None) -> Scenario:

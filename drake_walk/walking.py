@@ -6,6 +6,7 @@ joint servos in contact with the ground -> ZMP estimator (contact forces) and Co
 estimator (joint encoders, anchored at the support sole) -> back to the controller.
 """
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -156,7 +157,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     connect(resolver.GetOutputPort("servo_state_desired"), sim.desired_state_input())
     if scenario.robot.servo_feedforward:
         feedforward = builder.AddNamedSystem(
-            "servo_feedforward", ServoFeedforward(model, sim.actuated_v_indices()))
+            "servo_feedforward", ServoFeedforward(
+                model, sim.actuated_v_indices(), scenario.control_period))
         connect(resolver.GetOutputPort("q_desired"), feedforward.GetInputPort("q_desired"))
         connect(zmp_planner.GetOutputPort("zmp_desired"),
                 feedforward.GetInputPort("zmp_desired"))
@@ -265,6 +267,7 @@ def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
     from drake_walk.report import save_log, write_report
     from drake_walk.run_output import simulate, write_replay
 
+    scenario = copy.deepcopy(scenario)  # the caller's stays as it was
     if steps is not None:
         scenario.walk.steps = steps
     meshcat = StartMeshcat() if replay else None
