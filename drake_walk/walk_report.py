@@ -43,6 +43,12 @@ def inside_sole(point: np.ndarray, sole: np.ndarray) -> np.ndarray:
     return (np.abs(forward) <= SOLE_LENGTH / 2) & (np.abs(lateral) <= SOLE_WIDTH / 2)
 
 
+def _cross_2d(a, b):
+    """z of the cross product of 2-D vectors (arrays of them broadcast)."""
+    a, b = np.asarray(a), np.asarray(b)
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
 def convex_hull(points: np.ndarray) -> np.ndarray:
     """The convex hull (counter-clockwise vertices) of 2-D points (Andrew's chain)."""
     points = sorted(map(tuple, points))
@@ -50,8 +56,8 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
     def half(sequence):
         chain = []
         for p in sequence:
-            while len(chain) >= 2 and np.cross(np.subtract(chain[-1], chain[-2]),
-                                               np.subtract(p, chain[-2])) <= 0:
+            while len(chain) >= 2 and _cross_2d(np.subtract(chain[-1], chain[-2]),
+                                                np.subtract(p, chain[-2])) <= 0:
                 chain.pop()
             chain.append(p)
         return chain[:-1]
@@ -62,7 +68,7 @@ def convex_hull(points: np.ndarray) -> np.ndarray:
 def inside_polygon(point: np.ndarray, hull: np.ndarray) -> bool:
     """Whether a point lies in a convex polygon (counter-clockwise vertices)."""
     edges = np.roll(hull, -1, axis=0) - hull
-    return bool(np.all(np.cross(edges, point - hull) >= -1e-12))
+    return bool(np.all(_cross_2d(edges, point - hull) >= -1e-12))
 
 
 def zmp_inside_support_polygon(zmp, soles_left, soles_right, loaded) -> np.ndarray:
