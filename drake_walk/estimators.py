@@ -29,10 +29,15 @@ def zmp_on_ground(points: np.ndarray, forces: np.ndarray,
     if len(points) == 0:
         return np.full(2, np.nan), 0.0
     total_force = forces.sum(axis=0)
-    moment = np.cross(points, forces).sum(axis=0)
     if total_force[2] < min_normal_force:
         return np.full(2, np.nan), float(max(total_force[2], 0.0))
-    return np.array([-moment[1], moment[0]]) / total_force[2], float(total_force[2])
+    # The x and y moments about the origin, M = sum(p x f), written out (np.cross is
+    # slow on a handful of rows, and this runs every control tick).
+    x, y, z = points.T
+    fx, fy, fz = forces.T
+    moment_x = float(np.dot(y, fz) - np.dot(z, fy))
+    moment_y = float(np.dot(z, fx) - np.dot(x, fz))
+    return np.array([-moment_y, moment_x]) / total_force[2], float(total_force[2])
 
 
 class ZmpEstimator(LeafSystem):
@@ -87,33 +92,30 @@ class ZmpEstimator(LeafSystem):
 
     def _calc_estimate(self, context, value):
         results = self._contact_port.Eval(context)
-        points = [[], []]
-        forces = [[], []]
-        for i in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(i)
-            for k, foot in enumerate(self._feet):
-                if info.bodyB_index() == foot:
-                    sign = 1.0
-                elif info.bodyA_index() == foot:
-                    sign = -1.0
-                else:
-                    continue
-                points[k].append(info.contact_point())
-                forces[k].append(sign * info.contact_force())
         if results.num_hydroelastic_contacts() > 0:
             raise RuntimeError(
                 "ZmpEstimator reads point contacts only: use plant.contact_model "
                 "'point' (the soles are point-contact spheres)")
+        points, forces = [[], []], [[], []]
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            body_a, body_b = info.bodyA_index(), info.bodyB_index()
+            for k, foot in enumerate(self._feet):
+                if foot == body_b or foot == body_a:
+                    force = info.contact_force()
+                    points[k].append(info.contact_point())
+                    forces[k].append(force if foot == body_b else -force)
+                    break
+        per_foot = [(np.array(p).reshape(-1, 3), np.array(f).reshape(-1, 3))
+                    for p, f in zip(points, forces)]
         cops, normal_forces = [], []
-        for k in range(2):
-            cop, fz = zmp_on_ground(np.reshape(points[k], (-1, 3)),
-                                    np.reshape(forces[k], (-1, 3)),
-                                    self._min_normal_force)
+        for foot_points, foot_forces in per_foot:
+            cop, fz = zmp_on_ground(foot_points, foot_forces, self._min_normal_force)
             cops.append(cop)
             normal_forces.append(fz)
-        zmp, total = zmp_on_ground(np.reshape(points[0] + points[1], (-1, 3)),
-                                   np.reshape(forces[0] + forces[1], (-1, 3)),
-                                   self._min_normal_force)
+        zmp, _ = zmp_on_ground(np.vstack([p for p, _ in per_foot]),
+                               np.vstack([f for _, f in per_foot]),
+                               self._min_normal_force)
         value.set_value(dict(zmp=zmp, valid=bool(np.all(np.isfinite(zmp))), cop=cops,
                              normal_forces=np.array(normal_forces)))
 

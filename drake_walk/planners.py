@@ -8,7 +8,7 @@ closed-form plan of `drake_walk.com_plan`). Not to be confused with
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from drake_walk.com_plan import ZmpComPlan, plan_zmp_and_com
 from drake_walk.footsteps import (
@@ -42,16 +42,15 @@ class FootstepZmpPlanner(LeafSystem):
         self._plan = plan
         time_only = {self.time_ticket()}
         self.DeclareVectorOutputPort(
-            "zmp_desired", 2, self._calc_zmp, prerequisites_of_calc=time_only)
+            "zmp_desired", 2,
+            lambda context, output: output.SetFromVector(
+                self._plan.zmp(context.get_time())[0]),
+            prerequisites_of_calc=time_only)
         self.DeclareVectorOutputPort(
-            "support_phase", 1, self._calc_support, prerequisites_of_calc=time_only)
-
-    def _calc_zmp(self, context, output):
-        output.SetFromVector(self._plan.zmp(np.array([context.get_time()]))[0])
-
-    def _calc_support(self, context, output):
-        phase = self._plan.support_phase(np.array([context.get_time()]))[0]
-        output.SetFromVector([float(phase)])
+            "support_phase", 1,
+            lambda context, output: output.SetFromVector(
+                [float(self._plan.support_phase(context.get_time())[0])]),
+            prerequisites_of_calc=time_only)
 
 
 class ComPlanner(LeafSystem):
@@ -72,15 +71,16 @@ class ComPlanner(LeafSystem):
     def __init__(self, plan: ZmpComPlan):
         super().__init__()
         self._plan = plan
-        time_only = {self.time_ticket()}
-        for name, evaluate in (("com_desired", plan.com),
-                               ("com_velocity_desired", plan.com_velocity),
-                               ("com_acceleration_desired", plan.com_acceleration)):
+        # The three outputs at one time come from one evaluation of the plan.
+        self._sample = _time_cache(self, lambda t: np.vstack([
+            plan.com(t), plan.com_velocity(t), plan.com_acceleration(t)]))
+        for row, name in enumerate(("com_desired", "com_velocity_desired",
+                                    "com_acceleration_desired")):
             self.DeclareVectorOutputPort(
                 name, 3,
-                lambda context, output, evaluate=evaluate: output.SetFromVector(
-                    evaluate(np.array([context.get_time()]))[0]),
-                prerequisites_of_calc=time_only)
+                lambda context, output, row=row: output.SetFromVector(
+                    self._sample.Eval(context)[row]),
+                prerequisites_of_calc={self._sample.ticket()})
 
 
 class SwingFootPlanner(LeafSystem):
@@ -102,39 +102,46 @@ class SwingFootPlanner(LeafSystem):
         super().__init__()
         self._trajectories = [SwingFootTrajectory(plan, side, step_height)
                               for side in (Side.LEFT, Side.RIGHT)]
-        time_only = {self.time_ticket()}
+        # Both feet at one time come from one evaluation of their trajectories.
+        self._samples = _time_cache(self, lambda t: [
+            trajectory.evaluate(t) for trajectory in self._trajectories])
+        time_only = {self._samples.ticket()}
         for side in (Side.LEFT, Side.RIGHT):
             prefix = side.name.lower()
             self.DeclareAbstractOutputPort(
                 f"{prefix}_sole_pose_desired",
                 lambda: AbstractValue.Make(RigidTransform()),
                 lambda context, output, side=side: output.set_value(
-                    self._pose(side, context.get_time())),
+                    self._pose(self._samples.Eval(context)[side])),
                 prerequisites_of_calc=time_only)
             self.DeclareVectorOutputPort(
                 f"{prefix}_sole_velocity_desired", 6,
                 lambda context, output, side=side: output.SetFromVector(
-                    self._velocity(side, context.get_time())),
+                    self._velocity(self._samples.Eval(context)[side])),
                 prerequisites_of_calc=time_only)
         self.DeclareVectorOutputPort(
             "body_orientation_desired", 3,
-            lambda context, output: output.SetFromVector(
-                [0.0, 0.0, self._heading(context.get_time())]),
+            lambda context, output: output.SetFromVector([0.0, 0.0, 0.5 * sum(
+                sample.yaw[0] for sample in self._samples.Eval(context))]),
             prerequisites_of_calc=time_only)
 
-    def _sample(self, side, t):
-        return self._trajectories[side].evaluate(t)
-
-    def _pose(self, side, t):
-        sample = self._sample(side, t)
+    @staticmethod
+    def _pose(sample):
         return RigidTransform(RollPitchYaw(0, 0, sample.yaw[0]), sample.position[0])
 
-    def _velocity(self, side, t):
-        sample = self._sample(side, t)
+    @staticmethod
+    def _velocity(sample):
         return np.concatenate([[0.0, 0.0, sample.yaw_rate[0]], sample.velocity[0]])
 
-    def _heading(self, t):
-        return 0.5 * sum(self._sample(side, t).yaw[0] for side in (Side.LEFT, Side.RIGHT))
+
+def _time_cache(system: LeafSystem, evaluate):
+    """A cache entry of `system` holding evaluate(t) at the context's time."""
+    return system.DeclareCacheEntry(
+        description="sample at the current time",
+        value_producer=ValueProducer(
+            allocate=lambda: AbstractValue.Make(object()),
+            calc=lambda context, value: value.set_value(evaluate(context.get_time()))),
+        prerequisites_of_calc={system.time_ticket()})
 
 
 def make_footstep_plan(scenario: Scenario, steps: int | None = None) -> FootstepPlan:

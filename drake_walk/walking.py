@@ -211,12 +211,14 @@ def fall_monitor(walk: WalkDiagram):
     than FALL_HEIGHT_DEVIATION (the robot fell)."""
     plant = walk.plant
     pelvis = plant.GetBodyByName(BODY_CENTER_NAME)
+    # The pelvis is the floating base: its height is a position of q itself.
+    height_index = pelvis.floating_positions_start() + 6
     nominal_height = None
 
     def monitor(root_context):
         nonlocal nominal_height
         context = plant.GetMyContextFromRoot(root_context)
-        height = pelvis.EvalPoseInWorld(context).translation()[2]
+        height = plant.GetPositions(context)[height_index]
         if nominal_height is None:
             nominal_height = height
         if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:
