@@ -20,12 +20,16 @@ from pydrake.multibody.tree import JacobianWrtVariable
 SINGULAR_VALUE_THRESHOLD = 1e-3
 MAX_DAMPING = 1e-2
 
+# Rows of Drake's [omega; v] that give the paper's [v; omega].
+_DRAKE_TO_PAPER_ROWS = np.array([3, 4, 5, 0, 1, 2])
+
 
 @dataclass
 class LimbKinematics:
     """One limb at one configuration, in world coordinates."""
 
-    jacobian: np.ndarray  # J_i = X_o oJ_i (6 x n_i), [v; omega] of the end point
+    jacobian: np.ndarray | None  # J_i = X_o oJ_i (6 x n_i), [v; omega] of the end
+    # point; None if body_kinematics was told the limb needs none (joint-space motion)
     com_jacobian: np.ndarray  # R_o oJ_ci (3 x n_i): this limb's share of cdot
     end_position: np.ndarray  # end point in world (3)
     end_rotation: np.ndarray  # end frame orientation in world (3 x 3)
@@ -98,7 +102,19 @@ def damped_solve(A: np.ndarray, b: np.ndarray,
     Away from singularity (smallest singular value >= threshold) lambda is 0 and x is
     the exact solution; below it, lambda^2 = (1 - (s_min / threshold)^2) max_damping^2,
     which grows smoothly to max_damping, so x stays finite at a singular A.
+
+    A square A is tried first by its inverse (LU): s_min >= 1 / ||A^-1||_F, so when that
+    bound clears the threshold, lambda is 0 and A^-1 b is the exact solution (the SVD's
+    to round-off) at a third of the SVD's cost. Otherwise the SVD decides.
     """
+    if A.shape[0] == A.shape[1]:
+        try:
+            inverse = np.linalg.inv(A)
+        except np.linalg.LinAlgError:  # exactly singular: damped below
+            inverse = None
+        # A non-finite inverse fails the test (NaN compares false).
+        if inverse is not None and np.vdot(inverse, inverse) * threshold**2 <= 1.0:
+            return inverse @ b, 0.0
     U, s, Vt = np.linalg.svd(A)
     s_min = s[-1]
     damping = 0.0
@@ -112,22 +128,32 @@ def damped_solve(A: np.ndarray, b: np.ndarray,
 
 
 def limb_kinematics(plant, context, end_frame, v_indices,
-                    com_jacobian_full: np.ndarray) -> LimbKinematics:
-    """J_i, R_o oJ_ci and the end pose of one limb (from Drake's Jacobians)."""
-    world = plant.world_frame()
-    J_spatial = plant.CalcJacobianSpatialVelocity(
-        context, JacobianWrtVariable.kV, end_frame, np.zeros(3), world, world)
-    jacobian = np.vstack([J_spatial[3:, v_indices], J_spatial[:3, v_indices]])
+                    com_jacobian_full: np.ndarray,
+                    with_jacobian: bool = True) -> LimbKinematics:
+    """J_i, R_o oJ_ci and the end pose of one limb (from Drake's Jacobians).
+
+    With `with_jacobian` False, J_i is not computed (None): a limb that only moves in
+    joint space (JointVelocity) needs just its CoM Jacobian.
+    """
+    jacobian = None
+    if with_jacobian:
+        world = plant.world_frame()
+        J_spatial = plant.CalcJacobianSpatialVelocity(
+            context, JacobianWrtVariable.kV, end_frame, np.zeros(3), world, world)
+        jacobian = J_spatial[_DRAKE_TO_PAPER_ROWS[:, np.newaxis], v_indices]
     pose = end_frame.CalcPoseInWorld(context)
     return LimbKinematics(
         jacobian=jacobian, com_jacobian=com_jacobian_full[:, v_indices],
         end_position=pose.translation(), end_rotation=pose.rotation().matrix())
 
 
-def body_kinematics(humanoid, context) -> BodyKinematics:
+def body_kinematics(humanoid, context, jacobian_limbs=None) -> BodyKinematics:
     """A kinematics snapshot of `humanoid` at the configuration held in `context`.
 
     The plant must hold the humanoid alone (its CoM is the plant's CoM).
+    `jacobian_limbs` names the limbs whose end-point Jacobian J_i is computed (default:
+    all); the others get None. The base limb and every limb with an end-point motion
+    (LimbVelocity) need J_i; a limb with a joint-space motion (JointVelocity) does not.
     """
     plant = humanoid.plant
     world = plant.world_frame()
@@ -137,7 +163,8 @@ def body_kinematics(humanoid, context) -> BodyKinematics:
     body_pose = body_frame.CalcPoseInWorld(context)
     limbs = {
         name: limb_kinematics(plant, context, humanoid.end_frame(name),
-                              limb.v_indices, com_jacobian_full)
+                              limb.v_indices, com_jacobian_full,
+                              jacobian_limbs is None or name in jacobian_limbs)
         for name, limb in humanoid.limbs.items()}
     return BodyKinematics(
         body_position=body_pose.translation(),
@@ -149,7 +176,7 @@ def com_velocity_whole_body(kin: BodyKinematics, body_velocity: np.ndarray,
                             qdot: dict[str, np.ndarray]) -> np.ndarray:
     """cdot from Eq. (21): body center motion plus every limb's CoM Jacobian."""
     rdot_o, omega_o = body_velocity[:3], body_velocity[3:]
-    cdot = rdot_o + np.cross(omega_o, kin.com - kin.body_position)
+    cdot = rdot_o + skew(omega_o) @ (kin.com - kin.body_position)
     for name, limb in kin.limbs.items():
         cdot = cdot + limb.com_jacobian @ qdot[name]
     return cdot
@@ -181,6 +208,9 @@ def _embedded_terms(kin: BodyKinematics, base: str, motions: dict):
         if isinstance(motion, JointVelocity):
             offset += limb.com_jacobian @ motion.qdot
             continue
+        if limb.jacobian is None:
+            raise ValueError(f"{name} has an end-point motion but no Jacobian: include "
+                             f"it in body_kinematics(..., jacobian_limbs)")
         r_i = limb.end_position - kin.body_position
         X_i1 = limb_to_limb_transform(r_1, r_i)
         # One factorisation of J_i serves both of its right-hand sides.
@@ -202,7 +232,7 @@ def _base_limb_problem(kin: BodyKinematics, base: str, motions: dict,
     offset, gain, pieces = _embedded_terms(kin, base, motions)
     J_emc = -J_v1 + skew(r_c1) @ J_w1 + base_limb.com_jacobian - gain @ base_limb.jacobian
     embedded = (offset + gain @ base_velocity + base_velocity[:3]
-                + np.cross(base_velocity[3:], r_c1))
+                + skew(base_velocity[3:]) @ r_c1)  # np.cross costs ~10x more here
     return J_emc, embedded, pieces
 
 
