@@ -42,6 +42,7 @@ complex offsets). `continuity_system` assembles the same system densely; the tes
 that the sweep solves it and matches np.linalg.solve, and `condition_number` reports it.
 """
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -62,6 +63,17 @@ _FREE = {
     PhaseKind.STOP_SHIFT: (True, False, True, True),
     PhaseKind.FINAL_STAND: (False, False, False, False),
 }
+
+
+@dataclass
+class PlanSample:
+    """The plan at one time: ZMP (2) [m], CoM, its velocity and acceleration (3)."""
+
+    zmp: np.ndarray
+    com: np.ndarray
+    com_velocity: np.ndarray
+    com_acceleration: np.ndarray
+    support_phase: int
 
 
 @dataclass(frozen=True)
@@ -98,6 +110,8 @@ class ZmpComPlan:
         self._p0, self._p1 = p0, p1  # (S, 2)
         self._alpha, self._beta = alpha, beta  # (S, 2)
         self._slope = (p1 - p0) / durations[:, None]
+        self._starts_list = [float(x) for x in starts]
+        self._h_list = [float(x) for x in durations]
         self.duration = float(starts[-1] + durations[-1])
         self._segments = None
 
@@ -167,6 +181,23 @@ class ZmpComPlan:
         k, _, dm, dp = self._locate(t)
         xy = self.omega ** 2 * (dm + dp)
         return np.column_stack([xy, np.zeros(len(k))])
+
+    def sample(self, t: float) -> "PlanSample":
+        """Everything the planners output at one time t [s] (the per-tick path of the
+        Drake systems: one segment lookup, scalar math, no array broadcasting)."""
+        t = min(max(float(t), 0.0), self.duration)
+        k = min(max(bisect.bisect_right(self._starts_list, t) - 1, 0), len(self._h) - 1)
+        tau = min(max(t - self._starts_list[k], 0.0), self._h_list[k])
+        decaying = self._alpha[k] * math.exp(-self.omega * tau)
+        growing = self._beta[k] * math.exp(self.omega * (tau - self._h_list[k]))
+        zmp = self._p0[k] + self._slope[k] * tau
+        return PlanSample(
+            zmp=zmp,
+            com=np.array([*(zmp + decaying + growing), self.com_height]),
+            com_velocity=np.array([*(self._slope[k] + self.omega * (growing - decaying)),
+                                   0.0]),
+            com_acceleration=np.array([*(self.omega ** 2 * (decaying + growing)), 0.0]),
+            support_phase=int(self._supports[k]))
 
     def support_phase(self, t) -> np.ndarray:
         """SupportPhase values (0 double, 1 left, 2 right), (N,) ints."""

@@ -40,17 +40,17 @@ class FootstepZmpPlanner(LeafSystem):
     def __init__(self, plan: ZmpComPlan):
         super().__init__()
         self._plan = plan
-        time_only = {self.time_ticket()}
+        self._sample = _time_cache(self, plan.sample)
+        depends = {self._sample.ticket()}
         self.DeclareVectorOutputPort(
             "zmp_desired", 2,
-            lambda context, output: output.SetFromVector(
-                self._plan.zmp(context.get_time())[0]),
-            prerequisites_of_calc=time_only)
+            lambda context, output: output.SetFromVector(self._sample.Eval(context).zmp),
+            prerequisites_of_calc=depends)
         self.DeclareVectorOutputPort(
             "support_phase", 1,
             lambda context, output: output.SetFromVector(
-                [float(self._plan.support_phase(context.get_time())[0])]),
-            prerequisites_of_calc=time_only)
+                [float(self._sample.Eval(context).support_phase)]),
+            prerequisites_of_calc=depends)
 
 
 class ComPlanner(LeafSystem):
@@ -72,14 +72,14 @@ class ComPlanner(LeafSystem):
         super().__init__()
         self._plan = plan
         # The three outputs at one time come from one evaluation of the plan.
-        self._sample = _time_cache(self, lambda t: np.vstack([
-            plan.com(t), plan.com_velocity(t), plan.com_acceleration(t)]))
-        for row, name in enumerate(("com_desired", "com_velocity_desired",
-                                    "com_acceleration_desired")):
+        self._sample = _time_cache(self, plan.sample)
+        for name, field in (("com_desired", "com"),
+                            ("com_velocity_desired", "com_velocity"),
+                            ("com_acceleration_desired", "com_acceleration")):
             self.DeclareVectorOutputPort(
                 name, 3,
-                lambda context, output, row=row: output.SetFromVector(
-                    self._sample.Eval(context)[row]),
+                lambda context, output, field=field: output.SetFromVector(
+                    getattr(self._sample.Eval(context), field)),
                 prerequisites_of_calc={self._sample.ticket()})
 
 
@@ -104,7 +104,7 @@ class SwingFootPlanner(LeafSystem):
                               for side in (Side.LEFT, Side.RIGHT)]
         # Both feet at one time come from one evaluation of their trajectories.
         self._samples = _time_cache(self, lambda t: [
-            trajectory.evaluate(t) for trajectory in self._trajectories])
+            trajectory.state_at(t) for trajectory in self._trajectories])
         time_only = {self._samples.ticket()}
         for side in (Side.LEFT, Side.RIGHT):
             prefix = side.name.lower()
@@ -122,16 +122,16 @@ class SwingFootPlanner(LeafSystem):
         self.DeclareVectorOutputPort(
             "body_orientation_desired", 3,
             lambda context, output: output.SetFromVector([0.0, 0.0, 0.5 * sum(
-                sample.yaw[0] for sample in self._samples.Eval(context))]),
+                state.yaw for state in self._samples.Eval(context))]),
             prerequisites_of_calc=time_only)
 
     @staticmethod
-    def _pose(sample):
-        return RigidTransform(RollPitchYaw(0, 0, sample.yaw[0]), sample.position[0])
+    def _pose(state):
+        return RigidTransform(RollPitchYaw(0, 0, state.yaw), state.position)
 
     @staticmethod
-    def _velocity(sample):
-        return np.concatenate([[0.0, 0.0, sample.yaw_rate[0]], sample.velocity[0]])
+    def _velocity(state):
+        return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
 
 
 def _time_cache(system: LeafSystem, evaluate):

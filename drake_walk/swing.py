@@ -10,6 +10,7 @@ footprint (z = 0: the sole frame origin is on the ground). Yaw is not wrapped: a
 bounds each foot's yaw change per step (footsteps.MAX_FOOT_YAW_CHANGE).
 """
 
+import bisect
 import functools
 from dataclasses import dataclass
 
@@ -70,6 +71,8 @@ class SwingFootTrajectory:
         self._liftoff = np.array([s.liftoff_time for s in mine])
         self._touchdown = np.array([s.touchdown_time for s in mine])
         poses = np.array([start] + [s.pose for s in mine], dtype=float).reshape(-1, 3)
+        self._liftoff_list = self._liftoff.tolist()
+        self._touchdown_list = self._touchdown.tolist()
         self._from = poses[:-1]
         self._to = poses[1:]
         self._initial = poses[0]
@@ -106,6 +109,33 @@ class SwingFootTrajectory:
             velocity=np.column_stack([vel[:, 0], vel[:, 1], zdot]),
             yaw_rate=vel[:, 2].copy(),
         )
+
+    def state_at(self, t: float) -> "FootState":
+        """The pose and velocity at one time t [s] (scalar math: the per-tick path)."""
+        t = float(t)
+        j = bisect.bisect_right(self._liftoff_list, t) - 1
+        if j < 0:
+            x, y, yaw = self._initial
+            return FootState(np.array([x, y, 0.0]), float(yaw), np.zeros(3), 0.0)
+        if t >= self._touchdown_list[j]:
+            x, y, yaw = self._to[j]
+            return FootState(np.array([x, y, 0.0]), float(yaw), np.zeros(3), 0.0)
+        duration = self._touchdown_list[j] - self._liftoff_list[j]
+        tau = min(max((t - self._liftoff_list[j]) / duration, 0.0), 1.0)
+        s = tau ** 3 * (10 - 15 * tau + 6 * tau * tau)
+        ds = 30 * tau * tau * (1 - tau) ** 2
+        u = 1 - tau
+        height = 64 * tau ** 3 * u ** 3
+        height_rate = 192 * tau * tau * u * u * (u - tau)
+        start, delta = self._from[j], self._to[j] - self._from[j]
+        rate = ds / duration
+        return FootState(
+            np.array([start[0] + s * delta[0], start[1] + s * delta[1],
+                      self.step_height * height]),
+            float(start[2] + s * delta[2]),
+            np.array([rate * delta[0], rate * delta[1],
+                      self.step_height * height_rate / duration]),
+            float(rate * delta[2]))
 
     def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(R, p) at time t: the sole's rotation matrix (yaw about world z) and position."""
@@ -160,6 +190,4 @@ def foot_state(plan: FootstepPlan, side: Side, t: float,
         side = Side(int(side))
     except (TypeError, ValueError):
         raise InputError(f"side = {side!r}: must be Side.LEFT (0) or Side.RIGHT (1)")
-    sample = _cached_trajectory(plan, side, float(step_height)).evaluate(float(t))
-    return FootState(sample.position[0], float(sample.yaw[0]), sample.velocity[0],
-                     float(sample.yaw_rate[0]))
+    return _cached_trajectory(plan, side, float(step_height)).state_at(t)

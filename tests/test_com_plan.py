@@ -1,7 +1,5 @@
 """Pure math: the exact ZMP/CoM of footstep plans (closed form per segment)."""
 
-import time
-
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -191,15 +189,11 @@ def test_sweep_solves_the_dense_system(name):
     assert_allclose(zc.parameters(), dense.parameters(), atol=1e-12)
 
 
-def test_system_is_well_conditioned_and_fast():
+def test_system_is_well_conditioned():
+    # Speed is measured by `drake-walk bench`, not asserted here.
     plan = straight_walk(GAIT, 100)
     zc = plan_zmp_and_com(plan, GAIT)
     assert zc.condition_number() < 1e2  # ~19 with the paper's values, for any length
-    start = time.perf_counter()
-    for _ in range(10):
-        plan_zmp_and_com(plan, GAIT)
-    # O(n) sweep: ~0.7 ms for 100 steps on the development machine; loose bound.
-    assert (time.perf_counter() - start) / 10 < 0.05
 
 
 def test_rejects_bad_input():
@@ -209,3 +203,18 @@ def test_rejects_bad_input():
         plan_zmp_and_com(straight_walk(GAIT, 2), GAIT, method="lqr")
     with pytest.raises(InputError, match="com_height"):
         plan_zmp_and_com(straight_walk(GAIT, 2), GaitParameters(com_height=-1.0))
+
+
+def test_scalar_sample_equals_the_vectorised_plan():
+    """ZmpComPlan.sample (the planners' per-tick path) against the array methods."""
+    from drake_walk.footsteps import turning_walk
+    gait = GaitParameters()
+    plan = plan_zmp_and_com(turning_walk(gait, 6, 0.2), gait)
+    for t in np.linspace(-0.5, plan.duration + 0.5, 997):
+        sample = plan.sample(t)
+        np.testing.assert_allclose(sample.zmp, plan.zmp(t)[0], atol=1e-14)
+        np.testing.assert_allclose(sample.com, plan.com(t)[0], atol=1e-14)
+        np.testing.assert_allclose(sample.com_velocity, plan.com_velocity(t)[0], atol=1e-13)
+        np.testing.assert_allclose(sample.com_acceleration, plan.com_acceleration(t)[0],
+                                   atol=1e-12)
+        assert sample.support_phase == plan.support_phase(t)[0]

@@ -1,7 +1,6 @@
 """The humanoid model and drake_walk.robot: mass, kinematics, nominal posture, contact."""
 
 import importlib.util
-import time
 
 import numpy as np
 import pytest
@@ -183,11 +182,15 @@ def test_limb_jacobians_are_full_rank_in_the_nominal_posture(kinematic):
         assert np.linalg.svd(J, compute_uv=False).min() > 0.02, name
 
 
-def test_nominal_posture_is_memoized_and_returns_copies(kinematic):
+def test_nominal_posture_is_memoized_and_returns_copies(kinematic, monkeypatch):
+    import drake_walk.robot as robot
     _, humanoid, q = kinematic
-    start = time.perf_counter()
+
+    def no_second_solve(*args):
+        raise AssertionError("nominal_posture solved its IK again instead of memoizing")
+
+    monkeypatch.setattr(robot, "_solve_nominal_posture", no_second_solve)
     again = nominal_posture(humanoid)
-    assert time.perf_counter() - start < 0.01
     assert_allclose(again, q, atol=0)
     again[:] = 0.0
     assert_allclose(nominal_posture(humanoid), q, atol=0)

@@ -114,3 +114,19 @@ def test_foot_state_matches_the_trajectory():
     assert state.yaw == sample.yaw[0] and state.yaw_rate == sample.yaw_rate[0]
     with pytest.raises(InputError, match="side"):
         foot_state(plan, "up", t)
+
+
+def test_scalar_state_equals_the_vectorised_trajectory():
+    """SwingFootTrajectory.state_at (the planner's per-tick path) against evaluate."""
+    from drake_walk.footsteps import turning_walk
+    from drake_walk.gait import GaitParameters
+    from drake_walk.swing import SwingFootTrajectory
+    plan = turning_walk(GaitParameters(), 5, 0.3)
+    for side in Side:
+        trajectory = SwingFootTrajectory(plan, side, 0.06)
+        for t in np.linspace(-0.2, plan.duration + 0.2, 1003):
+            state, sample = trajectory.state_at(t), trajectory.evaluate(t)
+            np.testing.assert_allclose(state.position, sample.position[0], atol=1e-14)
+            np.testing.assert_allclose(state.velocity, sample.velocity[0], atol=1e-13)
+            assert abs(state.yaw - sample.yaw[0]) < 1e-14
+            assert abs(state.yaw_rate - sample.yaw_rate[0]) < 1e-13
