@@ -45,7 +45,13 @@ def sole_corners(x, y, yaw):
 def plot_top_view(path, footsteps, zmp, com, zmp_measured=None, com_measured=None,
                   title=""):
     """Footprints (rows side, x, y, yaw), with the ZMP and CoM paths seen from above."""
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+    footsteps = np.asarray(footsteps, dtype=float).reshape(-1, 4)
+    corners = np.vstack([sole_corners(x, y, yaw) for _, x, y, yaw in footsteps]
+                        + [zmp[:, :2], com[:, :2]])
+    corners = corners[np.all(np.isfinite(corners), axis=1)]
+    width, height = np.ptp(corners, axis=0) + 0.1
+    # Equal axes: size the figure to the walk so the plot fills it.
+    fig, ax = plt.subplots(figsize=(10, float(np.clip(10 * height / width + 1.2, 3, 10))))
     for side, x, y, yaw in footsteps:
         color = "tab:green" if int(side) == 0 else "tab:purple"
         ax.add_patch(Polygon(sole_corners(x, y, yaw), closed=True, fill=False,
@@ -64,7 +70,8 @@ def plot_top_view(path, footsteps, zmp, com, zmp_measured=None, com_measured=Non
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper left", fontsize=8, ncol=3)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.32), fontsize=8, ncol=6,
+              frameon=False)
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
