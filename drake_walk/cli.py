@@ -65,8 +65,14 @@ def _run_plan(args) -> None:
     from drake_walk.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
-    write_plan(scenario, out_dir=args.out, steps=args.steps, periodic=args.periodic,
-               dt=args.dt)
+    arrays = write_plan(scenario, out_dir=args.out, steps=args.steps,
+                        periodic=args.periodic, dt=args.dt)
+    omega_n = float(arrays["omega_n"])
+    realised = (arrays["com_desired"][:, :2]
+                - arrays["com_acceleration_desired"][:, :2] / omega_n**2)
+    residual = abs(arrays["zmp_desired"] - realised).max()
+    print(f"plan: {len(arrays['t'])} samples over {arrays['t'][-1]:.2f} s; "
+          f"max |p_d - (c_d - cddot_d / omega_n^2)| = {residual:.2e} m; wrote {args.out}")
 
 
 def _run_diagrams(args) -> None:
