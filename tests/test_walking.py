@@ -98,8 +98,10 @@ def test_a_fall_is_detected(tmp_path):
     assert metrics["steps_completed"] < 2
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("feedforward_only", [False, True])
+# The 10-step walk with feedback is the main target and takes ~7 s: it runs in
+# CI. The feed-forward-only baseline is slow.
+@pytest.mark.parametrize("feedforward_only", [
+    False, pytest.param(True, marks=pytest.mark.slow)])
 def test_ten_steps_meet_the_targets(tmp_path, feedforward_only):
     metrics = run_walk(Scenario(), tmp_path / "walk", steps=10,
                        feedforward_only=feedforward_only, replay=False)
