@@ -331,9 +331,11 @@ def _markdown(per_plan: dict, profile) -> list[str]:
         lines += [
             "",
             "Why the planning target is missed: Drake's ZmpPlanner is itself a closed-form "
-            "solution (Tedrake et al. 2015) in C++, so both are O(segments); ours runs "
-            "its O(n) sweep as a Python loop over the segments (complex arithmetic per "
-            "boundary) plus per-segment bookkeeping, which is where the time goes:",
+            "solution (Tedrake et al. 2015) in C++, so both are O(segments); ours builds "
+            "the segment arrays with numpy and runs its O(n) sweep as three scalar "
+            "recurrences in Python (one iteration per step) plus some fifty numpy calls "
+            "on small arrays, each costing interpreter and dispatch overhead (~0.5-1 us) "
+            "rather than arithmetic, which is where the time goes:",
             "", *profile_markdown(profile, f"Profile of plan_zmp_and_com, "
                                            f"{PLAN_STEPS[-1]} steps")]
     return lines

@@ -218,3 +218,62 @@ def test_scalar_sample_equals_the_vectorised_plan():
         np.testing.assert_allclose(sample.com_acceleration, plan.com_acceleration(t)[0],
                                    atol=1e-12)
         assert sample.support_phase == plan.support_phase(t)[0]
+
+
+TIMING_PLANS = {
+    **PLANS,
+    "straight_100": lambda: straight_walk(GAIT, 100),
+    "no_stands": lambda: straight_walk(GAIT, 4, initial_standing_time=0.0,
+                                       final_standing_time=0.0),
+    "odd_timing": lambda: turning_walk(GAIT, 7, 0.1, initial_standing_time=0.3,
+                                       start_shift_time=0.37, stop_shift_time=0.61,
+                                       final_standing_time=1.3),
+    "stand_no_stands": lambda: straight_walk(GAIT, 0, initial_standing_time=0.0,
+                                             final_standing_time=0.0),
+}
+
+
+@pytest.mark.parametrize("name", TIMING_PLANS)
+def test_vectorised_timeline_is_the_plans_phases(name):
+    """The sweep builds its segment arrays with numpy, not from plan.phases: they must be
+    the phases bit for bit (times, kinds, supports), so boundaries agree exactly."""
+    plan = TIMING_PLANS[name]()
+    zc = plan_zmp_and_com(plan, GAIT)
+    phases = plan.phases
+    assert [s.kind for s in zc.segments] == [p.kind for p in phases]
+    assert [s.support for s in zc.segments] == [p.support for p in phases]
+    np.testing.assert_array_equal(zc._starts, [p.t_start for p in phases])
+    np.testing.assert_array_equal(zc._h, [p.t_end - p.t_start for p in phases])
+    dense = plan_zmp_and_com(plan, GAIT, method="dense")
+    np.testing.assert_array_equal(zc._starts, dense._starts)
+    np.testing.assert_array_equal(zc._h, dense._h)
+    np.testing.assert_array_equal(zc._supports, dense._supports)
+
+
+@pytest.mark.parametrize("name", TIMING_PLANS)
+def test_fast_path_equals_the_dense_solve(name):
+    """The vectorised sweep against the independent dense path (plan.phases read one by
+    one, np.linalg.solve), to 1e-12, including long plans and unusual timing."""
+    plan = TIMING_PLANS[name]()
+    fast = plan_zmp_and_com(plan, GAIT)
+    dense = plan_zmp_and_com(plan, GAIT, method="dense")
+    assert_allclose(fast.parameters(), dense.parameters(), rtol=0, atol=1e-12)
+    A, rhs, free = fast.continuity_system()
+    assert np.abs(A @ fast.parameters().reshape(-1, 2)[free] - rhs).max() < 1e-12
+    t = np.linspace(-0.1, fast.duration + 0.1, 5001)
+    for method in ("zmp", "com", "com_velocity", "com_acceleration"):
+        assert_allclose(getattr(fast, method)(t), getattr(dense, method)(t), rtol=0,
+                        atol=1e-12)
+
+
+def test_scalar_time_paths_equal_the_array_paths():
+    """zmp/com/com_velocity/com_acceleration take a scalar path for a float or int t."""
+    plan = plan_zmp_and_com(turning_walk(GAIT, 5, -0.2), GAIT)
+    times = [*np.linspace(-0.5, plan.duration + 0.5, 499).tolist(), 0, 3,
+             float(plan.boundary_times[4]), np.float64(2.25)]
+    for t in times:
+        for method in ("zmp", "com", "com_velocity", "com_acceleration"):
+            scalar = getattr(plan, method)(t)
+            array = getattr(plan, method)(np.array([t], dtype=float))
+            assert scalar.shape == array.shape
+            assert_allclose(scalar, array, rtol=0, atol=1e-13)
