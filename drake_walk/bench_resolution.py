@@ -9,10 +9,12 @@ whole tick: it writes q into its own plant context (so no method reuses another'
 cached kinematics), computes the kinematics it needs with Drake, and solves for the
 generalized velocity v (nv = 30).
 
-- ours (`EmbeddedMotionTick`): `com_jacobian.body_kinematics` (end-point Jacobians of
-  the legs only: the arms move in joint space) and `com_jacobian.resolve`, the CoM
-  Jacobian with embedded motion (3 x 6 for the base leg, stacked over the body's angular
-  velocity: two 6 x 6 solves in all), then v assembled from the result.
+- ours (`EmbeddedMotionTick`): what the KinematicResolver runs each tick,
+  `com_jacobian.PlantedLegResolver` (the fast path of `body_kinematics` + `resolve`,
+  tested against them to 1e-12): the whole-body CoM Jacobian once, the end-point
+  Jacobians of the legs only (the arms move in joint space), the poses and the CoM; then
+  the CoM Jacobian with embedded motion (3 x 6 for the base leg, stacked over the body's
+  angular velocity: two 6 x 6 damped solves in all), written into v.
 - stacked (`StackedLeastSquaresTick`): all five tasks stacked over all nv velocities,
   with Drake's whole-body CoM Jacobian and both soles' spatial Jacobians (the body's
   angular velocity and the arm joint rates are selector rows of v), solved by least
@@ -39,7 +41,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.bench import Stopwatch, fmt_number, fmt_spread, met_text, paired_ratio, \
     profile_markdown, profile_top, summary, target
-from drake_walk.com_jacobian import JointVelocity, LimbVelocity, body_kinematics, resolve
+from drake_walk.com_jacobian import PlantedLegResolver, body_kinematics
 from drake_walk.robot import make_humanoid_plant, nominal_posture
 from drake_walk.scenario import Scenario
 
@@ -101,7 +103,10 @@ def make_ticks(humanoid, q_nominal: np.ndarray, count: int, seed: int = SEED
 
 
 class EmbeddedMotionTick:
-    """Ours: body_kinematics + resolve (the CoM Jacobian with embedded motion)."""
+    """Ours, as the KinematicResolver runs it each tick: `PlantedLegResolver.update`
+    (the CoM Jacobian once, the legs' end-frame Jacobians, the poses and the CoM) and
+    `PlantedLegResolver.resolve` (the CoM Jacobian with embedded motion: two 6 x 6
+    damped solves), which writes v."""
 
     name = "ours"
 
@@ -109,38 +114,27 @@ class EmbeddedMotionTick:
         self._humanoid = humanoid
         self._plant = humanoid.plant
         self._context = self._plant.CreateDefaultContext()
-        self._nv = self._plant.num_velocities()
-        floating = humanoid.floating_v_indices()
-        self._angular, self._linear = floating[:3], floating[3:]
-        self._limb_v = {name: limb.v_indices for name, limb in humanoid.limbs.items()}
-        covered = np.concatenate([floating, *self._limb_v.values()])
-        assert np.array_equal(np.sort(covered), np.arange(self._nv))
+        self._resolver = PlantedLegResolver(humanoid)
         self.damped = False  # whether the last tick used damped least squares
 
-    def kinematics(self, tick: TickInput):
+    def kinematics(self, tick: TickInput) -> PlantedLegResolver:
         self._plant.SetPositions(self._context, tick.q)
-        return body_kinematics(self._humanoid, self._context, LEGS)
+        self._resolver.update(self._context)
+        return self._resolver
 
-    def solve(self, kin, tick: TickInput) -> np.ndarray:
-        motions = {tick.swing: LimbVelocity(tick.swing_velocity),
-                   "left_arm": JointVelocity(tick.arm_qdot[:6]),
-                   "right_arm": JointVelocity(tick.arm_qdot[6:])}
-        result = resolve(kin, tick.base, tick.com_velocity, tick.body_angular_velocity,
-                         motions)
-        v = np.empty(self._nv)
-        v[self._angular] = result.body_velocity[3:]
-        v[self._linear] = result.body_velocity[:3]
-        for name, qdot in result.qdot.items():
-            v[self._limb_v[name]] = qdot
-        self.damped = any(d > 0.0 for d in result.damping.values())
+    def solve(self, kin: PlantedLegResolver, tick: TickInput) -> np.ndarray:
+        v = kin.resolve(tick.base, tick.com_velocity, tick.body_angular_velocity,
+                        tick.swing_velocity, tick.arm_qdot)
+        self.damped = any(d > 0.0 for d in kin.damping.values())
         return v
 
     def __call__(self, tick: TickInput) -> np.ndarray:
         return self.solve(self.kinematics(tick), tick)
 
     def kinematics_all_limbs(self, tick: TickInput):
-        """body_kinematics as the KinematicResolver calls it today (all four limbs'
-        end-point Jacobians), for the per-stage breakdown."""
+        """The general path's snapshot, body_kinematics with all four limbs' end-point
+        Jacobians (as the KinematicResolver called it before the fast path), for the
+        per-stage breakdown."""
         self._plant.SetPositions(self._context, tick.q)
         return body_kinematics(self._humanoid, self._context)
 
@@ -388,7 +382,9 @@ def run_resolution(settings) -> dict:
         method=dict(
             tick="SetPositions(q) into the method's own context, the Drake kinematics it "
                  "needs, the solve, v (nv) out; order rotated per tick",
-            ours="body_kinematics(humanoid, context, jacobian_limbs=legs) + resolve(...)",
+            ours="PlantedLegResolver.update(context) + .resolve(...) (the fast path of "
+                 "body_kinematics(humanoid, context, jacobian_limbs=legs) + resolve(...), "
+                 "as KinematicResolver runs it)",
             stacked="np.linalg.lstsq of the 30 x 30 stack (CoM, body angular velocity, "
                     "both soles, arm joints) with the whole-body CoM Jacobian",
             diffik="DoDifferentialInverseKinematics(q, 0, V, J, params), time step "
@@ -453,10 +449,11 @@ def _markdown(count, times, ratio_stacked, ratio_diffik, errors, stages, profile
               "Per-stage breakdown (same ticks, interleaved) [us]:", "",
               "| stage | median [quartiles] |", "| --- | --- |"]
     described = {
-        "ours_kinematics": "ours: SetPositions + body_kinematics (leg Jacobians)",
-        "ours_kinematics_all_limbs": "(ours: body_kinematics with all 4 limb Jacobians, "
-                                     "as KinematicResolver calls it)",
-        "ours_resolve": "ours: resolve + v",
+        "ours_kinematics": "ours: SetPositions + PlantedLegResolver.update (CoM "
+                           "Jacobian, 2 leg Jacobians, CoM, 3 poses)",
+        "ours_kinematics_all_limbs": "(general path: SetPositions + body_kinematics with "
+                                     "all 4 limb Jacobians)",
+        "ours_resolve": "ours: PlantedLegResolver.resolve, v out",
         "stacked_kinematics": "stacked and DiffIK: SetPositions + CoM and 2 sole "
                               "Jacobians + assembly (Drake's floor for this tick)",
         "stacked_lstsq": "stacked: np.linalg.lstsq 30 x 30",
@@ -479,13 +476,14 @@ def _markdown(count, times, ratio_stacked, ratio_diffik, errors, stages, profile
             "(SetPositions, the whole-body CoM Jacobian, two sole Jacobians: the stacked "
             "kinematics stage). Ours needs "
             f"{fmt_number(stages['ours_kinematics']['median'])} us for its kinematics "
-            "snapshot (the same Drake calls plus the poses and CoM of Eq. 16-27, in "
-            "per-limb dataclasses) and "
+            "snapshot (the same Drake calls plus the CoM and the body's and soles' poses "
+            "of Eq. 16-27) and "
             f"{fmt_number(stages['ours_resolve']['median'])} us to resolve, where lstsq "
             f"takes {fmt_number(stages['stacked_lstsq']['median'])} us. Our linear "
-            "algebra is two 6 x 6 solves against a 30 x 30 least-squares SVD, but at "
-            "these sizes a numpy call costs about a microsecond of Python overhead "
-            "whatever its flops, and the embedded-motion resolution makes a few dozen "
-            "(small matmuls, transforms, slices) where lstsq is one. The profile of ours:",
+            "algebra is two 6 x 6 solves (LU inverses, certified undamped by "
+            "1 / ||A^-1||_F) against a 30 x 30 least-squares SVD; at these sizes each "
+            "numpy call costs about a microsecond of Python overhead whatever its flops "
+            "(more when the interleaved methods have left the caches cold), and the "
+            "resolution makes about thirty where lstsq is one. The profile of ours:",
             "", *profile_markdown(profile, "Profile of ours")]
     return lines

@@ -13,6 +13,7 @@ task) or a joint-space velocity qdot_i (arm joint trajectories).
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.math import inv as _lu_inverse
 from pydrake.multibody.tree import JacobianWrtVariable
 
 # Below this smallest singular value a limb's Jacobian is treated as near singular and
@@ -94,37 +95,45 @@ def limb_to_limb_transform(r_1: np.ndarray, r_i: np.ndarray) -> np.ndarray:
     return body_to_limb_transform(r_1 - r_i)
 
 
-def damped_solve(A: np.ndarray, b: np.ndarray,
-                 threshold: float = SINGULAR_VALUE_THRESHOLD,
-                 max_damping: float = MAX_DAMPING) -> tuple[np.ndarray, float]:
-    """x with A x = b, by damped least squares near singularity; returns (x, lambda).
+def damped_inverse(A: np.ndarray, threshold: float = SINGULAR_VALUE_THRESHOLD,
+                   max_damping: float = MAX_DAMPING) -> tuple[np.ndarray, float]:
+    """G with x = G b the damped-least-squares solution of A x = b; returns (G, lambda).
 
-    Away from singularity (smallest singular value >= threshold) lambda is 0 and x is
-    the exact solution; below it, lambda^2 = (1 - (s_min / threshold)^2) max_damping^2,
-    which grows smoothly to max_damping, so x stays finite at a singular A.
+    Away from singularity (smallest singular value >= threshold) lambda is 0 and G is
+    A^-1; below it, lambda^2 = (1 - (s_min / threshold)^2) max_damping^2, which grows
+    smoothly to max_damping, and G = V diag(s / (s^2 + lambda^2)) U^T stays finite at a
+    singular A.
 
     A square A is tried first by its inverse (LU): s_min >= 1 / ||A^-1||_F, so when that
-    bound clears the threshold, lambda is 0 and A^-1 b is the exact solution (the SVD's
-    to round-off) at a third of the SVD's cost. Otherwise the SVD decides.
+    bound clears the threshold, lambda is 0 and A^-1 is the answer (the SVD's to
+    round-off) at a fraction of the SVD's cost. Otherwise the SVD decides.
     """
     if A.shape[0] == A.shape[1]:
-        try:
-            inverse = np.linalg.inv(A)
-        except np.linalg.LinAlgError:  # exactly singular: damped below
-            inverse = None
-        # A non-finite inverse fails the test (NaN compares false).
-        if inverse is not None and np.vdot(inverse, inverse) * threshold**2 <= 1.0:
-            return inverse @ b, 0.0
-    U, s, Vt = np.linalg.svd(A)
+        # Drake's (Eigen's) LU inverse: ~1 us against ~3.5 for np.linalg.inv at 6 x 6.
+        # At an exactly singular A it holds inf or NaN, which fail the test below.
+        inverse = _lu_inverse(A)
+        flat = inverse.ravel(order="K")
+        if flat.dot(flat) * threshold**2 <= 1.0:  # ||A^-1||_F^2 <= 1 / threshold^2
+            return inverse, 0.0
+    U, s, Vt = np.linalg.svd(A, full_matrices=False)
     s_min = s[-1]
     damping = 0.0
     if s_min < threshold:
         damping = max_damping * np.sqrt(1.0 - (s_min / threshold) ** 2)
     gains = s / (s**2 + damping**2)
-    projected = U.T @ b
-    if projected.ndim == 2:
-        gains = gains[:, np.newaxis]
-    return Vt.T @ (gains * projected), float(damping)
+    return (Vt.T * gains) @ U.T, float(damping)
+
+
+def damped_solve(A: np.ndarray, b: np.ndarray,
+                 threshold: float = SINGULAR_VALUE_THRESHOLD,
+                 max_damping: float = MAX_DAMPING) -> tuple[np.ndarray, float]:
+    """x with A x = b, by damped least squares near singularity; returns (x, lambda).
+
+    x = G b with (G, lambda) from `damped_inverse`: the exact solution when the smallest
+    singular value of A is >= threshold, the damped one below it.
+    """
+    inverse, damping = damped_inverse(A, threshold, max_damping)
+    return inverse @ b, damping
 
 
 def limb_kinematics(plant, context, end_frame, v_indices,
@@ -280,3 +289,180 @@ def resolve(kin: BodyKinematics, base: str, com_velocity: np.ndarray,
         damping[name] = limb_damping
     body_velocity = body_velocity_from_base(kin, base, qdot_base, base_velocity)
     return Resolution(qdot=qdot, body_velocity=body_velocity, damping=damping)
+
+
+# ----- The per-tick fast path ---------------------------------------------------------
+
+
+def contiguous_index(indices) -> slice | np.ndarray:
+    """A contiguous index array as a slice (a view, no copy), any other as itself."""
+    indices = np.asarray(indices, dtype=int)
+    if len(indices) and np.array_equal(indices, np.arange(indices[0], indices[-1] + 1)):
+        return slice(int(indices[0]), int(indices[-1]) + 1)
+    return indices
+
+
+def _skew_block_indices(row: int) -> list[int]:
+    """Flat indices (6 columns a row) of the off-diagonal entries of the 3 x 3 block at
+    (row, 3), in the order of `_skew_values`."""
+    return [6 * row + 4, 6 * row + 5, 6 * row + 9, 6 * row + 11, 6 * row + 15,
+            6 * row + 16]
+
+
+def _skew_values(x: float, y: float, z: float) -> list[float]:
+    """The off-diagonal entries of [(x, y, z) x], row by row."""
+    return [-z, y, z, -x, -y, x]
+
+
+class PlantedLegResolver:
+    """body_kinematics + resolve for the case the walking and dancing diagrams run.
+
+    The base limb (1) is a leg whose sole is planted (xdot_1 = 0), the other leg (2)
+    carries an end-point motion xdot_2 (LimbVelocity) and both arms move in joint space
+    (JointVelocity): the equations of `resolve` (Eq. 19, 22, 24-27 and the stacked base
+    problem of NOTES.md), specialised so that a tick makes only the Drake calls the
+    method needs (the whole-body CoM Jacobian once, its columns per limb; the legs'
+    end-frame Jacobians; the CoM, the body center's and the soles' poses) and runs its
+    algebra, two 6 x 6 damped solves, in a few numpy calls on preallocated arrays.
+    `resolve` stays the general path and the referee: tests check that both agree to
+    1e-12, damped or not.
+
+    Use: SetPositions on `context`, `update(context)`, then `resolve(...)`. After
+    `update`, the snapshot is public: `com` (c), `body_position` (r_o),
+    `body_rotation` (R_o), `com_jacobian` (3 x nv, Drake's v), and per leg in `LEGS`
+    order `leg_jacobian` (J_i, 6 x 6, [v; omega] rows), `sole_pose` (RigidTransform),
+    `sole_position(k)` and `sole_rotation(k)`.
+    """
+
+    LEGS = ("left_leg", "right_leg")
+    ARMS = ("left_arm", "right_arm")
+
+    def __init__(self, humanoid):
+        plant = humanoid.plant
+        self._plant = plant
+        self._world = plant.world_frame()
+        self._pelvis = humanoid.body_center_frame().body()
+        self._sole_frames = [humanoid.end_frame(name) for name in self.LEGS]
+        self._leg_v = [contiguous_index(humanoid.limbs[name].v_indices)
+                       for name in self.LEGS]
+        self._arm_v = contiguous_index(np.concatenate(  # the arms' rates, ARMS order
+            [humanoid.limbs[name].v_indices for name in self.ARMS]))
+        self._floating_v = contiguous_index(humanoid.floating_v_indices())  # [omega; v]
+        self._nv = plant.num_velocities()
+        self._origin = np.zeros(3)
+        # The snapshot (filled by `update`).
+        self.leg_jacobian = [np.zeros((6, 6)), np.zeros((6, 6))]
+        self._leg_rows = [  # J_i's rows and columns out of Drake's 6 x nv
+            (_DRAKE_TO_PAPER_ROWS, columns) if isinstance(columns, slice)
+            else np.ix_(_DRAKE_TO_PAPER_ROWS, columns) for columns in self._leg_v]
+        self.sole_pose = [None, None]
+        self._sole_matrix = [np.zeros((3, 4)), np.zeros((3, 4))]  # [R | p] of each sole
+        self._body_matrix = np.zeros((3, 4))
+        self.com = np.zeros(3)
+        self.com_jacobian = np.zeros((3, self._nv))
+        # `resolve`'s work arrays. W stacks, row blocks of 6 columns (twists [v; omega]):
+        #   0-2   Z = Y_1 + J_c2 G_2 X_21, so that J_emc = J_c1 + Z J_1 (Eq. 27), with
+        #         Y_1 = [-I, [r_c1 x]], r_c1 = c - r_1, the base leg's own terms
+        #   3-5   [0, -I]: omega_o = omega_1 - J_w1 qdot_1 with omega_1 = 0 (Eq. 22)
+        #   6-11  X_21 = [I, [r_21 x]; 0, I], r_21 = r_1 - r_2 (Eq. 20)
+        #   12-17 -X_1 = -[I, [r_1 x]; 0, I] (Eq. 16, 22), rows in Drake's [omega; v]
+        # so that W J_1 holds A (rows 0-5, but J_c1), X_21 J_1 and -X_1 J_1 (6-17).
+        # Each tick rewrites Y_1 and the skew blocks; the other entries stay.
+        W = np.zeros((18, 6))
+        W[3:6, 3:] = -np.eye(3)
+        W[6:12] = np.eye(6)
+        W[12:15, 3:] = -np.eye(3)
+        W[15:18, :3] = -np.eye(3)
+        self._W, self._W_flat = W, W.reshape(-1)
+        self._Z, self._X_21 = W[0:3], W[6:12]
+        self._W_tick_indices = np.array(  # Y_1 whole, then the skew blocks
+            list(range(18)) + _skew_block_indices(6) + _skew_block_indices(15))
+        self._WJ = np.zeros((18, 6))
+        self._A, self._A_com, self._WJ_rest = self._WJ[0:6], self._WJ[0:3], self._WJ[6:]
+        self._b = np.zeros(6)
+        self._b_com, self._b_body = self._b[:3], self._b[3:]
+        self.damping = {}  # lambda of each solve of the last `resolve`, per limb
+
+    @property
+    def body_position(self) -> np.ndarray:
+        return self._body_matrix[:, 3]
+
+    @property
+    def body_rotation(self) -> np.ndarray:
+        return self._body_matrix[:, :3]
+
+    def sole_position(self, k: int) -> np.ndarray:
+        return self._sole_matrix[k][:, 3]
+
+    def sole_rotation(self, k: int) -> np.ndarray:
+        return self._sole_matrix[k][:, :3]
+
+    def update(self, context) -> None:
+        """The kinematics snapshot at the configuration held in `context`."""
+        plant, world, kV = self._plant, self._world, JacobianWrtVariable.kV
+        self.com_jacobian = plant.CalcJacobianCenterOfMassTranslationalVelocity(
+            context, kV, world, world)
+        for k, frame in enumerate(self._sole_frames):
+            # Drake's 6 x nv [omega; v], reordered to the paper's [v; omega] (J_i).
+            self.leg_jacobian[k] = plant.CalcJacobianSpatialVelocity(
+                context, kV, frame, self._origin, world, world)[self._leg_rows[k]]
+            pose = frame.CalcPoseInWorld(context)
+            self.sole_pose[k], self._sole_matrix[k] = pose, pose.GetAsMatrix34()
+        self._body_matrix = self._pelvis.EvalPoseInWorld(context).GetAsMatrix34()
+        self.com = plant.CalcCenterOfMassPositionInWorld(context)
+
+    def resolve(self, base: str, com_velocity: np.ndarray,
+                body_angular_velocity: np.ndarray, other_leg_velocity: np.ndarray,
+                arm_qdot: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+        """Drake's generalized velocity v (nv) from the commands, as `resolve` gives it.
+
+        `base` is the planted leg; `other_leg_velocity` the other sole's world
+        [v; omega] (xdot_2); `arm_qdot` the arms' joint rates (left arm, then right).
+        Written into `v` if given. The lambda of both solves lands in `damping`.
+        """
+        b_1 = 0 if base == self.LEGS[0] else 1
+        J_1, J_2 = self.leg_jacobian[b_1], self.leg_jacobian[1 - b_1]
+        J_c = self.com_jacobian
+
+        # The offsets of Eq. (16), (20) and (27), into W (see __init__).
+        (_, _, _, x_1), (_, _, _, y_1), (_, _, _, z_1) = self._sole_matrix[b_1].tolist()
+        (_, _, _, x_2), (_, _, _, y_2), (_, _, _, z_2) = self._sole_matrix[
+            1 - b_1].tolist()
+        (_, _, _, x_o), (_, _, _, y_o), (_, _, _, z_o) = self._body_matrix.tolist()
+        x, y, z = (c - p for c, p in zip(self.com.tolist(), (x_1, y_1, z_1)))  # r_c1
+        self._W_flat[self._W_tick_indices] = (
+            [-1.0, 0.0, 0.0, 0.0, -z, y, 0.0, -1.0, 0.0, z, 0.0, -x,  # Y_1
+             0.0, 0.0, -1.0, -y, x, 0.0]
+            + _skew_values(x_1 - x_2, y_1 - y_2, z_1 - z_2)  # [r_21 x] in X_21
+            + _skew_values(x_o - x_1, y_o - y_1, z_o - z_1))  # -[r_1 x] in -X_1
+
+        # (ndarray.dot: the same product as @, at half its call overhead at 6 x 6.)
+        # The other leg, Eq. (19): qdot_2 = G_2 (xdot_2 - X_21 (xdot_1 - J_1 qdot_1)),
+        # G_2 = J_2^-1 (damped near singularity). Its share of cdot, J_c2 qdot_2 (Eq.
+        # 26): offset J_c2 G_2 xdot_2, gain -J_c2 G_2 X_21 on xdot_1 - J_1 qdot_1.
+        G_2, damping_2 = damped_inverse(J_2)
+        M = J_c[:, self._leg_v[1 - b_1]].dot(G_2)  # J_c2 G_2
+        # J_emc = -J_v1 + [r_c1 x] J_w1 + J_c1 - gain J_1 (Eq. 27) = J_c1 + Z J_1; with
+        # -J_w1 stacked under it (NOTES.md), A = J_c1 (rows 0-2) + W[0:6] J_1.
+        self._Z += M.dot(self._X_21)
+        np.dot(self._W, J_1, out=self._WJ)
+        self._A_com += J_c[:, self._leg_v[b_1]]
+        # cdot_emc = cdot - embedded (Eq. 24): the other leg's and the arms' shares;
+        # under it the body center's angular velocity (omega_1 = 0).
+        np.subtract(com_velocity, M.dot(other_leg_velocity), out=self._b_com)
+        self._b_com -= J_c[:, self._arm_v].dot(arm_qdot)
+        self._b_body[:] = body_angular_velocity
+        G_A, damping_1 = damped_inverse(self._A)
+        qdot_1 = G_A.dot(self._b)
+
+        # X_21 J_1 qdot_1 = -X_21 (xdot_1 - J_1 qdot_1) and -X_1 J_1 qdot_1 = xdot_o
+        # (Eq. 22), the body center's [omega_o; rdot_o] in Drake's order.
+        moved = self._WJ_rest.dot(qdot_1)
+        if v is None:
+            v = np.empty(self._nv)
+        v[self._floating_v] = moved[6:]
+        v[self._leg_v[b_1]] = qdot_1
+        v[self._leg_v[1 - b_1]] = G_2.dot(other_leg_velocity + moved[:6])  # Eq. (19)
+        v[self._arm_v] = arm_qdot
+        self.damping = {base: damping_1, self.LEGS[1 - b_1]: damping_2}
+        return v

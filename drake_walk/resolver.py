@@ -10,12 +10,14 @@ their references with closed-loop kinematics (task-space error fed back into the
 embedded velocities), so integration does not drift either.
 """
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from drake_walk.com_jacobian import JointVelocity, LimbVelocity, body_kinematics, resolve
+from drake_walk.com_jacobian import PlantedLegResolver, contiguous_index
 from drake_walk.resolver_gains import ResolverGains
 
 LEG_OF_SIDE = ("left_leg", "right_leg")  # base_limb 0 is the left leg, 1 the right
@@ -27,6 +29,24 @@ def rotation_error(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
     """The world-frame rotation vector taking R to R_desired (angle times axis)."""
     aa = RotationMatrix(R_desired @ R.T).ToAngleAxis()
     return aa.angle() * aa.axis()
+
+
+def rotation_error_fast(R_desired: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """`rotation_error` by the explicit formula, for the errors the resolver feeds back.
+
+    With E = R_desired R^T, its skew part gives 2 sin(theta) axis and its trace
+    1 + 2 cos(theta); theta = atan2(sin, cos) is accurate at every angle up to pi / 2.
+    Beyond it (never reached by the resolver's small feedback errors) Drake decides.
+    """
+    E = R_desired @ R.T
+    (e00, e01, e02), (e10, e11, e12), (e20, e21, e22) = E.tolist()
+    cos_theta = 0.5 * (e00 + e11 + e22 - 1.0)
+    x, y, z = 0.5 * (e21 - e12), 0.5 * (e02 - e20), 0.5 * (e10 - e01)  # sin(theta) axis
+    if cos_theta <= 0.0:
+        return rotation_error(R_desired, R)
+    sin_theta = math.sqrt(x * x + y * y + z * z)
+    scale = math.atan2(sin_theta, cos_theta) / sin_theta if sin_theta > 0.0 else 1.0
+    return np.array([scale * x, scale * y, scale * z])
 
 
 class KinematicResolver(LeafSystem):
@@ -81,6 +101,20 @@ class KinematicResolver(LeafSystem):
         self._actuated_q = self._actuated_v + 1
         for limb in humanoid.limbs.values():
             assert np.array_equal(limb.q_indices, limb.v_indices + 1)
+        # The per-tick fast path of body_kinematics + resolve (planted base leg, the
+        # other leg's sole velocity, the arms in joint space), and its index views.
+        self._kinematics = PlantedLegResolver(humanoid)
+        assert (PlantedLegResolver.LEGS, PlantedLegResolver.ARMS) == (LEG_OF_SIDE,
+                                                                      ARM_NAMES)
+        self._sole_frames = [humanoid.end_frame(name) for name in LEG_OF_SIDE]
+        self._body_frame = humanoid.body_center_frame()
+        self._arm_q = contiguous_index(np.concatenate(
+            [humanoid.limbs[name].q_indices for name in ARM_NAMES]))
+        limb_v = np.concatenate([limb.v_indices for limb in humanoid.limbs.values()])
+        self._limb_v = contiguous_index(limb_v)
+        self._limb_q = contiguous_index(limb_v + 1)  # q index = v index + 1, above
+        self._swing_velocity = np.zeros(6)
+        self._anchor_cache = (None, None)  # (anchor state as a list, its RigidTransform)
 
         nq, nv = self._plant.num_positions(), self._plant.num_velocities()
         self._plant.SetPositions(self._context, initial_q)
@@ -150,72 +184,74 @@ class KinematicResolver(LeafSystem):
         output.SetFromVector(self._plant.CalcCenterOfMassPositionInWorld(self._context))
 
     def _update(self, context, discrete_state):
-        plant, humanoid, gains = self._plant, self._humanoid, self._gains
+        plant, gains, kin = self._plant, self._gains, self._kinematics
         q = context.get_discrete_state(self._q_index).value().copy()
         base = int(context.get_discrete_state(self._base_index).value()[0])
-        anchor = _vector_to_pose(context.get_discrete_state(self._anchor_index).value())
         plant.SetPositions(self._context, q)
+        kin.update(self._context)  # the kinematics snapshot (Eq. 14-27) at q
 
         support = int(round(self._support_port.Eval(context)[0]))
         wanted_base = {SUPPORT_LEFT: 0, SUPPORT_RIGHT: 1}.get(support, base)
         if wanted_base != base:
+            # The new base sole is anchored where the model has it (the snapshot's pose).
             base = wanted_base
-            anchor = humanoid.end_frame(LEG_OF_SIDE[base]).CalcPoseInWorld(self._context)
+            anchor_vector = _pose_to_vector(kin.sole_pose[base])
+        else:
+            anchor_vector = context.get_discrete_state(self._anchor_index).value()
+        anchor = self._anchor_pose(anchor_vector)
 
-        kin = body_kinematics(humanoid, self._context)
         u = self._com_port.Eval(context)
         com_velocity = np.array(
             [u[0], u[1], gains.com_height * (self._com_height - kin.com[2])])
         R_body = RollPitchYaw(self._rpy_port.Eval(context)).ToRotationMatrix().matrix()
-        body_angular_velocity = gains.body_orientation * rotation_error(
+        body_angular_velocity = gains.body_orientation * rotation_error_fast(
             R_body, kin.body_rotation)
 
-        motions = {}
+        # The other sole's embedded motion, with its pose error fed back: [v; omega].
         other = 1 - base
-        limb = kin.limbs[LEG_OF_SIDE[other]]
-        X_desired = self._sole_pose_ports[other].Eval(context)
+        X_desired = self._sole_pose_ports[other].Eval(context).GetAsMatrix34()
         V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
-        motions[LEG_OF_SIDE[other]] = LimbVelocity(np.concatenate([
-            V_desired[3:] + gains.foot_position * (
-                X_desired.translation() - limb.end_position),
-            V_desired[:3] + gains.foot_orientation * rotation_error(
-                X_desired.rotation().matrix(), limb.end_rotation)]))
-        arm_q = self._arm_q_port.Eval(context)
-        arm_v = self._arm_v_port.Eval(context)
-        for k, name in enumerate(ARM_NAMES):
-            rows = slice(6 * k, 6 * k + 6)
-            q_arm = q[humanoid.limbs[name].q_indices]
-            motions[name] = JointVelocity(
-                arm_v[rows] + gains.arm_joints * (arm_q[rows] - q_arm))
+        swing_velocity = self._swing_velocity
+        swing_velocity[:3] = V_desired[3:] + gains.foot_position * (
+            X_desired[:, 3] - kin.sole_position(other))
+        swing_velocity[3:] = V_desired[:3] + gains.foot_orientation * rotation_error_fast(
+            X_desired[:, :3], kin.sole_rotation(other))
+        # The arms' joint-space motions, with their joint errors fed back.
+        arm_qdot = self._arm_v_port.Eval(context) + gains.arm_joints * (
+            self._arm_q_port.Eval(context) - q[self._arm_q])
 
-        result = resolve(kin, LEG_OF_SIDE[base], com_velocity, body_angular_velocity,
-                         motions)
-        v = np.zeros(plant.num_velocities())
-        v[humanoid.floating_v_indices()] = np.concatenate(
-            [result.body_velocity[3:], result.body_velocity[:3]])
-        for name, qdot in result.qdot.items():
-            limb_indices = humanoid.limbs[name]
-            v[limb_indices.v_indices] = qdot
-            q[limb_indices.q_indices] += self._dt * qdot
+        v = kin.resolve(LEG_OF_SIDE[base], com_velocity, body_angular_velocity,
+                        swing_velocity, arm_qdot)
+        q[self._limb_q] += self._dt * v[self._limb_v]  # the limb joints, forward Euler
         q = self._anchored(q, base, anchor)
 
         discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
         discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
         discrete_state.get_mutable_vector(self._base_index).SetFromVector([float(base)])
-        discrete_state.get_mutable_vector(self._anchor_index).SetFromVector(
-            _pose_to_vector(anchor))
+        discrete_state.get_mutable_vector(self._anchor_index).SetFromVector(anchor_vector)
         discrete_state.get_mutable_vector(self._damping_index).SetFromVector(
-            [max(result.damping.values())])
+            [max(kin.damping.values())])
         discrete_state.get_mutable_vector(self._update_time_index).SetFromVector(
             [context.get_time()])
 
+    def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
+        """The anchor state as a RigidTransform, rebuilt only when it changes."""
+        key = anchor_vector.tolist()
+        if key != self._anchor_cache[0]:
+            self._anchor_cache = (key, _vector_to_pose(anchor_vector))
+        return self._anchor_cache[1]
+
     def _anchored(self, q: np.ndarray, base: int, anchor: RigidTransform) -> np.ndarray:
-        """q with its floating base moved so that the base sole sits at `anchor`."""
+        """q with its floating base moved so that the base sole sits at `anchor`.
+
+        Needed: the integrated q moves the base sole by O(dt^2) per tick, and this puts
+        it back exactly. One forward kinematics at the new q (the sole-to-pelvis
+        transform depends on the new leg joints), about 4 us.
+        """
         self._plant.SetPositions(self._context, q)
-        X_PS = self._plant.CalcRelativeTransform(
-            self._context, self._humanoid.body_center_frame(),
-            self._humanoid.end_frame(LEG_OF_SIDE[base]))
-        self._plant.SetFreeBodyPose(self._context, self._pelvis, anchor @ X_PS.inverse())
+        X_SP = self._plant.CalcRelativeTransform(
+            self._context, self._sole_frames[base], self._body_frame)
+        self._plant.SetFreeBodyPose(self._context, self._pelvis, anchor @ X_SP)
         return self._plant.GetPositions(self._context)
 
 

@@ -8,11 +8,13 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from drake_walk.com_jacobian import (
     JointVelocity,
     LimbVelocity,
+    PlantedLegResolver,
     body_kinematics,
     body_rotation_transform,
     body_to_limb_transform,
     com_jacobian_with_embedded_motion,
     com_velocity_whole_body,
+    damped_inverse,
     damped_solve,
     limb_to_limb_transform,
     resolve,
@@ -220,3 +222,99 @@ def test_damped_solve_is_exact_when_well_conditioned_and_bounded_when_singular()
     x, damping = damped_solve(A, b)
     assert damping == pytest.approx(1e-2)
     assert np.all(np.isfinite(x)) and np.linalg.norm(x) < 1e4
+
+
+# ----- the fast path (PlantedLegResolver) against the general path ----------------------
+
+
+def _general_velocity(humanoid, kin, base, com_velocity, body_angular_velocity,
+                      other_leg_velocity, arm_qdot):
+    other_leg = BASES[1 - BASES.index(base)]
+    motions = {other_leg: LimbVelocity(other_leg_velocity),
+               "left_arm": JointVelocity(arm_qdot[:6]),
+               "right_arm": JointVelocity(arm_qdot[6:])}
+    result = resolve(kin, base, com_velocity, body_angular_velocity, motions)
+    return full_velocity(humanoid, result.body_velocity, result.qdot), result.damping
+
+
+def _check_fast_path_agrees(plant, humanoid, context, rng, base, expect_damped=False):
+    kin = body_kinematics(humanoid, context, BASES)
+    fast = PlantedLegResolver(humanoid)
+    fast.update(context)
+    # The snapshot is the general path's.
+    assert_allclose(fast.com, kin.com, rtol=0, atol=1e-15)
+    assert_allclose(fast.body_position, kin.body_position, rtol=0, atol=1e-15)
+    assert_allclose(fast.body_rotation, kin.body_rotation, rtol=0, atol=1e-15)
+    for k, name in enumerate(BASES):
+        limb = kin.limbs[name]
+        assert_allclose(fast.leg_jacobian[k], limb.jacobian, rtol=0, atol=0)
+        assert_allclose(fast.sole_position(k), limb.end_position, rtol=0, atol=1e-15)
+        assert_allclose(fast.sole_rotation(k), limb.end_rotation, rtol=0, atol=1e-15)
+    commands = (rng.normal(size=3) * 0.3, rng.normal(size=3) * 0.5, rng.normal(size=6),
+                rng.normal(size=12))
+    v_general, damping = _general_velocity(humanoid, kin, base, *commands)
+    v_out = np.full(plant.num_velocities(), np.nan)
+    v_fast = fast.resolve(base, *commands, v=v_out)
+    assert v_fast is v_out
+    assert_allclose(v_fast, v_general, rtol=0, atol=1e-12)
+    assert fast.damping == pytest.approx(damping, abs=1e-15)
+    assert (min(fast.damping.values()) > 0) == expect_damped
+    return v_fast
+
+
+@pytest.mark.parametrize("base", BASES)
+@pytest.mark.parametrize("seed", SEEDS)
+def test_planted_leg_resolver_agrees_with_the_general_path(model, base, seed):
+    """The fast path (planted base, other leg's sole velocity, arms in joint space)
+    gives the general path's v to 1e-12, and Drake's referee agrees with it."""
+    plant, humanoid, q_nominal = model
+    rng = np.random.default_rng(300 + seed)
+    context = random_configuration(plant, humanoid, q_nominal, rng)
+    v = _check_fast_path_agrees(plant, humanoid, context, rng, base)
+    assert_allclose(drake_end_velocity(plant, context, humanoid.end_frame(base), v),
+                    np.zeros(6), atol=1e-9)
+
+
+@pytest.mark.parametrize("base", BASES)
+def test_planted_leg_resolver_agrees_when_damped(model, base):
+    """At stretched knees both solves are damped, on both paths alike."""
+    plant, humanoid, q_nominal = model
+    q = q_nominal.copy()
+    for side in ("left", "right"):
+        for joint in ("hip_pitch", "knee", "ankle_pitch"):
+            q[plant.GetJointByName(f"{side}_{joint}").position_start()] = 0.0
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    _check_fast_path_agrees(plant, humanoid, context, np.random.default_rng(9), base,
+                            expect_damped=True)
+
+
+def test_planted_leg_resolver_reuses_nothing_stale(model):
+    """One resolver, many configurations and both bases in turn: every tick's answer is
+    the general path's (its work arrays keep nothing from the tick before)."""
+    plant, humanoid, q_nominal = model
+    fast = PlantedLegResolver(humanoid)
+    rng = np.random.default_rng(11)
+    for k in range(8):
+        context = random_configuration(plant, humanoid, q_nominal, rng)
+        base = BASES[k % 2]
+        kin = body_kinematics(humanoid, context, BASES)
+        commands = (rng.normal(size=3), rng.normal(size=3), rng.normal(size=6),
+                    rng.normal(size=12))
+        fast.update(context)
+        assert_allclose(fast.resolve(base, *commands),
+                        _general_velocity(humanoid, kin, base, *commands)[0],
+                        rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("smallest", [0.1, 1.5e-3, 1.05e-3, 5e-4, 0.0])
+def test_damped_inverse_is_the_svd_rule(smallest):
+    rng = np.random.default_rng(13)
+    U, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    V, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    s = np.array([2.0, 1.0, 0.5, 0.3, 0.2, smallest])
+    G, damping = damped_inverse(U @ np.diag(s) @ V.T)
+    lam = 0.0 if smallest >= 1e-3 else 1e-2 * np.sqrt(1 - (smallest / 1e-3) ** 2)
+    assert damping == pytest.approx(lam, abs=1e-15)
+    assert_allclose(G, V @ np.diag(s / (s**2 + lam**2)) @ U.T, rtol=0, atol=1e-9)
+    assert np.all(np.isfinite(G))

@@ -9,10 +9,16 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import PortDataType
 
-from drake_walk.resolver import ARM_NAMES, KinematicResolver
+from drake_walk.resolver import (
+    ARM_NAMES,
+    KinematicResolver,
+    rotation_error,
+    rotation_error_fast,
+)
 from drake_walk.robot import make_humanoid_plant, nominal_posture
 
 DT = 0.005  # [s], the scenario's control period
@@ -238,3 +244,20 @@ def test_never_nan_near_a_stretched_knee(model):
     # Damped least squares is in use (a straight leg is singular) and reported.
     assert min(damping) > 0.0
     assert np.all(np.isfinite(rig.output("com_commanded")))
+
+
+@pytest.mark.parametrize("angle", [0.0, 1e-12, 1e-6, 0.01, 0.3, 1.0, 1.5, 1.6, 2.5,
+                                   np.pi - 1e-6])
+def test_fast_rotation_error_is_drakes(angle):
+    """The explicit rotation-vector formula the resolver feeds back equals Drake's
+    angle-axis (the formula hands angles past pi / 2 to Drake)."""
+    rng = np.random.default_rng(int(angle * 1e3) % 1000)
+    for _ in range(5):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        R = RotationMatrix(RollPitchYaw(rng.uniform(-np.pi, np.pi, 3))).matrix()
+        R_desired = RotationMatrix(AngleAxis(angle, axis)).matrix() @ R
+        assert_allclose(rotation_error_fast(R_desired, R), rotation_error(R_desired, R),
+                        rtol=0, atol=1e-12)
+        assert_allclose(rotation_error_fast(R_desired, R), angle * axis, rtol=0,
+                        atol=1e-9)
