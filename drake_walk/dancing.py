@@ -21,7 +21,7 @@ from drake_walk.estimators import ComEstimator, ZmpEstimator
 from drake_walk.humanoid_plant import add_simulated_humanoid
 from drake_walk.resolver import ARM_NAMES, KinematicResolver
 from drake_walk.robot import make_humanoid_plant, nominal_posture
-from drake_walk.run_output import add_loggers
+from drake_walk.run_output import add_loggers, add_replay_visualization
 from drake_walk.scenario import Scenario
 
 
@@ -164,10 +164,7 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
         "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
         "arm_positions_desired": dance.GetOutputPort("arm_positions_desired"),
     })
-    if meshcat is not None:
-        from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
-        ApplyVisualizationConfig(VisualizationConfig(publish_contacts=False), builder,
-                                 meshcat=meshcat)
+    add_replay_visualization(builder, meshcat)
     diagram = builder.Build()
     diagram.set_name("dance" if compensate else "dance_without_compensation")
     return DanceDiagram(diagram=diagram, plant=plant, humanoid=sim.humanoid,

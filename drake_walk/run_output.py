@@ -70,6 +70,15 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
                          wall_time_s=wall)
 
 
+def add_replay_visualization(builder, meshcat) -> None:
+    """Drake's default visualization into `meshcat` (no-op for None), for a replay."""
+    if meshcat is None:
+        return
+    from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
+    ApplyVisualizationConfig(VisualizationConfig(publish_contacts=False), builder,
+                             meshcat=meshcat)
+
+
 def scenario_text(scenario: Scenario) -> str:
     """The scenario as YAML (what `load_scenario` reads back)."""
     return yaml_dump_typed(scenario)

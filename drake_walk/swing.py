@@ -49,17 +49,22 @@ def height_profile(tau):
     return 64 * tau ** 3 * u ** 3, 192 * tau * tau * u * u * (u - tau)
 
 
+def _checked_side(plan, side) -> Side:
+    """`side` as a Side, after checking that `plan` is a FootstepPlan."""
+    if not isinstance(plan, FootstepPlan):
+        raise InputError(f"plan = {plan!r}: must be a FootstepPlan")
+    try:
+        return Side(int(side))
+    except (TypeError, ValueError):
+        raise InputError(f"side = {side!r}: must be Side.LEFT (0) or Side.RIGHT (1)")
+
+
 class SwingFootTrajectory:
     """The sole pose and velocity of one foot (side) of a plan, at any time t [s]."""
 
     def __init__(self, plan: FootstepPlan, side: Side,
                  step_height: float = DEFAULT_STEP_HEIGHT):
-        if not isinstance(plan, FootstepPlan):
-            raise InputError(f"plan = {plan!r}: must be a FootstepPlan")
-        try:
-            side = Side(int(side))
-        except (TypeError, ValueError):
-            raise InputError(f"side = {side!r}: must be Side.LEFT (0) or Side.RIGHT (1)")
+        side = _checked_side(plan, side)
         if not (isinstance(step_height, (int, float, np.floating))
                 and np.isfinite(step_height) and 0 <= step_height <= 0.5):
             raise InputError(f"step_height = {step_height!r}: must be in [0, 0.5] m")
@@ -184,10 +189,5 @@ def _cached_trajectory(plan: FootstepPlan, side: Side, step_height: float):
 def foot_state(plan: FootstepPlan, side: Side, t: float,
                step_height: float = DEFAULT_STEP_HEIGHT) -> FootState:
     """The pose and velocity of `side`'s sole at time t [s] (trajectories are cached)."""
-    if not isinstance(plan, FootstepPlan):
-        raise InputError(f"plan = {plan!r}: must be a FootstepPlan")
-    try:
-        side = Side(int(side))
-    except (TypeError, ValueError):
-        raise InputError(f"side = {side!r}: must be Side.LEFT (0) or Side.RIGHT (1)")
+    side = _checked_side(plan, side)
     return _cached_trajectory(plan, side, float(step_height)).state_at(t)

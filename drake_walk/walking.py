@@ -35,7 +35,7 @@ from drake_walk.planners import (
 )
 from drake_walk.resolver import ARM_NAMES, KinematicResolver
 from drake_walk.robot import BODY_CENTER_NAME, make_humanoid_plant, nominal_posture
-from drake_walk.run_output import add_loggers
+from drake_walk.run_output import add_loggers, add_replay_visualization
 from drake_walk.scenario import Scenario
 from drake_walk.walking_controller import WalkingController
 
@@ -195,10 +195,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "com_velocity_command": controller.GetOutputPort("com_velocity_command"),
         "resolver_damping": resolver.GetOutputPort("damping"),
     })
-    if meshcat is not None:
-        from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
-        ApplyVisualizationConfig(VisualizationConfig(publish_contacts=False), builder,
-                                 meshcat=meshcat)
+    add_replay_visualization(builder, meshcat)
     diagram = builder.Build()
     diagram.set_name("walk_feedforward_only" if feedforward_only else "walk")
     return WalkDiagram(diagram=diagram, plant=plant, humanoid=sim.humanoid,
