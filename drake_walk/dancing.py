@@ -18,7 +18,7 @@ from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_walk.dance import ArmDanceSource
 from drake_walk.estimators import ComEstimator, ZmpEstimator
-from drake_walk.humanoid_plant import add_simulated_humanoid
+from drake_walk.humanoid_plant import add_servo_command_hold, add_simulated_humanoid
 from drake_walk.resolver import ARM_NAMES, KinematicResolver
 from drake_walk.robot import make_humanoid_plant, nominal_posture
 from drake_walk.run_output import add_loggers, add_replay_visualization
@@ -114,7 +114,7 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
             model, q0, scenario.control_period, scenario.gait.com_height,
             initial_base=1, gains=scenario.resolver,
             actuated_v_indices=sim.actuated_v_indices()))
-        command = resolver.GetOutputPort("servo_state_desired")
+        add_servo_command_hold(builder, sim, resolver, q0)
         for name, value in (("body_orientation_desired", np.zeros(3)),
                             ("left_sole_velocity_desired", np.zeros(6)),
                             ("right_sole_velocity_desired", np.zeros(6)),
@@ -153,8 +153,8 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
             q0, arm_q_indices, sim.actuated_v_indices(), plant.num_velocities()))
         for port in ("arm_positions_desired", "arm_velocities_desired"):
             builder.Connect(dance.GetOutputPort(port), fixed.GetInputPort(port))
-        command = fixed.GetOutputPort("servo_state_desired")
-    builder.Connect(command, sim.desired_state_input())
+        builder.Connect(fixed.GetOutputPort("servo_state_desired"),
+                        sim.desired_state_input())
 
     zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant))
     builder.Connect(plant.get_contact_results_output_port(),

@@ -72,6 +72,7 @@ class KinematicResolver(LeafSystem):
         output_ports:
         - q_desired                     # the commanded model's configuration (nq)
         - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
+        - servo_velocity_desired        # [rad/s], v of the actuated joints (held)
         - com_commanded                 # [m], CoM of the commanded model, world
         - base_sole_pose                # RigidTransform, anchor of the base sole
         - base_limb                     # 0 left leg, 1 right leg
@@ -147,6 +148,11 @@ class KinematicResolver(LeafSystem):
                 context.get_discrete_state(self._q_index).value()),
             prerequisites_of_calc=state_only)
         self.DeclareVectorOutputPort(
+            "servo_velocity_desired", len(self._actuated_v),
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._v_index).value()[self._actuated_v]),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
             "servo_state_desired", 2 * len(self._actuated_v), self._calc_servo_state,
             prerequisites_of_calc={self.xd_ticket(), self.time_ticket()})
         self.DeclareVectorOutputPort(
@@ -171,11 +177,14 @@ class KinematicResolver(LeafSystem):
         # Between ticks the joint commands move on at the resolved velocity (a first-
         # order hold), so the servos see a continuous position command: a held one
         # would step every tick and kick the feet with a torque impulse each time.
+        # The state already holds the configuration of the next tick (the update
+        # integrates q + dt v), so the command at t is that, less what remains of dt.
         q = context.get_discrete_state(self._q_index).value()
         v = context.get_discrete_state(self._v_index).value()
         elapsed = context.get_time() - context.get_discrete_state(
             self._update_time_index).value()[0]
-        q_joints = q[self._actuated_q] + max(elapsed, 0.0) * v[self._actuated_v]
+        remaining = min(max(self._dt - elapsed, 0.0), self._dt)
+        q_joints = q[self._actuated_q] - remaining * v[self._actuated_v]
         output.SetFromVector(np.concatenate([q_joints, v[self._actuated_v]]))
 
     def _calc_com(self, context, output: BasicVector):

@@ -26,7 +26,7 @@ from drake_walk.estimators import (
 from drake_walk.feedforward import ServoFeedforward
 from drake_walk.footsteps import FootstepPlan, Side
 from drake_walk.gait import natural_frequency
-from drake_walk.humanoid_plant import add_simulated_humanoid
+from drake_walk.humanoid_plant import add_servo_command_hold, add_simulated_humanoid
 from drake_walk.planners import (
     ComPlanner,
     FootstepZmpPlanner,
@@ -154,7 +154,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     connect(arm_positions.get_output_port(), resolver.GetInputPort("arm_positions_desired"))
     connect(arm_velocities.get_output_port(),
             resolver.GetInputPort("arm_velocities_desired"))
-    connect(resolver.GetOutputPort("servo_state_desired"), sim.desired_state_input())
+    add_servo_command_hold(builder, sim, resolver, q0)
     if scenario.robot.servo_feedforward:
         feedforward = builder.AddNamedSystem(
             "servo_feedforward", ServoFeedforward(
@@ -192,7 +192,6 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "foot_normal_forces": zmp_estimator.GetOutputPort("foot_normal_forces"),
         "support": zmp_planner.GetOutputPort("support_phase"),
         "non_sole_contacts": contact_monitor.GetOutputPort("non_sole_contacts"),
-        "com_velocity_command": controller.GetOutputPort("com_velocity_command"),
         "resolver_damping": resolver.GetOutputPort("damping"),
     })
     add_replay_visualization(builder, meshcat)
@@ -243,7 +242,6 @@ def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool)
         zmp_desired=run.signals["zmp_desired"], zmp_measured=run.signals["zmp_measured"],
         foot_normal_forces=run.signals["foot_normal_forces"],
         support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
-        com_velocity_command=run.signals["com_velocity_command"],
         resolver_damping=run.signals["resolver_damping"],
         footsteps=footstep_array(walk.footsteps),
         touchdown_times=np.array([step.touchdown_time for step in walk.footsteps.steps]),

@@ -20,7 +20,7 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from drake_walk.estimators import ComEstimator, ZmpEstimator, ZmpFilter
 from drake_walk.feedforward import ServoFeedforward
 from drake_walk.gait import natural_frequency
-from drake_walk.humanoid_plant import add_simulated_humanoid
+from drake_walk.humanoid_plant import add_servo_command_hold, add_simulated_humanoid
 from drake_walk.planners import ComPlanner, FootstepZmpPlanner, SwingFootPlanner, make_gait_plan
 from drake_walk.plots import plot_zmp_com_against_time
 from drake_walk.resolver import ARM_NAMES, KinematicResolver
@@ -89,7 +89,8 @@ def main():
     c(zmp_planner.GetOutputPort("support_phase"), resolver.GetInputPort("support_phase"))
     c(arm_positions.get_output_port(), resolver.GetInputPort("arm_positions_desired"))
     c(arm_velocities.get_output_port(), resolver.GetInputPort("arm_velocities_desired"))
-    c(resolver.GetOutputPort("servo_state_desired"), robot.desired_state_input())
+    # Joint commands to the servos, held first-order between control ticks.
+    add_servo_command_hold(builder, robot, resolver, q0)
     c(resolver.GetOutputPort("q_desired"), feedforward.GetInputPort("q_desired"))
     c(zmp_planner.GetOutputPort("zmp_desired"), feedforward.GetInputPort("zmp_desired"))
     c(com_planner.GetOutputPort("com_acceleration_desired"),

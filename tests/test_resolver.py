@@ -119,7 +119,8 @@ def test_ports(model):
             assert port.size() == size, name
     outputs = {resolver.get_output_port(i).get_name(): resolver.get_output_port(i)
                for i in range(resolver.num_output_ports())}
-    assert sorted(outputs) == sorted(["q_desired", "servo_state_desired", "com_commanded",
+    assert sorted(outputs) == sorted(["q_desired", "servo_state_desired",
+                                      "servo_velocity_desired", "com_commanded",
                                       "base_sole_pose", "base_limb", "damping"])
     assert outputs["q_desired"].size() == plant.num_positions()
     # Positions and velocities of the 24 actuated joints (4 limbs of 6).

@@ -150,3 +150,30 @@ def test_a_lateral_push_mid_walk_is_survived_with_feedback(tmp_path):
     without = run_walk(scenario, tmp_path / "feedforward", steps=10,
                        feedforward_only=True, replay=False)
     assert without["fell"]
+
+
+def test_servo_command_hold_follows_the_resolver_within_a_plant_step():
+    """The C++ first-order hold of the joint commands equals the resolver's own
+    integration up to one plant step of joint motion."""
+    from pydrake.systems.analysis import Simulator
+    walk = build_walk_diagram(Scenario(), steps=2)
+    diagram, plant = walk.diagram, walk.plant
+    resolver = diagram.GetSubsystemByName("kinematic_resolver")
+    command = diagram.GetSubsystemByName("servo_position_command")
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(context), walk.initial_q)
+    h = plant.time_step()
+    worst = 0.0
+    for t in np.arange(1.6, 2.2, 0.0137):  # inside the first swing, off the ticks
+        simulator.AdvanceTo(t)
+        held = command.get_output_port().Eval(command.GetMyContextFromRoot(context))
+        servo = resolver.GetOutputPort("servo_state_desired").Eval(
+            resolver.GetMyContextFromRoot(context))
+        velocity = resolver.GetOutputPort("servo_velocity_desired").Eval(
+            resolver.GetMyContextFromRoot(context))
+        np.testing.assert_array_equal(velocity, servo[24:])
+        gap = np.abs(held - servo[:24]).max()
+        assert gap <= 2 * h * np.abs(velocity).max() + 1e-9
+        worst = max(worst, gap)
+    assert worst > 0.0  # the two are computed independently
