@@ -5,6 +5,7 @@ figure in metrics.json always follows from log.npz by the same code.
 """
 
 import json
+import shutil
 from pathlib import Path
 
 import matplotlib
@@ -15,6 +16,7 @@ import numpy as np  # noqa: E402
 from pydrake.common.yaml import yaml_load  # noqa: E402
 
 from drake_walk.errors import InputError  # noqa: E402
+from drake_walk.output import atomic_output_dir  # noqa: E402
 from drake_walk.plots import plot_zmp_com_against_time  # noqa: E402
 from drake_walk.robot import make_humanoid_plant  # noqa: E402
 
@@ -150,9 +152,6 @@ def save_log(folder: Path, log: dict) -> None:
 
 def report_folder(folder: str | Path) -> dict:
     """Redraws the plots and recomputes metrics.json of a saved run, in place."""
-    from drake_walk.output import atomic_output_dir
-    import shutil
-
     folder = Path(folder)
     log = load_log(folder)
     with atomic_output_dir(folder) as staging:

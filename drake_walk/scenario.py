@@ -261,20 +261,3 @@ def load_scenario(filename: str | Path | None = None) -> Scenario:
                              ) from None
     scenario.validate()
     return scenario
-
-
-def scenario_as_dict(scenario: Scenario) -> dict:
-    """A JSON-ready dictionary of the scenario as run (for metrics.json)."""
-    def convert(value):
-        if dataclasses.is_dataclass(value):
-            return {f.name: convert(getattr(value, f.name))
-                    for f in dataclasses.fields(value)}
-        if isinstance(value, (list, tuple)):
-            return [convert(v) for v in value]
-        if isinstance(value, (MultibodyPlantConfig, SimulatorConfig)):
-            return {name: convert(getattr(value, name))
-                    for name in dir(value)
-                    if not name.startswith("_")
-                    and not callable(getattr(value, name))}
-        return value
-    return convert(scenario)
