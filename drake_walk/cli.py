@@ -127,7 +127,10 @@ def _run_bench(args) -> None:
     from drake_walk.bench import run_bench
 
     run_bench(quick=args.quick, out_dir=args.out)
-    print(f"bench: wrote {args.out}/bench.json and bench.md")
+    from pathlib import Path
+    report = (Path(args.out) / "bench.md").read_text()
+    summary = report.split("## Summary", 1)[-1].split("\n## ", 1)[0].strip()
+    print(f"{summary}\n\nbench: wrote {args.out}/bench.json and bench.md")
 
 
 def _run_report(args) -> None:
