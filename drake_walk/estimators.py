@@ -13,6 +13,7 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from drake_walk.resolver import LEG_OF_SIDE
+from drake_walk.robot import SOLE_BODY_NAMES
 
 # Below this total normal force [N] a foot (or both) counts as unloaded.
 MIN_NORMAL_FORCE = 10.0
@@ -56,7 +57,7 @@ class ZmpEstimator(LeafSystem):
         - foot_normal_forces      # [N], (left, right)
     """
 
-    def __init__(self, plant, sole_body_names=("left_foot", "right_foot"),
+    def __init__(self, plant, sole_body_names=SOLE_BODY_NAMES,
                  min_normal_force: float = MIN_NORMAL_FORCE):
         super().__init__()
         self._feet = [plant.GetBodyByName(name).index() for name in sole_body_names]
@@ -178,7 +179,7 @@ class GroundContactMonitor(LeafSystem):
         - non_sole_contacts    # number of contact points on bodies other than the feet
     """
 
-    def __init__(self, plant, model_instance, sole_body_names=("left_foot", "right_foot")):
+    def __init__(self, plant, model_instance, sole_body_names=SOLE_BODY_NAMES):
         super().__init__()
         feet = {plant.GetBodyByName(name, model_instance).index()
                 for name in sole_body_names}
@@ -231,33 +232,3 @@ class ZmpFilter(LeafSystem):
         if np.all(np.isfinite(measured)):
             filtered = filtered + self._alpha * (measured - filtered)
         discrete_state.get_mutable_vector(self._state).SetFromVector(filtered)
-
-
-class ZmpFallback(LeafSystem):
-    """The measured ZMP where it is defined, else the desired one (no ZMP feedback).
-
-    With no foot loaded (at the first instant, or in flight) the ZMP does not exist;
-    feeding the desired ZMP in its place turns the controller's ZMP term off.
-
-    .. pydrake_system::
-
-        name: ZmpFallback
-        input_ports:
-        - zmp_measured    # [m], NaN when no foot is loaded
-        - zmp_desired     # [m]
-        output_ports:
-        - zmp_feedback    # [m], (x, y)
-    """
-
-    def __init__(self):
-        super().__init__()
-        self._measured = self.DeclareVectorInputPort("zmp_measured", 2)
-        self._desired = self.DeclareVectorInputPort("zmp_desired", 2)
-        self.DeclareVectorOutputPort("zmp_feedback", 2, self._calc)
-
-    def _calc(self, context, output):
-        measured = self._measured.Eval(context)
-        if np.all(np.isfinite(measured)):
-            output.SetFromVector(measured)
-        else:
-            output.SetFromVector(self._desired.Eval(context))

@@ -19,7 +19,6 @@ from drake_walk.robot import Humanoid, add_humanoid, make_humanoid
 from drake_walk.scenario import Scenario
 
 GROUND_FRICTION = 1.0
-SOLE_BODY_NAMES = ("left_foot", "right_foot")
 
 
 @dataclass

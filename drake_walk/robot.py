@@ -28,6 +28,7 @@ from drake_walk.paths import MODELS_PACKAGE_NAME, models_dir, repository_relativ
 LIMB_NAMES = ("left_leg", "right_leg", "left_arm", "right_arm")
 MODEL_URL = f"package://{MODELS_PACKAGE_NAME}/humanoid/humanoid.urdf"
 BODY_CENTER_NAME = "pelvis"
+SOLE_BODY_NAMES = ("left_foot", "right_foot")  # the bodies of the sole frames
 
 _LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
 _ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow", "wrist_yaw",

@@ -45,6 +45,18 @@ def random_configuration(plant, humanoid, q_nominal, rng):
     return context
 
 
+def stretched_knees_context(plant, q_nominal):
+    """Both legs straight (hip pitch, knee, ankle pitch at 0): the legs' Jacobians are
+    singular there."""
+    q = q_nominal.copy()
+    for side in ("left", "right"):
+        for joint in ("hip_pitch", "knee", "ankle_pitch"):
+            q[plant.GetJointByName(f"{side}_{joint}").position_start()] = 0.0
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    return context
+
+
 def full_velocity(humanoid, body_velocity, qdot):
     """Drake's generalized velocity from the paper's [rdot_o; omega_o] and limb rates."""
     v = np.zeros(humanoid.plant.num_velocities())
@@ -194,12 +206,7 @@ def test_resolution_reproduces_every_command_in_drake(model, base, seed):
 def test_stretched_knee_is_damped_not_nan(model):
     """At a stretched knee the leg Jacobian is singular: finite answer, damping > 0."""
     plant, humanoid, q_nominal = model
-    q = q_nominal.copy()
-    for side in ("left", "right"):
-        for joint in ("hip_pitch", "knee", "ankle_pitch"):
-            q[plant.GetJointByName(f"{side}_{joint}").position_start()] = 0.0
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, q)
+    context = stretched_knees_context(plant, q_nominal)
     kin = body_kinematics(humanoid, context)
     result = resolve(kin, "right_leg", np.array([0.0, 0.0, 0.1]), np.zeros(3),
                      {"left_leg": LimbVelocity(np.array([0, 0, 0.1, 0, 0, 0.0])),
@@ -279,12 +286,7 @@ def test_planted_leg_resolver_agrees_with_the_general_path(model, base, seed):
 def test_planted_leg_resolver_agrees_when_damped(model, base):
     """At stretched knees both solves are damped, on both paths alike."""
     plant, humanoid, q_nominal = model
-    q = q_nominal.copy()
-    for side in ("left", "right"):
-        for joint in ("hip_pitch", "knee", "ankle_pitch"):
-            q[plant.GetJointByName(f"{side}_{joint}").position_start()] = 0.0
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, q)
+    context = stretched_knees_context(plant, q_nominal)
     _check_fast_path_agrees(plant, humanoid, context, np.random.default_rng(9), base,
                             expect_damped=True)
 
