@@ -61,7 +61,7 @@ def _step_count(text: str) -> int:
 
 
 def _run_plan(args) -> None:
-    from drake_walk.plan_command import write_plan
+    from drake_walk.apps.plan import write_plan
     from drake_walk.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
@@ -76,14 +76,14 @@ def _run_plan(args) -> None:
 
 
 def _run_diagrams(args) -> None:
-    from drake_walk.graphs import write_all_diagrams
+    from drake_walk.apps.diagrams import write_all_diagrams
     from drake_walk.scenario import load_scenario
 
     write_all_diagrams(load_scenario(args.scenario), args.out)
 
 
 def _run_dance(args) -> None:
-    from drake_walk.dancing import run_dance
+    from drake_walk.apps.dance import run_dance
     from drake_walk.scenario import load_scenario
 
     metrics = run_dance(load_scenario(args.scenario), args.out, duration=args.duration,
@@ -94,8 +94,8 @@ def _run_dance(args) -> None:
 
 
 def _run_walk(args) -> None:
+    from drake_walk.apps.walk import run_walk
     from drake_walk.scenario import load_scenario
-    from drake_walk.walking import run_walk
 
     metrics = run_walk(load_scenario(args.scenario), args.out, steps=args.steps,
                        feedforward_only=args.feedforward_only,
@@ -109,7 +109,7 @@ def _run_walk(args) -> None:
 
 
 def _run_iss(args) -> None:
-    from drake_walk.stability import run_iss, run_iss_map
+    from drake_walk.apps.iss import run_iss, run_iss_map
 
     if args.map:
         run_iss_map(out_dir=args.out)
@@ -124,7 +124,7 @@ def _run_iss(args) -> None:
 
 
 def _run_bench(args) -> None:
-    from drake_walk.bench import run_bench
+    from drake_walk.bench.run import run_bench
 
     run_bench(quick=args.quick, out_dir=args.out)
     from pathlib import Path
@@ -134,7 +134,7 @@ def _run_bench(args) -> None:
 
 
 def _run_report(args) -> None:
-    from drake_walk.report import report_folder
+    from drake_walk.analysis.report import report_folder
 
     metrics = report_folder(args.dir)
     print(f"report: recomputed metrics.json and plots of a {metrics['kind']} run in "

@@ -21,11 +21,6 @@ def models_dir() -> Path:
         f"{_PACKAGE_DIR / 'models'} nor {_PACKAGE_DIR.parent / 'models'}")
 
 
-def repository_relative(path: Path) -> str:
-    """`path` relative to the folder that holds models/ (e.g. 'models/humanoid/x.urdf')."""
-    return Path(path).resolve().relative_to(models_dir().parent).as_posix()
-
-
 def scenarios_dir() -> Path:
     """The folder of the bundled scenario files."""
     return _PACKAGE_DIR / "scenarios"

@@ -10,14 +10,15 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pydrake.common.yaml import yaml_load, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from drake_walk.dance import DanceConfig
+from drake_walk.dance.arm_waves import DanceConfig
 from drake_walk.errors import InputError
-from drake_walk.gait import GaitParameters
-from drake_walk.resolver_gains import ResolverGains
+from drake_walk.gait.parameters import GaitParameters
+from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.robots import DEFAULT_ROBOT, RobotDescription, load_robot_description
+from drake_walk.yaml_schema import load_yaml_file
 
 
 @dataclass
@@ -54,7 +55,7 @@ class FootstepRow:
 
 @dataclass
 class PushConfig:
-    """A lateral push on the pelvis during the walk (force 0: no push)."""
+    """A lateral push on the body center during the walk (force 0: no push)."""
 
     force: float = 0.0  # [N], along world +y (negative pushes to the right)
     start_time: float = 5.0  # [s]
@@ -132,9 +133,11 @@ class ServoConfig:
 
 @dataclass
 class RobotConfig:
-    """The robot description and its joint servos."""
+    """The robot and its joint servos."""
 
-    model_url: str = "package://drake_walk_models/humanoid/humanoid.urdf"
+    # A bundled robot's name (`drake-walk robots` lists them) or a robot description
+    # file (.yaml, see drake_walk.robots.RobotDescription).
+    description: str = DEFAULT_ROBOT
     servos: ServoConfig = field(default_factory=ServoConfig)
     # Add the static torque for gravity and the planned ground reaction to the servos
     # (see drake_walk.feedforward); without it the load shared in double support is set
@@ -170,14 +173,29 @@ class Scenario:
     simulator: SimulatorConfig = field(default_factory=_default_simulator_config)
     random_seed: int = 0
 
+    def robot_description(self) -> RobotDescription:
+        """The description of the scenario's robot (robot.description), loaded."""
+        try:
+            return load_robot_description(self.robot.description)
+        except InputError as e:
+            raise InputError(f"robot.description = {self.robot.description!r}: {e}"
+                             ) from None
+
     def validate(self) -> None:
         """Raises InputError naming the first field out of its valid range."""
         self.gait.validate()
         self.controller.validate()
         self.walk.validate()
         self.robot.servos.validate()
+        robot = self.robot_description()
         self.resolver.validate()
         self.dance.validate()
+        for i, wave in enumerate(self.dance.waves or []):
+            if wave.joint not in robot.arm_joint_labels:
+                raise InputError(
+                    f"dance.waves[{i}].joint = {wave.joint!r}: must be one of the arm "
+                    f"joint labels of robot '{robot.name}': "
+                    f"{', '.join(robot.arm_joint_labels) or '(none)'}")
         for name in ("control_period", "log_period"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -192,72 +210,11 @@ class Scenario:
                 f"= {self.plant.time_step!r} s")
 
 
-def _check_keys(data, schema, where: str) -> None:
-    """Names any key of `data` unknown to the dataclass `schema`, with the valid ones."""
-    if dataclasses.is_dataclass(schema):
-        fields = {f.name: f for f in dataclasses.fields(schema)}
-    elif hasattr(schema, "__fields__"):  # a pydrake config struct
-        fields = {f.name: f for f in schema.__fields__}
-    else:
-        return
-    if not isinstance(data, dict):
-        raise InputError(
-            f"{where or 'scenario'}: expected a mapping of fields, got {data!r}")
-    for key, value in data.items():
-        name = f"{where}.{key}" if where else key
-        if key not in fields:
-            raise InputError(
-                f"unknown scenario field '{name}': valid fields here are "
-                f"{', '.join(sorted(fields))}")
-        _check_value(value, fields[key].type, name)
-
-
-_SCALAR_KINDS = {float: "a number", int: "a whole number", bool: "true or false",
-                 str: "a string"}
-
-
-def _check_value(value, field_type, name: str) -> None:
-    """Names a value whose kind does not fit its field (a number given as text, a
-    mapping where a list belongs, ...), before yaml_load_typed sees it."""
-    if field_type in _SCALAR_KINDS:
-        fits = {
-            float: isinstance(value, (int, float)) and not isinstance(value, bool),
-            int: isinstance(value, int) and not isinstance(value, bool),
-            bool: isinstance(value, bool),
-            str: isinstance(value, str),
-        }[field_type]
-        if not fits:
-            raise InputError(f"{name} = {value!r}: must be {_SCALAR_KINDS[field_type]}")
-    elif getattr(field_type, "__origin__", None) is list:
-        if not isinstance(value, list):
-            raise InputError(f"{name} = {value!r}: must be a list")
-        (item_type,) = field_type.__args__
-        for i, item in enumerate(value):
-            _check_value(item, item_type, f"{name}[{i}]")
-    elif isinstance(field_type, type):
-        _check_keys(value, field_type, name)
-
-
 def load_scenario(filename: str | Path | None = None) -> Scenario:
     """The scenario in `filename` (YAML) over the defaults; the defaults if None."""
     if filename is None:
         scenario = Scenario()
     else:
-        path = Path(filename)
-        if not path.is_file():
-            raise InputError(f"scenario file '{path}' does not exist or is not a file")
-        text = path.read_text()
-        try:
-            raw = yaml_load(data=text) if text.strip() else {}
-        except Exception as e:
-            raise InputError(f"scenario file '{path}' is not valid YAML: "
-                             f"{str(e).splitlines()[0]}") from None
-        _check_keys(raw if raw is not None else {}, Scenario, "")
-        try:
-            scenario = yaml_load_typed(schema=Scenario, data=text or "{}")
-        except Exception as e:
-            raise InputError(f"scenario file '{path}': {type(e).__name__}: "
-                             f"{str(e).splitlines()[0] if str(e) else 'bad value'}"
-                             ) from None
+        scenario = load_yaml_file(filename, Scenario, "scenario")
     scenario.validate()
     return scenario

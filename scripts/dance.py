@@ -15,16 +15,22 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
-    ConstantValueSource, ConstantVectorSource, LogVectorOutput)
+    ConstantValueSource,
+    ConstantVectorSource,
+    LogVectorOutput,
+)
 
-from drake_walk.dance import ArmDanceSource
-from drake_walk.dancing import ComRegulator
-from drake_walk.estimators import ComEstimator, ZmpEstimator
-from drake_walk.humanoid_plant import add_simulated_humanoid
-from drake_walk.plots import plot_zmp_com_against_time
-from drake_walk.resolver import ARM_NAMES, KinematicResolver
-from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.analysis import plot_zmp_com_against_time
+from drake_walk.plant import add_simulated_robot
+from drake_walk.robots import make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
+from drake_walk.systems import (
+    ArmDanceSource,
+    ComEstimator,
+    ComRegulator,
+    KinematicResolver,
+    ZmpEstimator,
+)
 
 
 def main():
@@ -44,16 +50,19 @@ def main():
 
     builder = DiagramBuilder()
     # The "real robot" (Sec. V): a MultibodyPlant on the ground with joint servos.
-    sim = add_simulated_humanoid(builder, scenario)
+    description = scenario.robot_description()
+    sim = add_simulated_robot(builder, scenario, description)
     plant = sim.plant
     # The controller's own kinematic model of the robot (same q layout, no dynamics).
-    _, model = make_humanoid_plant()
+    _, model = make_robot_plant(description)
     q0 = nominal_posture(model, c_z, scenario.gait.half_step_width)
-    arm_q = np.concatenate([model.limbs[name].q_indices for name in ARM_NAMES])
+    arm_q = model.arm_q_indices()
 
     # Arm joint references (Fig. 5): embedded joint-space motions for the resolver.
     dance = builder.AddNamedSystem("arm_dance",
-                                   ArmDanceSource(scenario.dance, q0[arm_q]))
+                                   ArmDanceSource(scenario.dance,
+                                                  scenario.dance.waves_for(description.dance),
+                                                  model.arm_layout(), q0[arm_q]))
     resolver = builder.AddNamedSystem("kinematic_resolver", KinematicResolver(
         model, q0, scenario.control_period, c_z, initial_base=1, gains=scenario.resolver,
         actuated_v_indices=sim.actuated_v_indices()))
@@ -101,7 +110,7 @@ def main():
                     sim.desired_state_input())
 
     # What we judge the result by: the ZMP from the soles' contact forces, and the state.
-    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant))
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant, sim.robot.foot_body_names()))
     builder.Connect(plant.get_contact_results_output_port(),
                     zmp_estimator.GetInputPort("contact_results"))
     state_log = LogVectorOutput(plant.get_state_output_port(), builder,

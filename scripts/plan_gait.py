@@ -14,10 +14,12 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from drake_walk.footsteps import footstep_array
-from drake_walk.planners import ComPlanner, FootstepZmpPlanner, make_gait_plan
-from drake_walk.plots import plot_top_view, plot_zmp_com_against_time
+from drake_walk.analysis import plot_top_view, plot_zmp_com_against_time
+from drake_walk.apps import make_gait_plan
+from drake_walk.gait import footstep_array
+from drake_walk.robots import SoleSize
 from drake_walk.scenario import Scenario
+from drake_walk.systems import ComPlanner, FootstepZmpPlanner
 
 
 def main():
@@ -58,7 +60,10 @@ def main():
     plot_zmp_com_against_time(out / "zmp_com.png", t, com.data().T, zmp.data().T,
                               title=f"Desired ZMP and CoM, {steps} steps")
     plot_top_view(out / "top_view.png", footstep_array(footsteps), zmp.data().T,
-                  com.data().T, title="Footprints, desired ZMP and CoM")
+                  com.data().T,
+                  [SoleSize(leg.sole.length, leg.sole.width)
+                   for leg in scenario.robot_description().legs],
+                  title="Footprints, desired ZMP and CoM")
     print(f"plan_gait: {steps} steps in {plan.duration:.2f} s, CoM ends at x = "
           f"{com.data()[0, -1]:.3f} m; wrote {out}/zmp_com.png and top_view.png")
 

@@ -5,7 +5,8 @@
 ZMP planner and CoM planner -> walking controller (Eq. 31) -> kinematic resolver
 (CoM Jacobian with embedded motion, Eq. 14-27) -> the humanoid in a MultibodyPlant
 with joint servos -> ZMP estimator (contact forces) and CoM estimator (encoders)
--> back to the controller. `drake_walk.walking.build_walk_diagram` builds the same
+-> back to the controller. Every robot-specific name comes from the scenario's robot
+description (`drake_walk.robots`). `drake_walk.apps.build_walk_diagram` builds the same
 diagram for `drake-walk walk`; this script spells it out so you can change it.
 """
 
@@ -17,15 +18,26 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-from drake_walk.estimators import ComEstimator, ZmpEstimator, ZmpFilter
-from drake_walk.feedforward import ServoFeedforward
+from drake_walk.analysis import plot_zmp_com_against_time
+from drake_walk.apps import make_gait_plan
 from drake_walk.gait import natural_frequency
-from drake_walk.humanoid_plant import add_servo_command_hold, add_simulated_humanoid
-from drake_walk.planners import ComPlanner, FootstepZmpPlanner, SwingFootPlanner, make_gait_plan
-from drake_walk.plots import plot_zmp_com_against_time
-from drake_walk.resolver import ARM_NAMES, KinematicResolver
-from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.plant import (
+    ServoFeedforward,
+    add_servo_command_hold,
+    add_simulated_robot,
+)
+from drake_walk.robots import make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
+from drake_walk.systems import (
+    ComEstimator,
+    ComPlanner,
+    FootstepZmpPlanner,
+    KinematicResolver,
+    SwingFootPlanner,
+    WalkingController,
+    ZmpEstimator,
+    ZmpFilter,
+)
 
 
 def main():
@@ -39,11 +51,12 @@ def main():
     footsteps, plan = make_gait_plan(scenario, steps)
 
     builder = DiagramBuilder()
-    # The "real robot": humanoid, ground contact, PD joint servos (Drake actuators).
-    robot = add_simulated_humanoid(builder, scenario)
+    # The "real robot": the robot, ground contact, PD joint servos (Drake actuators).
+    description = scenario.robot_description()
+    robot = add_simulated_robot(builder, scenario, description)
     plant = robot.plant
     # The resolver and the CoM estimator work on a kinematic model of their own.
-    _, model = make_humanoid_plant()
+    _, model = make_robot_plant(description)
     q0 = nominal_posture(model, scenario.gait.com_height, scenario.gait.half_step_width)
 
     zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
@@ -57,7 +70,7 @@ def main():
         actuated_v_indices=robot.actuated_v_indices()))
     feedforward = builder.AddNamedSystem("servo_feedforward", ServoFeedforward(
         model, robot.actuated_v_indices(), scenario.control_period))
-    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant))
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant, robot.robot.foot_body_names()))
     com_estimator = builder.AddNamedSystem("com_estimator", ComEstimator(
         model, plant.num_positions(), plant.num_velocities()))
     # The controller compares the measured and desired ZMP through the same filter.
@@ -67,10 +80,10 @@ def main():
         "zmp_desired_filter", ZmpFilter(tau, scenario.control_period, midpoint))
     zmp_measured_filter = builder.AddNamedSystem(
         "zmp_measured_filter", ZmpFilter(tau, scenario.control_period, midpoint))
-    arms = np.concatenate([q0[model.limbs[name].q_indices] for name in ARM_NAMES])
+    arms = q0[model.arm_q_indices()]
     arm_positions = builder.AddNamedSystem("arm_positions", ConstantVectorSource(arms))
     arm_velocities = builder.AddNamedSystem(
-        "arm_velocities", ConstantVectorSource(np.zeros(12)))
+        "arm_velocities", ConstantVectorSource(np.zeros(len(arms))))
 
     c = builder.Connect
     # Planners -> controller.
@@ -97,7 +110,7 @@ def main():
       feedforward.GetInputPort("com_acceleration_desired"))
     c(zmp_planner.GetOutputPort("support_phase"), feedforward.GetInputPort("support_phase"))
     c(feedforward.get_output_port(),
-      plant.get_actuation_input_port(robot.humanoid.model_instance))
+      plant.get_actuation_input_port(robot.robot.model_instance))
     # Sensors -> controller.
     c(plant.get_contact_results_output_port(), zmp_estimator.get_input_port())
     c(zmp_estimator.GetOutputPort("zmp_measured"), zmp_measured_filter.get_input_port())
@@ -135,7 +148,6 @@ def main():
 
 def WalkingControllerFor(scenario):
     """The paper's controller with the scenario's gains (Eq. 31)."""
-    from drake_walk.walking_controller import WalkingController
     return WalkingController(scenario.controller.k_p, scenario.controller.k_c,
                              natural_frequency(scenario.gait.com_height))
 

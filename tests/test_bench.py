@@ -11,19 +11,24 @@ import math
 
 import numpy as np
 import pytest
+from humanoid_model import make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 
-from drake_walk.bench import HEADLINE_KEYS, QUICK, run_bench
-from drake_walk.bench_planning import drake_zmp_trajectory
-from drake_walk.bench_resolution import (
+from drake_walk.bench.planning import drake_zmp_trajectory
+from drake_walk.bench.resolution import (
     DifferentialIkTick,
     EmbeddedMotionTick,
     StackedLeastSquaresTick,
     TaskReferee,
     make_ticks,
 )
-from drake_walk.bench_simulation import run_simulation
-from drake_walk.com_jacobian import (
+from drake_walk.bench.run import HEADLINE_KEYS, QUICK, run_bench
+from drake_walk.bench.simulation import run_simulation
+from drake_walk.errors import InputError
+from drake_walk.gait.com_plan import plan_zmp_and_com
+from drake_walk.gait.footsteps import straight_walk
+from drake_walk.gait.parameters import GaitParameters
+from drake_walk.kinematics.com_jacobian import (
     MAX_DAMPING,
     SINGULAR_VALUE_THRESHOLD,
     JointVelocity,
@@ -32,11 +37,6 @@ from drake_walk.com_jacobian import (
     damped_solve,
     resolve,
 )
-from drake_walk.com_plan import plan_zmp_and_com
-from drake_walk.errors import InputError
-from drake_walk.footsteps import straight_walk
-from drake_walk.gait import GaitParameters
-from drake_walk.robot import make_humanoid_plant, nominal_posture
 
 TIMING_KEYS = ("resolver_us_per_tick", "stacked_us_per_tick", "diffik_us_per_tick",
                "plant_only_real_time_factor", "planner_speedup_vs_drake_zmp_planner")
@@ -135,12 +135,12 @@ def test_the_three_resolutions_agree_on_every_task():
 
 
 def test_a_walking_diagram_that_does_not_build_gives_way_to_the_dance(monkeypatch):
-    import drake_walk.walking
+    import drake_walk.bench.simulation
 
     def broken(*args, **kwargs):
         raise RuntimeError("under construction")
 
-    monkeypatch.setattr(drake_walk.walking, "build_walk_diagram", broken)
+    monkeypatch.setattr(drake_walk.bench.simulation, "build_walk_diagram", broken)
     settings = dataclasses.replace(QUICK, sim_duration=0.05, sim_repeats=1,
                                    sim_profile_duration=0.02)
     result = run_simulation(settings)

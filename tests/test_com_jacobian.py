@@ -2,13 +2,13 @@
 
 import numpy as np
 import pytest
+from humanoid_model import LIMB_NAMES, make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_walk.com_jacobian import (
+from drake_walk.kinematics.com_jacobian import (
     JointVelocity,
     LimbVelocity,
-    PlantedLegResolver,
     body_kinematics,
     body_rotation_transform,
     body_to_limb_transform,
@@ -20,7 +20,7 @@ from drake_walk.com_jacobian import (
     resolve,
     skew,
 )
-from drake_walk.robot import LIMB_NAMES, make_humanoid_plant, nominal_posture
+from drake_walk.kinematics.planted_leg import PlantedLegResolver
 
 BASES = ("left_leg", "right_leg")
 SEEDS = range(6)

@@ -4,11 +4,18 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from drake_walk.com_plan import plan_zmp_and_com
 from drake_walk.errors import InputError
-from drake_walk.footsteps import (
-    PhaseKind, Side, footstep_plan_from_list, sideways_walk, straight_walk, turning_walk)
-from drake_walk.gait import GaitParameters, periodic_reference
+from drake_walk.gait.com_plan import plan_zmp_and_com
+from drake_walk.gait.footsteps import (
+    PhaseKind,
+    Side,
+    footstep_plan_from_list,
+    sideways_walk,
+    straight_walk,
+    turning_walk,
+)
+from drake_walk.gait.parameters import GaitParameters
+from drake_walk.gait.periodic import periodic_reference
 
 GAIT = GaitParameters()
 SOLE_LENGTH, SOLE_WIDTH = 0.22, 0.12  # [m], the sole rectangle
@@ -207,7 +214,7 @@ def test_rejects_bad_input():
 
 def test_scalar_sample_equals_the_vectorised_plan():
     """ZmpComPlan.sample (the planners' per-tick path) against the array methods."""
-    from drake_walk.footsteps import turning_walk
+    from drake_walk.gait.footsteps import turning_walk
     gait = GaitParameters()
     plan = plan_zmp_and_com(turning_walk(gait, 6, 0.2), gait)
     for t in np.linspace(-0.5, plan.duration + 0.5, 997):

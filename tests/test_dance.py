@@ -11,16 +11,23 @@ import shutil
 
 import numpy as np
 import pytest
+from humanoid_model import (
+    ARM_JOINT_NAMES,
+    ARM_LAYOUT,
+    DANCE_WAVES,
+    LIMB_NAMES,
+    MIRRORED_JOINTS,
+    make_humanoid_plant,
+    nominal_posture,
+)
 from numpy.testing import assert_allclose
 
+from drake_walk.apps.dance import run_dance
 from drake_walk.cli import main
-from drake_walk.dance import (
-    ARM_JOINT_NAMES, MIRRORED_JOINTS, ArmDanceSource, ArmJointWave, DanceConfig,
-    arm_motion, envelope)
-from drake_walk.dancing import run_dance
+from drake_walk.dance.arm_waves import ArmJointWave, DanceConfig, arm_motion, envelope
 from drake_walk.errors import InputError
-from drake_walk.robot import LIMB_NAMES, make_humanoid_plant, nominal_posture
 from drake_walk.scenario import Scenario
+from drake_walk.systems.arm_dance_source import ArmDanceSource
 
 NOMINAL_ARMS = np.concatenate([[0.1, 0.12, 0.0, -0.5, 0.0, 0.0],
                                [0.1, -0.12, 0.0, -0.5, 0.0, 0.0]])
@@ -38,7 +45,7 @@ def test_arm_motion_starts_and_ends_at_rest():
     end = config.start_time + config.duration
     t = np.concatenate([np.linspace(0.0, config.start_time, 11),
                         np.linspace(end, end + 2.0, 11)])
-    positions, velocities = arm_motion(config, NOMINAL_ARMS, t)
+    positions, velocities = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, t)
     assert positions.shape == velocities.shape == (len(t), 12)
     assert_allclose(positions, np.tile(NOMINAL_ARMS, (len(t), 1)), rtol=0, atol=1e-15)
     assert_allclose(velocities, 0.0, rtol=0, atol=1e-15)
@@ -48,9 +55,9 @@ def test_arm_motion_velocity_is_the_derivative_of_position():
     config = DanceConfig()
     t = np.linspace(0.0, config.start_time + config.duration + 0.5, 3001)
     h = 1e-6
-    positions_ahead, _ = arm_motion(config, NOMINAL_ARMS, t + h)
-    positions_behind, _ = arm_motion(config, NOMINAL_ARMS, t - h)
-    _, velocities = arm_motion(config, NOMINAL_ARMS, t)
+    positions_ahead, _ = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, t + h)
+    positions_behind, _ = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, t - h)
+    _, velocities = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, t)
     # Central differences: truncation h^2/6 |q'''| < 1e-10 for these rad/s^3 sizes, and
     # round-off 1e-16 / h = 1e-10; the quintic envelope is C2, so kinks do not arise.
     assert_allclose(velocities, (positions_ahead - positions_behind) / (2 * h),
@@ -61,7 +68,7 @@ def test_arm_motion_velocity_is_the_derivative_of_position():
 def test_arm_motion_amplitude_and_mirroring():
     config = DanceConfig()
     t = np.linspace(0.0, config.start_time + config.duration, 5001)
-    positions, _ = arm_motion(config, NOMINAL_ARMS, t)
+    positions, _ = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, t)
     deviation = positions - NOMINAL_ARMS
     # The default dance moves the shoulders and elbows by up to 1 rad, no more.
     assert np.abs(deviation).max() <= 1.0 + 1e-12
@@ -77,7 +84,7 @@ def test_arm_motion_of_one_wave():
     wave = ArmJointWave("elbow", offset=-0.2, amplitude=0.3, period=1.5, phase=0.4)
     config = DanceConfig(start_time=0.5, duration=10.0, ramp_time=1.0, waves=[wave])
     t = np.array([3.0, 4.2, 6.9])
-    positions, velocities = arm_motion(config, NOMINAL_ARMS, t)
+    positions, velocities = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, t)
     tau = t - config.start_time
     w = 2 * math.pi / wave.period
     elbow = ARM_JOINT_NAMES.index("elbow")
@@ -119,8 +126,9 @@ BAD_DANCE = {
 
 @pytest.mark.parametrize("fields, name", BAD_DANCE.values(), ids=BAD_DANCE.keys())
 def test_dance_config_validation_names_the_field(fields, name):
+    # Through the scenario: the wave joints are checked against its robot's labels.
     with pytest.raises(InputError) as error:
-        DanceConfig(**fields).validate()
+        Scenario(dance=DanceConfig(**fields)).validate()
     assert name in str(error.value)
 
 
@@ -133,7 +141,7 @@ def test_default_dance_config_is_valid():
 
 def test_arm_dance_source_outputs_the_arm_motion():
     config = DanceConfig()
-    source = ArmDanceSource(config, NOMINAL_ARMS)
+    source = ArmDanceSource(config, DANCE_WAVES, ARM_LAYOUT, NOMINAL_ARMS)
     assert source.num_input_ports() == 0
     positions_port = source.GetOutputPort("arm_positions_desired")
     velocities_port = source.GetOutputPort("arm_velocities_desired")
@@ -141,7 +149,7 @@ def test_arm_dance_source_outputs_the_arm_motion():
     context = source.CreateDefaultContext()
     for t in (0.0, 0.7, 1.3, 2.25, 6.0, 12.6, 13.0, 20.0):
         context.SetTime(t)
-        positions, velocities = arm_motion(config, NOMINAL_ARMS, np.array([t]))
+        positions, velocities = arm_motion(config, config.waves_for(DANCE_WAVES), ARM_LAYOUT, NOMINAL_ARMS, np.array([t]))
         assert_allclose(positions_port.Eval(context), positions[0], rtol=0, atol=0)
         assert_allclose(velocities_port.Eval(context), velocities[0], rtol=0, atol=0)
 

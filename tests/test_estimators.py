@@ -7,16 +7,17 @@ statics fixes the answer: the feet carry m g, half each, and the ZMP is under th
 
 import numpy as np
 import pytest
+from humanoid_model import make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
-from drake_walk.dancing import build_dance_diagram
-from drake_walk.estimators import MIN_NORMAL_FORCE, ComEstimator, zmp_on_ground
-from drake_walk.gait import GRAVITY
-from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.apps.dance import build_dance_diagram
+from drake_walk.gait.parameters import GRAVITY
 from drake_walk.scenario import Scenario
+from drake_walk.systems.com_estimator import ComEstimator
+from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE, zmp_on_ground
 
 MASS = 67.68  # [kg], the paper's robot and ours
 

@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
+from humanoid_model import make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.analysis import Simulator
 
-from drake_walk.feedforward import ServoFeedforward, load_share_left
-from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.plant.servo_feedforward import ServoFeedforward, load_share_left
 
 
 def test_load_share_follows_the_zmp_between_the_soles():

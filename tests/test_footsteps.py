@@ -7,10 +7,20 @@ import pytest
 from numpy.testing import assert_allclose
 
 from drake_walk.errors import InputError
-from drake_walk.footsteps import (
-    Footstep, FootstepPlan, PhaseKind, Side, SupportPhase, footstep_array,
-    footstep_plan_from_list, sideways_walk, straight_walk, turning_walk)
-from drake_walk.gait import GaitParameters, periodic_footsteps
+from drake_walk.gait.footsteps import (
+    Footstep,
+    FootstepPlan,
+    PhaseKind,
+    Side,
+    SupportPhase,
+    footstep_array,
+    footstep_plan_from_list,
+    sideways_walk,
+    straight_walk,
+    turning_walk,
+)
+from drake_walk.gait.parameters import GaitParameters
+from drake_walk.gait.periodic import periodic_footsteps
 
 GAIT = GaitParameters()
 

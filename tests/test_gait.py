@@ -7,9 +7,13 @@ import pytest
 from numpy.testing import assert_allclose
 
 from drake_walk.errors import InputError
-from drake_walk.gait import (
-    GRAVITY, GaitParameters, lateral_offset, natural_frequency, periodic_footsteps,
-    periodic_reference, sagittal_offset)
+from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
+from drake_walk.gait.periodic import (
+    lateral_offset,
+    periodic_footsteps,
+    periodic_reference,
+    sagittal_offset,
+)
 
 
 def test_natural_frequency_paper_value():

@@ -5,9 +5,9 @@ import xml.etree.ElementTree as ElementTree
 
 import pytest
 
-from drake_walk import graphs
+from drake_walk.apps import diagrams as graph_export
+from drake_walk.apps.diagrams import project_diagrams
 from drake_walk.cli import main
-from drake_walk.graphs import project_diagrams
 from drake_walk.scenario import Scenario
 
 HAVE_DOT = shutil.which("dot") is not None
@@ -72,7 +72,7 @@ def test_diagrams_command_writes_dot_and_svg(tmp_path, capfd):
 
 def test_diagrams_without_graphviz_is_one_line_and_writes_nothing(tmp_path, capfd,
                                                                   monkeypatch):
-    monkeypatch.setattr(graphs.shutil, "which", lambda name: None)
+    monkeypatch.setattr(graph_export.shutil, "which", lambda name: None)
     out = tmp_path / "graphs"
     code = main(["diagrams", "--out", str(out)])
     captured = capfd.readouterr()

@@ -7,19 +7,15 @@ commanded model is checked with Drake's own kinematics on a separate plant.
 
 import numpy as np
 import pytest
+from humanoid_model import ARM_NAMES, make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
-from pydrake.common.value import AbstractValue
 from pydrake.common.eigen_geometry import AngleAxis
+from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import PortDataType
 
-from drake_walk.resolver import (
-    ARM_NAMES,
-    KinematicResolver,
-    rotation_error,
-    rotation_error_fast,
-)
-from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.kinematics.rotations import rotation_error, rotation_error_fast
+from drake_walk.systems.kinematic_resolver import KinematicResolver
 
 DT = 0.005  # [s], the scenario's control period
 COM_HEIGHT = 0.687

@@ -1,21 +1,36 @@
-"""The humanoid model and drake_walk.robot: mass, kinematics, nominal posture, contact."""
+"""The humanoid model and drake_walk.robots on it: mass, kinematics, nominal posture,
+contact."""
 
 import importlib.util
 
 import numpy as np
 import pytest
+from humanoid_model import (
+    HUMANOID,
+    LIMB_NAMES,
+    make_humanoid_plant,
+    nominal_arm_posture,
+    nominal_posture,
+)
 from numpy.testing import assert_allclose
 from pydrake.geometry import HalfSpace, Sphere
 from pydrake.math import RigidTransform
-from pydrake.multibody.plant import (AddMultibodyPlant, AddMultibodyPlantSceneGraph,
-                                     CoulombFriction, MultibodyPlantConfig)
-from pydrake.multibody.tree import JacobianWrtVariable, PdControllerGains, SpatialInertia
+from pydrake.multibody.plant import (
+    AddMultibodyPlant,
+    AddMultibodyPlantSceneGraph,
+    CoulombFriction,
+    MultibodyPlantConfig,
+)
+from pydrake.multibody.tree import (
+    JacobianWrtVariable,
+    PdControllerGains,
+    SpatialInertia,
+)
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.paths import models_dir
-from drake_walk.robot import (LIMB_NAMES, add_humanoid, make_humanoid, make_humanoid_plant,
-                              nominal_arm_posture, nominal_posture)
+from drake_walk.robots import add_robot, make_robot
 
 PAPER_MASS = 67.68       # [kg]
 PAPER_COM_HEIGHT = 0.687  # [m]
@@ -35,11 +50,11 @@ def with_geometry():
     """The humanoid in a diagram with SceneGraph, its nominal posture set."""
     builder = DiagramBuilder()
     plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-    humanoid_instance = add_humanoid(plant)
+    humanoid_instance = add_robot(plant, HUMANOID)[0]
     plant.Finalize()
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    humanoid = make_humanoid(plant, humanoid_instance)
+    humanoid = make_robot(plant, humanoid_instance, HUMANOID)
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), nominal_posture(humanoid))
     return diagram, plant, scene_graph, humanoid, context
 
@@ -183,7 +198,7 @@ def test_limb_jacobians_are_full_rank_in_the_nominal_posture(kinematic):
 
 
 def test_nominal_posture_is_memoized_and_returns_copies(kinematic, monkeypatch):
-    import drake_walk.robot as robot
+    import drake_walk.robots.posture as robot
     _, humanoid, q = kinematic
 
     def no_second_solve(*args):
@@ -214,9 +229,9 @@ def test_nominal_posture_on_a_plant_with_other_bodies(kinematic):
     plant.WeldFrames(plant.world_frame(), slab.body_frame(), RigidTransform([1, 2, -0.05]))
     clutter = plant.AddModelInstance("clutter")
     plant.AddRigidBody("box", clutter, SpatialInertia.SolidBoxWithMass(30.0, 0.3, 0.3, 0.3))
-    instance = add_humanoid(plant)
+    instance = add_robot(plant, HUMANOID)[0]
     plant.Finalize()
-    humanoid = make_humanoid(plant, instance)
+    humanoid = make_robot(plant, instance, HUMANOID)
     q = nominal_posture(humanoid)
     assert plant.num_positions() == 31 + 7
     context = _context_at(plant, q)
@@ -276,9 +291,9 @@ def test_robot_stands_under_joint_pd_control():
     plant, _ = AddMultibodyPlant(config, builder)
     plant.RegisterCollisionGeometry(plant.world_body(), RigidTransform(), HalfSpace(),
                                     "ground", CoulombFriction(1.0, 1.0))
-    instance = add_humanoid(plant)
+    instance = add_robot(plant, HUMANOID)[0]
     plant.Finalize()
-    humanoid = make_humanoid(plant, instance)
+    humanoid = make_robot(plant, instance, HUMANOID)
     legs = {n for limb in ("left_leg", "right_leg") for n in humanoid.limbs[limb].joint_names}
     actuators = [plant.get_joint_actuator(i) for i in plant.GetJointActuatorIndices(instance)]
     for actuator in actuators:

@@ -1,12 +1,15 @@
 """Scenarios: the paper's defaults, YAML loading, and errors that name the bad field."""
 
-import pytest
+import copy
 
+import pytest
+from humanoid_model import DANCE_WAVES
+
+from drake_walk.apps.planning import make_footstep_plan
+from drake_walk.apps.simulation import scenario_text
 from drake_walk.errors import InputError
-from drake_walk.gait import natural_frequency
+from drake_walk.gait.parameters import natural_frequency
 from drake_walk.paths import scenarios_dir
-from drake_walk.planners import make_footstep_plan
-from drake_walk.run_output import scenario_text
 from drake_walk.scenario import Scenario, load_scenario
 
 # The paper's Sec. VI values (NOTES.md, "The paper's experiment").
@@ -87,7 +90,7 @@ def test_a_dumped_scenario_loads_back_unchanged(tmp_path):
     scenario = Scenario()
     scenario.gait.half_step_length = 0.08
     scenario.walk.steps = 4
-    scenario.dance.waves = scenario.dance.waves[:1]
+    scenario.dance.waves = copy.deepcopy(DANCE_WAVES[:1])  # an explicit dance
     text = scenario_text(scenario)
     assert scenario_text(load_scenario(_write(tmp_path, text))) == text
 

@@ -5,15 +5,16 @@ import json
 import numpy as np
 import pytest
 
-from drake_walk.errors import InputError
-from drake_walk.gait import GaitParameters, natural_frequency, periodic_reference
-from drake_walk.stability import (
+from drake_walk.apps.iss import (
     judge_run,
     reference_trajectories,
     run_iss,
     run_iss_map,
     simulate_iss,
 )
+from drake_walk.errors import InputError
+from drake_walk.gait.parameters import GaitParameters, natural_frequency
+from drake_walk.gait.periodic import periodic_reference
 
 W = natural_frequency(0.687)
 

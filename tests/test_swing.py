@@ -5,10 +5,20 @@ import pytest
 from numpy.testing import assert_allclose
 
 from drake_walk.errors import InputError
-from drake_walk.footsteps import Side, footstep_plan_from_list, straight_walk, turning_walk
-from drake_walk.gait import GaitParameters
-from drake_walk.swing import (
-    SwingFootTrajectory, foot_state, height_profile, quintic_blend, swing_trajectories)
+from drake_walk.gait.footsteps import (
+    Side,
+    footstep_plan_from_list,
+    straight_walk,
+    turning_walk,
+)
+from drake_walk.gait.parameters import GaitParameters
+from drake_walk.gait.swing import (
+    SwingFootTrajectory,
+    foot_state,
+    height_profile,
+    quintic_blend,
+    swing_trajectories,
+)
 
 GAIT = GaitParameters()
 
@@ -118,9 +128,9 @@ def test_foot_state_matches_the_trajectory():
 
 def test_scalar_state_equals_the_vectorised_trajectory():
     """SwingFootTrajectory.state_at (the planner's per-tick path) against evaluate."""
-    from drake_walk.footsteps import turning_walk
-    from drake_walk.gait import GaitParameters
-    from drake_walk.swing import SwingFootTrajectory
+    from drake_walk.gait.footsteps import turning_walk
+    from drake_walk.gait.parameters import GaitParameters
+    from drake_walk.gait.swing import SwingFootTrajectory
     plan = turning_walk(GaitParameters(), 5, 0.3)
     for side in Side:
         trajectory = SwingFootTrajectory(plan, side, 0.06)

@@ -9,9 +9,9 @@ import json
 import numpy as np
 import pytest
 
-from drake_walk.report import load_log, report_folder
+from drake_walk.analysis.report import load_log, report_folder
+from drake_walk.apps.walk import build_walk_diagram, run_walk
 from drake_walk.scenario import Scenario
-from drake_walk.walking import build_walk_diagram, run_walk
 
 LOG_KEYS = ("t", "q", "v", "position_names", "com_desired", "com_measured",
             "zmp_desired", "zmp_measured", "support")
@@ -50,7 +50,7 @@ def test_short_walk_reaches_its_footsteps_without_falling(short_walk):
     _, metrics = short_walk
     assert not metrics["fell"]
     assert metrics["steps_completed"] == metrics["steps_planned"] == 4
-    assert metrics["pelvis_max_height_deviation_m"] < 0.05
+    assert metrics["body_center_max_height_deviation_m"] < 0.05
     assert not metrics["non_sole_ground_contact"]
     # 4 steps of 2B = 0.2 m (the first and last are half steps): 0.5 m of CoM travel.
     assert metrics["distance_planned_m"] == pytest.approx(0.5, abs=1e-6)
@@ -107,7 +107,7 @@ def test_ten_steps_meet_the_targets(tmp_path, feedforward_only):
                        feedforward_only=feedforward_only, replay=False)
     assert not metrics["fell"]
     assert metrics["steps_completed"] == 10
-    assert metrics["pelvis_max_height_deviation_m"] < 0.05
+    assert metrics["body_center_max_height_deviation_m"] < 0.05
     assert metrics["zmp_inside_support_fraction"] >= 0.99
     assert max(metrics["com_rms_error_m"]) <= 0.01
     assert metrics["distance_travelled_m"] == pytest.approx(
@@ -126,15 +126,23 @@ def test_thirty_steps(tmp_path):
 
 
 def test_support_polygon_of_the_loaded_soles():
-    from drake_walk.walk_report import convex_hull, inside_polygon, zmp_inside_support_polygon
+    from drake_walk.analysis.walk_metrics import (
+        convex_hull,
+        inside_polygon,
+        zmp_inside_support_polygon,
+    )
+    from drake_walk.robots import SoleSize
     square = convex_hull(np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0.5]]))
     assert len(square) == 4
     assert inside_polygon(np.array([0.5, 0.5]), square)
     assert not inside_polygon(np.array([1.5, 0.5]), square)
     left, right = np.array([[0.0, 0.09, 0.0]]), np.array([[0.0, -0.09, 0.0]])
     between = np.array([[0.0, 0.0]])  # between the soles: only in the two-foot polygon
-    both = zmp_inside_support_polygon(between, left, right, np.array([[True, True]]))
-    one = zmp_inside_support_polygon(between, left, right, np.array([[True, False]]))
+    soles = (SoleSize(0.22, 0.12), SoleSize(0.22, 0.12))
+    both = zmp_inside_support_polygon(between, left, right, np.array([[True, True]]),
+                                      soles)
+    one = zmp_inside_support_polygon(between, left, right, np.array([[True, False]]),
+                                     soles)
     assert both[0] and not one[0]
 
 

@@ -7,11 +7,8 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_walk.errors import InputError
-from drake_walk.simplified_biped import SimplifiedBipedPlant
-from drake_walk.walking_controller import (
+from drake_walk.control.gains import (
     GainConditionWarning,
-    WalkingController,
     check_gains,
     control_input,
     error_dynamics_eigenvalues,
@@ -22,6 +19,9 @@ from drake_walk.walking_controller import (
     remark1_conditions_hold,
     theorem_conditions_hold,
 )
+from drake_walk.errors import InputError
+from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
+from drake_walk.systems.walking_controller import WalkingController
 
 W = np.sqrt(9.81 / 0.687)  # omega_n of the paper, 3.7788 rad/s
 PAPER = {"x": (3.0, 6.6), "y": (1.8, 3.8)}
@@ -120,7 +120,7 @@ def test_eigenvalues_match_the_drake_closed_loop():
     """The controller + plant in Drake, linearised by finite differences of
     CalcTimeDerivatives: its two slow poles tend to the analytic ones as the ZMP sensor
     bandwidth grows (the sensor perturbs them by O(1/w_f))."""
-    from drake_walk.stability import closed_loop_eigenvalues
+    from drake_walk.apps.iss import closed_loop_eigenvalues
     k_p, k_c = PAPER["x"]
     exact = error_dynamics_eigenvalues(k_p, k_c, W)
     gaps = []
@@ -158,7 +158,7 @@ def test_paper_gains_satisfy_remark1_and_eq32_but_x_not_the_lyapunov_proof():
 
 
 def test_eq32_supremum_is_omega_n():
-    from drake_walk.walking_controller import eq32_kp_bound
+    from drake_walk.control.gains import eq32_kp_bound
     # Any k_p < w is reachable with small beta, gamma; k_p >= w never is.
     assert eq32_kp_bound(W, 1e-3, 1e-3) > W - 1e-5
     betas = np.linspace(1e-6, W * 0.999, 200)

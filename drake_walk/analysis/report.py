@@ -1,0 +1,186 @@
+"""Metrics and plots from a recorded run's log.npz: `drake-walk report DIR`.
+
+One module computes them for the runs (`dance`, `walk`) and for saved runs alike, so a
+figure in metrics.json always follows from log.npz by the same code.
+"""
+
+import json
+import shutil
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from pydrake.common.yaml import yaml_load  # noqa: E402
+
+from drake_walk.analysis.plots import plot_zmp_com_against_time  # noqa: E402
+from drake_walk.analysis.walk_metrics import walk_metrics, write_walk_plots  # noqa: E402
+from drake_walk.errors import InputError  # noqa: E402
+from drake_walk.output import atomic_output_dir  # noqa: E402
+from drake_walk.robots import (  # noqa: E402
+    DEFAULT_ROBOT,
+    RobotDescription,
+    description_from_yaml,
+    load_robot_description,
+    make_robot_plant,
+)
+
+LOG_NAME = "log.npz"
+METRICS_NAME = "metrics.json"
+
+
+def true_com(q: np.ndarray, description: RobotDescription) -> np.ndarray:
+    """The robot's CoM (N, 3) in world for each configuration row of q (true state)."""
+    plant, _ = make_robot_plant(description)
+    context = plant.CreateDefaultContext()
+    com = np.empty((len(q), 3))
+    for i, row in enumerate(q):
+        plant.SetPositions(context, row)
+        com[i] = plant.CalcCenterOfMassPositionInWorld(context)
+    return com
+
+
+def load_log(folder: str | Path) -> dict:
+    """log.npz of a run folder, as a dict of arrays; InputError if missing or foreign."""
+    path = Path(folder) / LOG_NAME
+    if not path.is_file():
+        raise InputError(f"'{path}' does not exist: expected a folder written by "
+                         f"'drake-walk dance' or 'drake-walk walk'")
+    with np.load(path, allow_pickle=False) as data:
+        log = {key: data[key] for key in data.files}
+    if "kind" not in log or str(log["kind"]) not in ("dance", "walk"):
+        raise InputError(f"'{path}' is not a drake-walk run log (no kind 'dance' or "
+                         f"'walk')")
+    return log
+
+
+def _first_finite(rows: np.ndarray) -> np.ndarray:
+    finite = np.all(np.isfinite(rows), axis=1)
+    if not finite.any():
+        return np.full(rows.shape[1], np.nan)
+    return rows[np.argmax(finite)]
+
+
+def dance_metrics(log: dict) -> dict:
+    """How still the CoM and ZMP stayed while the arms danced (from the true state),
+    measured from the dance's start (after the robot settled onto its servos)."""
+    dancing = log["t"] >= float(log["dance_start_time"]) - 1e-9
+    com = log["com_measured"][dancing]
+    zmp = log["zmp_measured"][dancing]
+    com_deviation = np.linalg.norm(com[:, :2] - com[0, :2], axis=1)
+    zmp_deviation = np.abs(zmp - _first_finite(zmp))
+    return {
+        "com_initial_m": com[0].tolist(),
+        "com_max_horizontal_deviation_m": float(com_deviation.max()),
+        "com_max_deviation_x_m": float(np.abs(com[:, 0] - com[0, 0]).max()),
+        "com_max_deviation_y_m": float(np.abs(com[:, 1] - com[0, 1]).max()),
+        "zmp_initial_m": _first_finite(zmp).tolist(),
+        "zmp_max_deviation_m": float(np.nanmax(zmp_deviation)),
+        "zmp_unloaded_fraction": float(np.mean(~np.all(np.isfinite(zmp), axis=1))),
+    }
+
+
+def common_metrics(log: dict) -> dict:
+    sim_time = float(log["sim_time_s"])
+    wall_time = float(log["wall_time_s"])
+    return {
+        "robot": log_robot(log).name,
+        "model_file": str(log["model_file"]),
+        "sim_time_s": sim_time,
+        "wall_time_s": wall_time,
+        "real_time_factor": sim_time / wall_time if wall_time > 0 else None,
+        "scenario": yaml_load(data=str(log["scenario_yaml"])),
+    }
+
+
+def log_robot(log: dict) -> RobotDescription:
+    """The robot a log was recorded with (logs older than robot descriptions: the
+    default robot, the only one there was)."""
+    if "robot_yaml" in log:
+        return description_from_yaml(str(log["robot_yaml"]))
+    return load_robot_description(DEFAULT_ROBOT)
+
+
+def compute_metrics(log: dict) -> dict:
+    kind = str(log["kind"])
+    metrics = {"kind": kind, **common_metrics(log)}
+    if kind == "dance":
+        metrics["compensation"] = bool(log["compensation"])
+        metrics.update(dance_metrics(log))
+    else:
+        metrics.update(walk_metrics(log, log_robot(log)))
+    return metrics
+
+
+def plot_arm_joints(path, log: dict) -> None:
+    """Like the paper's Fig. 5: the arm joints against time, commanded and measured."""
+    t = log["t"]
+    names = [str(n) for n in log["arm_joint_names"]]
+    commanded = log["arm_positions_desired"]
+    measured = log["q"][:, log["arm_q_indices"]]
+    arms = log_robot(log).arms
+    fig, axes = plt.subplots(max(len(arms), 1), 1, figsize=(9, 3 * max(len(arms), 1)),
+                             sharex=True, squeeze=False)
+    axes = axes[:, 0]
+    start = 0
+    for arm, ax in zip(arms, axes):
+        for column in range(start, start + len(arm.joints)):
+            line, = ax.plot(t, commanded[:, column], "--", linewidth=1)
+            ax.plot(t, measured[:, column], color=line.get_color(), linewidth=1.2,
+                    label=names[column])
+        start += len(arm.joints)
+        ax.set_ylabel(f"{arm.name} [rad]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, ncol=3, loc="upper right")
+    axes[-1].set_xlabel("time [s] (dashed: commanded, solid: measured)")
+    axes[0].set_title("Arm joint trajectories while dancing (cf. paper Fig. 5)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def write_plots(log: dict, folder: Path) -> None:
+    kind = str(log["kind"])
+    if kind == "dance":
+        plot_arm_joints(folder / "arm_joints.png", log)
+        com_desired = log["com_desired"]
+        zmp_reference = np.tile(_first_finite(log["zmp_measured"]), (len(log["t"]), 1))
+        plot_zmp_com_against_time(
+            folder / "com_zmp.png", log["t"], com_desired, zmp_reference,
+            com_measured=log["com_measured"], zmp_measured=log["zmp_measured"],
+            title="CoM and ZMP while dancing (cf. paper Fig. 6; dashed: CoM target and "
+                  "initial ZMP)")
+    else:
+        write_walk_plots(log, folder, log_robot(log))
+
+
+def write_report(log: dict, folder: Path) -> dict:
+    """Writes metrics.json and the plots of `log` into `folder`; returns the metrics."""
+    metrics = compute_metrics(log)
+    (folder / METRICS_NAME).write_text(json.dumps(metrics, indent=2) + "\n")
+    write_plots(log, folder)
+    return metrics
+
+
+def save_log(folder: Path, log: dict) -> None:
+    np.savez_compressed(folder / LOG_NAME, **log)
+
+
+def report_folder(folder: str | Path) -> dict:
+    """Redraws the plots and recomputes metrics.json of a saved run, in place."""
+    folder = Path(folder)
+    log = load_log(folder)
+    with atomic_output_dir(folder) as staging:
+        for item in folder.iterdir():
+            if item.name.startswith(".") or item.suffix == ".png" or (
+                    item.name == METRICS_NAME):
+                continue
+            target = staging / item.name
+            if item.is_dir():
+                shutil.copytree(item, target)
+            else:
+                shutil.copy2(item, target)
+        metrics = write_report(log, staging)
+    return metrics

@@ -1,0 +1,18 @@
+"""Apps: the diagram builders and the runs of `drake-walk`.
+
+- `walk`: `build_walk_diagram` (the paper's Fig. 4 around the simulated robot) and
+  `run_walk`.
+- `dance`: `build_dance_diagram` (arms dance, legs keep the CoM) and `run_dance`.
+- `iss`: the input-to-state stability study of Sec. V (`run_iss`, `run_iss_map`).
+- `plan`: `write_plan` and `build_planning_diagram` (`drake-walk plan`).
+- `planning`: `make_gait_plan`, a scenario's footsteps and their ZMP/CoM plan.
+- `diagrams`: `write_all_diagrams` (`drake-walk diagrams`).
+- `simulation`: loggers, `simulate`, the Meshcat replay and graph export.
+"""
+
+from drake_walk.apps.dance import build_dance_diagram, run_dance
+from drake_walk.apps.planning import make_footstep_plan, make_gait_plan
+from drake_walk.apps.walk import build_walk_diagram, run_walk
+
+__all__ = ["build_dance_diagram", "run_dance", "make_footstep_plan", "make_gait_plan",
+           "build_walk_diagram", "run_walk"]

@@ -1,0 +1,99 @@
+"""Running a simulation diagram and keeping what it recorded: loggers, timing, replay."""
+
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.primitives import LogVectorOutput
+
+from drake_walk.scenario import Scenario
+
+
+def add_loggers(builder, period: float, ports: dict) -> dict:
+    """A VectorLogSink for each named output port, named '<signal>_logger'."""
+    loggers = {}
+    for name, port in ports.items():
+        logger = LogVectorOutput(port, builder, period)
+        logger.set_name(f"{name}_logger")
+        loggers[name] = logger
+    return loggers
+
+
+@dataclass
+class SimulationRun:
+    """What a run recorded: each logger's samples, and how long it took."""
+
+    times: np.ndarray
+    signals: dict  # name -> (N, size) array
+    sim_time_s: float
+    wall_time_s: float
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else float("inf")
+
+
+def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: Scenario,
+             loggers: dict, meshcat=None, monitor=None) -> SimulationRun:
+    """Simulates `diagram` from the plant at `initial_q` (at rest) for `duration` [s].
+
+    With `meshcat`, the run is recorded for a replay. `monitor(root_context)` may return
+    an EventStatus to stop early (e.g. on a fall). The wall time counts AdvanceTo only.
+    """
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    root = simulator.get_mutable_context()
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(root), initial_q)
+    if monitor is not None:
+        simulator.set_monitor(monitor)
+    if meshcat is not None:
+        meshcat.StartRecording()
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(duration)
+    wall = time.perf_counter() - start
+    if meshcat is not None:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+    signals = {}
+    times = None
+    for name, logger in loggers.items():
+        log = logger.FindLog(root)
+        signals[name] = log.data().T.copy()
+        if times is None or len(log.sample_times()) < len(times):
+            times = log.sample_times().copy()
+    n = len(times)
+    signals = {name: data[:n] for name, data in signals.items()}
+    return SimulationRun(times=times, signals=signals, sim_time_s=float(root.get_time()),
+                         wall_time_s=wall)
+
+
+def add_replay_visualization(builder, meshcat) -> None:
+    """Drake's default visualization into `meshcat` (no-op for None), for a replay."""
+    if meshcat is None:
+        return
+    from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
+    ApplyVisualizationConfig(VisualizationConfig(publish_contacts=False), builder,
+                             meshcat=meshcat)
+
+
+def scenario_text(scenario: Scenario) -> str:
+    """The scenario as YAML (what `load_scenario` reads back)."""
+    return yaml_dump_typed(scenario)
+
+
+def write_replay(meshcat, path) -> None:
+    """The recorded Meshcat animation as a static page that replays in a browser."""
+    path.write_text(meshcat.StaticHtml())
+
+
+def write_diagram_graph(diagram, folder: Path, name: str, max_depth: int = 1) -> None:
+    """Writes folder/name.dot (Graphviz source) and folder/name.svg (rendered by dot)."""
+    dot_source = diagram.GetGraphvizString(max_depth=max_depth)
+    (folder / f"{name}.dot").write_text(dot_source)
+    subprocess.run(["dot", "-Tsvg", "-o", str(folder / f"{name}.svg")],
+                   input=dot_source.encode(), check=True)

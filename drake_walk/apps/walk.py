@@ -1,0 +1,259 @@
+"""The walking diagram: the paper's Fig. 4, closed around the simulated robot.
+
+ZMP and CoM planners -> walking controller (Eq. 31) -> kinematic resolver (base limb =
+support leg, the swing foot and the arms as embedded motions) -> the robot with its
+joint servos in contact with the ground -> ZMP estimator (contact forces) and CoM
+estimator (joint encoders, anchored at the support sole) -> back to the controller.
+"""
+
+import copy
+import shutil
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import StartMeshcat
+from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import ConstantVectorSource
+
+from drake_walk.analysis import save_log, true_com, write_report
+from drake_walk.apps.planning import make_gait_plan
+from drake_walk.apps.simulation import (
+    add_loggers,
+    add_replay_visualization,
+    scenario_text,
+    simulate,
+    write_diagram_graph,
+    write_replay,
+)
+from drake_walk.gait import (
+    FootstepPlan,
+    Side,
+    ZmpComPlan,
+    footstep_array,
+    natural_frequency,
+)
+from drake_walk.output import atomic_output_dir
+from drake_walk.plant import (
+    ServoFeedforward,
+    add_servo_command_hold,
+    add_simulated_robot,
+)
+from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
+from drake_walk.scenario import Scenario
+from drake_walk.systems import (
+    BodyPush,
+    ComEstimator,
+    ComPlanner,
+    FootstepZmpPlanner,
+    GroundContactMonitor,
+    KinematicResolver,
+    SwingFootPlanner,
+    WalkingController,
+    ZmpEstimator,
+    ZmpFilter,
+)
+
+# The run stops as a fall when the body center leaves its nominal height by more than
+# this.
+FALL_HEIGHT_DEVIATION = 0.15  # [m]
+
+
+@dataclass
+class WalkDiagram:
+    diagram: object
+    plant: object
+    robot: Robot  # the simulated robot's handles
+    footsteps: FootstepPlan
+    plan: ZmpComPlan
+    initial_q: np.ndarray
+    loggers: dict
+    duration: float
+
+
+def build_walk_diagram(scenario: Scenario, steps: int | None = None,
+                       feedforward_only: bool = False, meshcat=None) -> WalkDiagram:
+    """The walking diagram for the scenario's footstep plan (`steps` overrides)."""
+    footsteps, plan = make_gait_plan(scenario, steps)
+    gait = scenario.gait
+    builder = DiagramBuilder()
+    description = scenario.robot_description()
+    sim = add_simulated_robot(builder, scenario, description)
+    plant = sim.plant
+    plant.set_name("plant")
+    _, model = make_robot_plant(description)
+    q0 = nominal_posture(model, gait.com_height, gait.half_step_width)
+
+    zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
+    com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
+    foot_planner = builder.AddNamedSystem(
+        "swing_foot_planner", SwingFootPlanner(footsteps, scenario.walk.step_height))
+    gains = scenario.controller
+    controller = builder.AddNamedSystem("walking_controller", WalkingController(
+        [0.0, 0.0] if feedforward_only else gains.k_p,
+        [0.0, 0.0] if feedforward_only else gains.k_c,
+        natural_frequency(gait.com_height), feedforward_only=feedforward_only))
+    first_support = footsteps.steps[0].side.other() if footsteps.steps else Side.RIGHT
+    resolver = builder.AddNamedSystem("kinematic_resolver", KinematicResolver(
+        model, q0, scenario.control_period, gait.com_height,
+        initial_base=int(first_support), gains=scenario.resolver,
+        actuated_v_indices=sim.actuated_v_indices()))
+    com_estimator = builder.AddNamedSystem("com_estimator", ComEstimator(
+        model, plant.num_positions(), plant.num_velocities()))
+    feet = sim.robot.foot_body_names()
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant, feet))
+    # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
+    # through the same filter so the controller compares like with like: its ZMP term
+    # acts on the filtered error and perfect tracking leaves no lag-induced error.
+    zmp_filters = {
+        name: builder.AddNamedSystem(f"{name}_filter", ZmpFilter(
+            gains.zmp_filter_time_constant, scenario.control_period,
+            footsteps.initial_midpoint()[:2]))
+        for name in ("zmp_desired", "zmp_measured")}
+    contact_monitor = builder.AddNamedSystem(
+        "ground_contact_monitor",
+        GroundContactMonitor(plant, sim.robot.model_instance, feet))
+    arm_q_indices = model.arm_q_indices()
+    arm_positions = builder.AddNamedSystem(
+        "arm_positions_desired", ConstantVectorSource(q0[arm_q_indices]))
+    arm_velocities = builder.AddNamedSystem(
+        "arm_velocities_desired", ConstantVectorSource(np.zeros(len(arm_q_indices))))
+
+    connect = builder.Connect
+    for port in ("com_desired", "com_velocity_desired"):
+        connect(com_planner.GetOutputPort(port), controller.GetInputPort(port))
+    connect(zmp_planner.GetOutputPort("zmp_desired"),
+            zmp_filters["zmp_desired"].GetInputPort("zmp_measured"))
+    connect(zmp_filters["zmp_desired"].GetOutputPort("zmp_filtered"),
+            controller.GetInputPort("zmp_desired"))
+    connect(com_estimator.GetOutputPort("com_measured"),
+            controller.GetInputPort("com_measured"))
+    connect(zmp_estimator.GetOutputPort("zmp_measured"),
+            zmp_filters["zmp_measured"].GetInputPort("zmp_measured"))
+    connect(zmp_filters["zmp_measured"].GetOutputPort("zmp_filtered"),
+            controller.GetInputPort("zmp_measured"))
+    connect(controller.GetOutputPort("com_velocity_command"),
+            resolver.GetInputPort("com_velocity_command"))
+    for port in ("left_sole_pose_desired", "left_sole_velocity_desired",
+                 "right_sole_pose_desired", "right_sole_velocity_desired",
+                 "body_orientation_desired"):
+        connect(foot_planner.GetOutputPort(port), resolver.GetInputPort(port))
+    connect(zmp_planner.GetOutputPort("support_phase"), resolver.GetInputPort("support_phase"))
+    connect(arm_positions.get_output_port(), resolver.GetInputPort("arm_positions_desired"))
+    connect(arm_velocities.get_output_port(),
+            resolver.GetInputPort("arm_velocities_desired"))
+    add_servo_command_hold(builder, sim, resolver, q0)
+    if scenario.robot.servo_feedforward:
+        feedforward = builder.AddNamedSystem(
+            "servo_feedforward", ServoFeedforward(
+                model, sim.actuated_v_indices(), scenario.control_period))
+        connect(resolver.GetOutputPort("q_desired"), feedforward.GetInputPort("q_desired"))
+        connect(zmp_planner.GetOutputPort("zmp_desired"),
+                feedforward.GetInputPort("zmp_desired"))
+        connect(com_planner.GetOutputPort("com_acceleration_desired"),
+                feedforward.GetInputPort("com_acceleration_desired"))
+        connect(zmp_planner.GetOutputPort("support_phase"),
+                feedforward.GetInputPort("support_phase"))
+        connect(feedforward.get_output_port(),
+                plant.get_actuation_input_port(sim.robot.model_instance))
+    connect(plant.get_state_output_port(), com_estimator.GetInputPort("plant_state"))
+    for port in ("base_sole_pose", "base_limb"):
+        connect(resolver.GetOutputPort(port), com_estimator.GetInputPort(port))
+    connect(plant.get_contact_results_output_port(),
+            zmp_estimator.GetInputPort("contact_results"))
+    connect(plant.get_contact_results_output_port(),
+            contact_monitor.GetInputPort("contact_results"))
+
+    push = scenario.walk.push
+    if push.force != 0.0:
+        pusher = builder.AddNamedSystem("body_push", BodyPush(
+            sim.robot.body_center().index(),
+            np.array([0.0, push.force, 0.0]), push.start_time, push.duration))
+        connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
+
+    loggers = add_loggers(builder, scenario.log_period, {
+        "plant_state": plant.get_state_output_port(),
+        "com_desired": com_planner.GetOutputPort("com_desired"),
+        "com_estimated": com_estimator.GetOutputPort("com_measured"),
+        "zmp_desired": zmp_planner.GetOutputPort("zmp_desired"),
+        "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
+        "foot_normal_forces": zmp_estimator.GetOutputPort("foot_normal_forces"),
+        "support": zmp_planner.GetOutputPort("support_phase"),
+        "non_sole_contacts": contact_monitor.GetOutputPort("non_sole_contacts"),
+        "resolver_damping": resolver.GetOutputPort("damping"),
+    })
+    add_replay_visualization(builder, meshcat)
+    diagram = builder.Build()
+    diagram.set_name("walk_feedforward_only" if feedforward_only else "walk")
+    return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot,
+                       footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
+                       duration=plan.duration)
+
+
+def fall_monitor(walk: WalkDiagram):
+    """A simulator monitor that stops the run once the body center's height is off by
+    more than FALL_HEIGHT_DEVIATION (the robot fell)."""
+    plant = walk.plant
+    # The body center is the floating base: its height is a position of q itself.
+    height_index = walk.robot.body_center_height_index()
+    nominal_height = None
+
+    def monitor(root_context):
+        nonlocal nominal_height
+        context = plant.GetMyContextFromRoot(root_context)
+        height = plant.GetPositions(context)[height_index]
+        if nominal_height is None:
+            nominal_height = height
+        if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:
+            return EventStatus.ReachedTermination(None, "the robot fell")
+        return EventStatus.Succeeded()
+
+    return monitor
+
+
+def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool) -> dict:
+    """log.npz's arrays for a walk run (the CoM from the plant's true state)."""
+    plant = walk.plant
+    nq = plant.num_positions()
+    state = run.signals["plant_state"]
+    return dict(
+        kind=np.array("walk"), feedforward_only=np.array(feedforward_only),
+        t=run.times, q=state[:, :nq], v=state[:, nq:],
+        position_names=np.array(plant.GetPositionNames(add_model_instance_prefix=False)),
+        com_desired=run.signals["com_desired"], com_measured=true_com(state[:, :nq], walk.robot.description),
+        com_estimated=run.signals["com_estimated"],
+        zmp_desired=run.signals["zmp_desired"], zmp_measured=run.signals["zmp_measured"],
+        foot_normal_forces=run.signals["foot_normal_forces"],
+        support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
+        resolver_damping=run.signals["resolver_damping"],
+        footsteps=footstep_array(walk.footsteps),
+        touchdown_times=np.array([step.touchdown_time for step in walk.footsteps.steps]),
+        planned_duration_s=np.array(walk.duration),
+        model_file=np.array(walk.robot.model_file),
+        robot_yaml=np.array(description_yaml(walk.robot.description)),
+        scenario_yaml=np.array(scenario_text(scenario)),
+        sim_time_s=np.array(run.sim_time_s), wall_time_s=np.array(run.wall_time_s))
+
+
+def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
+             feedforward_only: bool = False, replay: bool = True) -> dict:
+    """Simulates the walk; writes log.npz, metrics.json, plots, replay.html and the
+    diagram's graph into out_dir. Returns the metrics."""
+    scenario = copy.deepcopy(scenario)  # the caller's stays as it was
+    if steps is not None:
+        scenario.walk.steps = steps
+    meshcat = StartMeshcat() if replay else None
+    walk = build_walk_diagram(scenario, feedforward_only=feedforward_only,
+                              meshcat=meshcat)
+    run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
+                   walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk))
+    log = walk_log(walk, run, scenario, feedforward_only)
+    with atomic_output_dir(out_dir) as staging:
+        save_log(staging, log)
+        metrics = write_report(log, staging)
+        if meshcat is not None:
+            write_replay(meshcat, staging / "replay.html")
+        dot_source = walk.diagram.GetGraphvizString(max_depth=1)
+        (staging / "diagram.dot").write_text(dot_source)
+        if shutil.which("dot"):
+            write_diagram_graph(walk.diagram, staging, "diagram")
+    return metrics

@@ -1,0 +1,128 @@
+"""The dance: dual-arm joint motions like the paper's Fig. 5, and their source system.
+
+Each arm joint follows q_j(t) = q_nominal_j + s(t) (offset + amplitude sin(2 pi t / period
++ phase)), where the envelope s(t) eases in over `ramp_time` at the start and out at the
+end, so the dance starts and ends at rest. Pure functions: the source system that plays
+them is drake_walk.systems.ArmDanceSource.
+"""
+
+import math
+import typing
+from dataclasses import dataclass
+
+import numpy as np
+
+from drake_walk.errors import InputError
+
+
+@dataclass
+class ArmJointWave:
+    """One joint's motion, the same joint on every arm (mirrored where it must be)."""
+
+    joint: str = ""  # an arm joint label of the robot description (arm_joint_labels)
+    offset: float = 0.0  # [rad], added to the nominal angle
+    amplitude: float = 0.0  # [rad]
+    period: float = 2.0  # [s]
+    phase: float = 0.0  # [rad]
+
+
+@dataclass
+class DanceConfig:
+    """The dance of the paper's first experiment (Sec. VI, Figs. 5 and 6)."""
+
+    # The robot first settles onto its servos from the nominal posture; the arms start
+    # moving, and the metrics start counting, at start_time.
+    start_time: float = 1.0  # [s]
+    duration: float = 12.0  # [s], of the dance itself, after start_time
+    ramp_time: float = 1.0  # [s], ease in at the start and out at the end
+    com_gain: float = 1.0  # [1/s], CoM regulation on the encoder estimate
+    # The arm motions; unset (null): the robot's own dance (its description's
+    # `dance`); an empty list: no arm motion.
+    waves: typing.Optional[list[ArmJointWave]] = None
+
+    def waves_for(self, robot_dance: list[ArmJointWave]) -> list[ArmJointWave]:
+        """The waves to dance: these, or the robot's own dance when none are set."""
+        return robot_dance if self.waves is None else self.waves
+
+    def validate(self) -> None:
+        if not (math.isfinite(self.start_time) and self.start_time >= 0):
+            raise InputError(f"dance.start_time = {self.start_time!r}: must be >= 0 s")
+        if not (math.isfinite(self.duration) and self.duration > 0):
+            raise InputError(f"dance.duration = {self.duration!r}: must be > 0 s")
+        if not (math.isfinite(self.ramp_time) and 0 < self.ramp_time
+                <= self.duration / 2):
+            raise InputError(
+                f"dance.ramp_time = {self.ramp_time!r}: must be in (0, duration/2] = "
+                f"(0, {self.duration / 2:g}] s")
+        if not (math.isfinite(self.com_gain) and self.com_gain >= 0):
+            raise InputError(f"dance.com_gain = {self.com_gain!r}: must be >= 0 1/s")
+        for i, wave in enumerate(self.waves or []):
+            if not (math.isfinite(wave.period) and wave.period > 0):
+                raise InputError(
+                    f"dance.waves[{i}].period = {wave.period!r}: must be > 0 s")
+            for name in ("offset", "amplitude", "phase"):
+                if not math.isfinite(getattr(wave, name)):
+                    raise InputError(f"dance.waves[{i}].{name} must be finite")
+
+
+def envelope(t: np.ndarray, duration: float, ramp_time: float):
+    """s(t) and ds/dt: 0 -> 1 over the first ramp_time, 1 -> 0 over the last (quintic)."""
+    t = np.asarray(t, dtype=float)
+    tau_in = np.clip(t / ramp_time, 0.0, 1.0)
+    tau_out = np.clip((duration - t) / ramp_time, 0.0, 1.0)
+
+    def ease(tau):
+        return tau**3 * (10 - 15 * tau + 6 * tau**2), 30 * tau**2 * (1 - tau) ** 2
+
+    s_in, ds_in = ease(tau_in)
+    s_out, ds_out = ease(tau_out)
+    inside_in = (t > 0) & (t < ramp_time)
+    inside_out = (t > duration - ramp_time) & (t < duration)
+    s = s_in * s_out
+    ds = (np.where(inside_in, ds_in / ramp_time, 0.0) * s_out
+          - s_in * np.where(inside_out, ds_out / ramp_time, 0.0))
+    return s, ds
+
+
+@dataclass(frozen=True)
+class ArmLayout:
+    """How a robot's arm joints line up for a dance: the label of each joint by its
+    place in an arm chain (the same on every arm), and per arm the sign each wave takes
+    on each joint (-1 where the joint mirrors about the sagittal plane)."""
+
+    labels: tuple[str, ...]
+    mirror_signs: tuple[tuple[float, ...], ...]  # one row per arm
+
+    @property
+    def size(self) -> int:
+        """The number of arm joints, all arms together."""
+        return sum(len(signs) for signs in self.mirror_signs)
+
+    def check_waves(self, waves: list[ArmJointWave], where: str = "dance.waves") -> None:
+        for i, wave in enumerate(waves):
+            if wave.joint not in self.labels:
+                raise InputError(
+                    f"{where}[{i}].joint = {wave.joint!r}: must be one of "
+                    f"{', '.join(self.labels) or '(this robot has no arm joint labels)'}")
+
+
+def arm_motion(config: DanceConfig, waves: list[ArmJointWave], layout: ArmLayout,
+               nominal_arms: np.ndarray, t: np.ndarray):
+    """Arm joint positions and velocities (N, layout.size): arm after arm, each in its
+    chain order, for simulation times t (N,); at rest before config.start_time."""
+    t = np.atleast_1d(np.asarray(t, dtype=float)) - config.start_time
+    s, ds = envelope(t, config.duration, config.ramp_time)
+    positions = np.tile(np.asarray(nominal_arms, dtype=float), (len(t), 1))
+    velocities = np.zeros_like(positions)
+    arm_starts = np.cumsum([0] + [len(signs) for signs in layout.mirror_signs])
+    for wave in waves:
+        j = layout.labels.index(wave.joint)
+        omega = 2 * math.pi / wave.period
+        shape = wave.offset + wave.amplitude * np.sin(omega * t + wave.phase)
+        shape_rate = wave.amplitude * omega * np.cos(omega * t + wave.phase)
+        delta, delta_rate = s * shape, ds * shape + s * shape_rate
+        for arm, signs in enumerate(layout.mirror_signs):
+            column = arm_starts[arm] + j
+            positions[:, column] += signs[j] * delta
+            velocities[:, column] += signs[j] * delta_rate
+    return positions, velocities

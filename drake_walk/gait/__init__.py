@@ -1,0 +1,53 @@
+"""Gait: the paper's Sec. III math, with no simulator in it.
+
+- `parameters`: `GaitParameters` (the paper's Sec. VI values by default), `GRAVITY`,
+  `natural_frequency`.
+- `periodic`: the paper's periodic ZMP and CoM, exactly as Eq. (4)-(13) give them:
+  `sagittal_offset` (K_x), `lateral_offset` (K_y), `periodic_reference`,
+  `periodic_footsteps`.
+- `footsteps`: footstep plans and their timeline: `FootstepPlan`, `Footstep`, `Side`,
+  `SupportPhase`, `straight_walk`, `turning_walk`, `sideways_walk`,
+  `footstep_plan_from_list`, `footstep_array`.
+- `com_plan`: the exact ZMP and CoM of any footstep plan, starting and stopping at
+  rest: `plan_zmp_and_com` -> `ZmpComPlan`.
+- `swing`: swing-foot trajectories: `SwingFootTrajectory`, `swing_trajectories`,
+  `foot_state`.
+"""
+
+from drake_walk.gait.com_plan import PlanSample, ZmpComPlan, plan_zmp_and_com
+from drake_walk.gait.footsteps import (
+    Footstep,
+    FootstepPlan,
+    PhaseKind,
+    Side,
+    SupportPhase,
+    footstep_array,
+    footstep_plan_from_list,
+    sideways_walk,
+    straight_walk,
+    turning_walk,
+)
+from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
+from drake_walk.gait.periodic import (
+    PeriodicSample,
+    lateral_offset,
+    periodic_footsteps,
+    periodic_reference,
+    sagittal_offset,
+)
+from drake_walk.gait.swing import (
+    FootSample,
+    FootState,
+    SwingFootTrajectory,
+    foot_state,
+    swing_trajectories,
+)
+
+__all__ = [
+    "PlanSample", "ZmpComPlan", "plan_zmp_and_com", "Footstep", "FootstepPlan",
+    "PhaseKind", "Side", "SupportPhase", "footstep_array", "footstep_plan_from_list",
+    "sideways_walk", "straight_walk", "turning_walk", "GRAVITY", "GaitParameters",
+    "natural_frequency", "PeriodicSample", "lateral_offset", "periodic_footsteps",
+    "periodic_reference", "sagittal_offset", "FootSample", "FootState",
+    "SwingFootTrajectory", "foot_state", "swing_trajectories",
+]

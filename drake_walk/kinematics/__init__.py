@@ -1,0 +1,38 @@
+"""Kinematics: the paper's Sec. IV math, the CoM Jacobian with embedded motion.
+
+- `com_jacobian`: Eq. (14)-(27) as plain functions over a kinematics snapshot
+  (`body_kinematics`): `resolve` (the whole-body velocity from a CoM velocity, the body
+  center's angular velocity and each embedded limb motion, `LimbVelocity` or
+  `JointVelocity`), `com_jacobian_with_embedded_motion`, `com_velocity_whole_body`,
+  and the damped least-squares solves near singularities (`damped_inverse`,
+  `damped_solve`).
+- `planted_leg`: `PlantedLegResolver`, the per-tick fast path for a planted base leg,
+  held to `resolve` at 1e-12 by tests.
+- `rotations`: `rotation_error` (world-frame rotation vectors).
+- `resolver_gains`: `ResolverGains`, the closed-loop kinematics gains (a scenario
+  section).
+"""
+
+from drake_walk.kinematics.com_jacobian import (
+    BodyKinematics,
+    JointVelocity,
+    LimbKinematics,
+    LimbVelocity,
+    Resolution,
+    body_kinematics,
+    com_jacobian_with_embedded_motion,
+    com_velocity_whole_body,
+    damped_inverse,
+    damped_solve,
+    resolve,
+)
+from drake_walk.kinematics.planted_leg import PlantedLegResolver
+from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.kinematics.rotations import rotation_error, rotation_error_fast
+
+__all__ = [
+    "BodyKinematics", "JointVelocity", "LimbKinematics", "LimbVelocity", "Resolution",
+    "body_kinematics", "com_jacobian_with_embedded_motion", "com_velocity_whole_body",
+    "damped_inverse", "damped_solve", "resolve", "PlantedLegResolver", "ResolverGains",
+    "rotation_error", "rotation_error_fast",
+]

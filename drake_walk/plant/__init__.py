@@ -1,0 +1,23 @@
+"""Plant: the simulated robot, a MultibodyPlant on the ground with joint servos.
+
+- `simulated_robot`: `add_simulated_robot(builder, scenario, description)` ->
+  `SimulatedRobot` (the plant, its SceneGraph and the robot's handles), `add_ground`.
+- `servo_command_hold`: `add_servo_command_hold`, the resolver's joint commands to the
+  servos through a first-order hold (C++ primitives).
+- `servo_feedforward`: `ServoFeedforward`, the servos' static torque for gravity and
+  the planned ground reaction.
+"""
+
+from drake_walk.plant.servo_command_hold import add_servo_command_hold
+from drake_walk.plant.servo_feedforward import ServoFeedforward, load_share_left
+from drake_walk.plant.simulated_robot import (
+    GROUND_FRICTION,
+    SimulatedRobot,
+    add_ground,
+    add_simulated_robot,
+)
+
+__all__ = [
+    "add_servo_command_hold", "ServoFeedforward", "load_share_left", "GROUND_FRICTION",
+    "SimulatedRobot", "add_ground", "add_simulated_robot",
+]

@@ -1,0 +1,77 @@
+"""The simulated robot: a MultibodyPlant on the ground, with joint servos.
+
+The paper's "real robot" (Sec. V) has local joint servos; here every joint actuator is
+one of Drake's PD-controlled actuators (gains from the scenario, effort limits from the
+model), fed through the plant's desired-state input port.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import Box
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlant
+from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_walk.robots import Robot, RobotDescription, add_robot, make_robot
+from drake_walk.scenario import Scenario
+
+GROUND_FRICTION = 1.0
+
+
+@dataclass
+class SimulatedRobot:
+    """Handles on the simulated robot inside a diagram being built."""
+
+    plant: MultibodyPlant
+    scene_graph: object
+    robot: Robot
+
+    def actuated_v_indices(self) -> np.ndarray:
+        """The velocity index of each actuated joint, in actuator order (the order of
+        the plant's desired-state input port)."""
+        plant = self.plant
+        return np.array([
+            plant.get_joint_actuator(index).joint().velocity_start()
+            for index in plant.GetJointActuatorIndices(self.robot.model_instance)])
+
+    def desired_state_input(self):
+        return self.plant.get_desired_state_input_port(self.robot.model_instance)
+
+
+def add_ground(plant: MultibodyPlant) -> None:
+    """A flat, rigid ground with its top at z = 0 and friction, and a slab to see.
+
+    A large box rather than a HalfSpace: the same contact for the soles' spheres,
+    without Drake's warning that half spaces take no part in deformable contact."""
+    friction = CoulombFriction(GROUND_FRICTION, GROUND_FRICTION)
+    world = plant.world_body()
+    depth = 1.0
+    plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -depth / 2]),
+                                    Box(200.0, 200.0, depth), "ground", friction)
+    plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, -0.01]),
+                                 Box(8.0, 4.0, 0.02), "ground_visual",
+                                 np.array([0.75, 0.75, 0.72, 1.0]))
+
+
+def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
+                        description: RobotDescription) -> SimulatedRobot:
+    """Adds the plant (scenario.plant config), the ground and the servoed robot.
+
+    Leg joints get the scenario's leg servo gains; every other actuated joint (arms,
+    joints of no limb) the arm gains."""
+    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
+    add_ground(plant)
+    model_instance, model_file = add_robot(plant, description)
+    plant.Finalize()
+    robot = make_robot(plant, model_instance, description, model_file)
+    leg_joints = {name for leg in robot.legs for name in leg.joint_names}
+    servos = scenario.robot.servos
+    for index in plant.GetJointActuatorIndices(model_instance):
+        actuator = plant.get_joint_actuator(JointActuatorIndex(int(index)))
+        gains = (PdControllerGains(p=servos.leg_kp, d=servos.leg_kd)
+                 if actuator.joint().name() in leg_joints
+                 else PdControllerGains(p=servos.arm_kp, d=servos.arm_kd))
+        actuator.set_controller_gains(gains)
+    return SimulatedRobot(plant=plant, scene_graph=scene_graph, robot=robot)

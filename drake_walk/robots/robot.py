@@ -1,0 +1,293 @@
+"""A robot inside a MultibodyPlant: loading it from its description, and its handles.
+
+`add_robot` loads a description's model into a plant (before Finalize), adding the sole
+and hand frames the description defines as a body plus an offset; `make_robot` checks
+every name of the description against the finalized plant and returns the `Robot`
+handles the core uses: the body center, the legs and their soles, the arms and their
+hands, the joints of no limb, and the index sets of each in q and v.
+"""
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import Body, FixedOffsetFrame, Frame, ModelInstanceIndex
+
+from drake_walk.dance.arm_waves import ArmLayout
+from drake_walk.errors import InputError
+from drake_walk.paths import MODELS_PACKAGE_NAME, models_dir
+from drake_walk.robots.description import FrameDescription, RobotDescription
+
+
+@dataclass(frozen=True)
+class Limb:
+    """One limb, a joint chain from the body center outward."""
+    name: str                       # as the description names it
+    joint_names: tuple[str, ...]    # from the body center outward
+    end_frame_name: str             # the sole frame of a leg, the hand frame of an arm
+    q_indices: np.ndarray           # int array: positions of its joints in the plant's q
+    v_indices: np.ndarray           # int array: their velocities in the plant's v
+
+
+@dataclass(frozen=True)
+class SoleSize:
+    """A sole rectangle, centered on its sole frame."""
+    length: float  # [m], along the sole frame's x
+    width: float   # [m], along its y
+
+
+@dataclass(frozen=True)
+class Robot:
+    """Handles on a robot inside a finalized plant, as its description defines it."""
+    plant: MultibodyPlant
+    model_instance: ModelInstanceIndex
+    description: RobotDescription
+    limbs: dict[str, Limb]          # the legs (left, right), then the arms
+    model_file: str                 # the model file, repository-relative when bundled
+
+    @property
+    def name(self) -> str:
+        return self.description.name
+
+    @property
+    def legs(self) -> tuple[Limb, Limb]:
+        """The two legs: left, then right (index = the `base_limb` of the systems)."""
+        return tuple(self.limbs[leg.name] for leg in self.description.legs)
+
+    @property
+    def arms(self) -> tuple[Limb, ...]:
+        return tuple(self.limbs[arm.name] for arm in self.description.arms)
+
+    @property
+    def sole_sizes(self) -> tuple[SoleSize, SoleSize]:
+        return tuple(SoleSize(leg.sole.length, leg.sole.width)
+                     for leg in self.description.legs)
+
+    def body_center(self) -> Body:
+        """The floating body (the paper's body center)."""
+        return self.plant.GetBodyByName(self.description.body_center, self.model_instance)
+
+    def body_center_frame(self) -> Frame:
+        return self.body_center().body_frame()
+
+    def end_frame(self, limb_name: str) -> Frame:
+        """The end frame of a limb: a sole frame for a leg, a hand frame for an arm."""
+        return self.plant.GetFrameByName(self.limbs[limb_name].end_frame_name,
+                                         self.model_instance)
+
+    def sole_frames(self) -> tuple[Frame, Frame]:
+        return tuple(self.end_frame(leg.name) for leg in self.legs)
+
+    def foot_body_names(self) -> tuple[str, str]:
+        """The bodies the sole frames are fixed to (what touches the ground)."""
+        return tuple(frame.body().name() for frame in self.sole_frames())
+
+    def arm_q_indices(self) -> np.ndarray:
+        """The arms' positions in q, arm after arm (the order of the arm ports)."""
+        return _concatenate([arm.q_indices for arm in self.arms])
+
+    def arm_v_indices(self) -> np.ndarray:
+        return _concatenate([arm.v_indices for arm in self.arms])
+
+    def arm_layout(self) -> ArmLayout:
+        """How the arm joints line up for a dance wave: the description's joint labels
+        and each arm's mirror signs (+1 where none are given)."""
+        return ArmLayout(
+            labels=tuple(self.description.arm_joint_labels),
+            mirror_signs=tuple(tuple(arm.mirror_signs or [1.0] * len(arm.joints))
+                               for arm in self.description.arms))
+
+    def held_q_indices(self) -> np.ndarray:
+        """The positions in q of the joints of no limb (held at their nominal)."""
+        return np.array([self._joint(name).position_start()
+                         for name in self.description.held_joints], dtype=int)
+
+    def held_v_indices(self) -> np.ndarray:
+        return np.array([self._joint(name).velocity_start()
+                         for name in self.description.held_joints], dtype=int)
+
+    def floating_q_indices(self) -> np.ndarray:
+        """The body center's 7 positions in q: quaternion (w, x, y, z), then position."""
+        start = self.body_center().floating_positions_start()
+        return np.arange(start, start + 7)
+
+    def floating_v_indices(self) -> np.ndarray:
+        """The body center's 6 velocities in v: angular [rad/s], then translational."""
+        start = self.body_center().floating_velocities_start_in_v()
+        return np.arange(start, start + 6)
+
+    def body_center_height_index(self) -> int:
+        """The index in q of the body center's height (z of the floating base)."""
+        return int(self.floating_q_indices()[6])
+
+    def _joint(self, name: str):
+        return self.plant.GetJointByName(name, self.model_instance)
+
+
+def _concatenate(arrays) -> np.ndarray:
+    return np.concatenate(arrays) if arrays else np.zeros(0, dtype=int)
+
+
+def _end_frame_name(limb_name: str, frame: FrameDescription) -> str:
+    return frame.frame or f"{limb_name}_end"
+
+
+def _end_frames(description: RobotDescription):
+    """(limb name, frame description) of every limb: the legs' soles, the arms' hands."""
+    return ([(leg.name, leg.sole) for leg in description.legs]
+            + [(arm.name, arm.hand) for arm in description.arms])
+
+
+def resolve_model_file(description: RobotDescription, parser: Parser) -> str:
+    """The model's file on this machine, from its package:// URL or its path."""
+    model = description.model
+    if model.startswith("package://"):
+        package, _, rest = model[len("package://"):].partition("/")
+        if not parser.package_map().Contains(package):
+            raise InputError(
+                f"robot '{description.name}': model = '{model}': the package "
+                f"'{package}' is not registered (add it under 'packages')")
+        return str(Path(parser.package_map().GetPath(package)) / rest)
+    return model
+
+
+def add_robot(plant: MultibodyPlant, description: RobotDescription,
+              parser: Parser | None = None) -> tuple[ModelInstanceIndex, str]:
+    """Adds the described robot to `plant` (before Finalize).
+
+    Registers drake-walk's own models/ as the package `drake_walk_models` and every
+    package of the description, then loads the model; frames given as a body plus an
+    offset are added to the plant. Returns the model instance and the model file's
+    label (see model_file_label).
+    """
+    parser = parser if parser is not None else Parser(plant)
+    package_map = parser.package_map()
+    if not package_map.Contains(MODELS_PACKAGE_NAME):
+        package_map.AddPackageXml(str(models_dir() / "package.xml"))
+    for package in description.packages:
+        path = Path(package.path)
+        if not path.is_dir():
+            raise InputError(f"robot '{description.name}': packages: '{package.name}' "
+                             f"at '{path}' is not a folder")
+        if not package_map.Contains(package.name):
+            package_map.Add(package.name, str(path))
+    model_file = resolve_model_file(description, parser)
+    if not Path(model_file).is_file():
+        raise InputError(f"robot '{description.name}': model = "
+                         f"'{description.model}': no such file ({model_file})")
+    (model_instance,) = parser.AddModels(model_file)
+    for limb_name, frame in _end_frames(description):
+        if frame.frame:
+            continue
+        if not plant.HasBodyNamed(frame.body, model_instance):
+            raise InputError(f"robot '{description.name}': {limb_name}: body "
+                             f"'{frame.body}' is not in the model")
+        plant.AddFrame(FixedOffsetFrame(
+            _end_frame_name(limb_name, frame),
+            plant.GetBodyByName(frame.body, model_instance).body_frame(),
+            RigidTransform(RollPitchYaw(frame.rpy), frame.position)))
+    return model_instance, model_file_label(model_file)
+
+
+def make_robot(plant: MultibodyPlant, model_instance: ModelInstanceIndex,
+               description: RobotDescription, model_file: str = "") -> Robot:
+    """The Robot handles for a finalized plant that holds the described robot.
+
+    Raises InputError naming the description field whose body, joint or frame is not
+    in the model, or whose leg is not a chain from the body center to its sole."""
+    if not plant.is_finalized():
+        raise RuntimeError("make_robot needs a finalized plant (call plant.Finalize())")
+    name = description.name
+
+    def require_joint(joint: str, where: str):
+        if not plant.HasJointNamed(joint, model_instance):
+            raise InputError(f"robot '{name}': {where}: joint '{joint}' is not in the "
+                             f"model")
+        return plant.GetJointByName(joint, model_instance)
+
+    if not plant.HasBodyNamed(description.body_center, model_instance):
+        raise InputError(f"robot '{name}': body_center = '{description.body_center}' "
+                         f"is not a body of the model")
+    center = plant.GetBodyByName(description.body_center, model_instance)
+    if not center.is_floating_base_body():
+        raise InputError(f"robot '{name}': body_center = '{description.body_center}' "
+                         f"is not the model's floating base")
+    limbs = {}
+    kinds = [("legs", leg, leg.sole) for leg in description.legs] + [
+        ("arms", arm, arm.hand) for arm in description.arms]
+    indices = {"legs": 0, "arms": 0}
+    for kind, limb, frame in kinds:
+        where = f"{kind}[{indices[kind]}]"
+        indices[kind] += 1
+        joints = [require_joint(j, f"{where}.joints") for j in limb.joints]
+        for joint in joints:
+            if joint.num_positions() != 1 or joint.num_velocities() != 1:
+                raise InputError(f"robot '{name}': {where}.joints: '{joint.name()}' is "
+                                 f"not a 1-DOF joint")
+        frame_name = _end_frame_name(limb.name, frame)
+        if not plant.HasFrameNamed(frame_name, model_instance):
+            raise InputError(f"robot '{name}': {where}: frame '{frame_name}' is not in "
+                             f"the model")
+        end_body = plant.GetFrameByName(frame_name, model_instance).body()
+        _check_chain(plant, center, joints, end_body, f"robot '{name}': {where}")
+        limbs[limb.name] = Limb(
+            name=limb.name,
+            joint_names=tuple(j.name() for j in joints),
+            end_frame_name=frame_name,
+            q_indices=np.array([j.position_start() for j in joints], dtype=int),
+            v_indices=np.array([j.velocity_start() for j in joints], dtype=int))
+    for joint in description.held_joints:
+        require_joint(joint, "held_joints")
+    for joint in description.initial_guess:
+        require_joint(joint, "initial_guess")
+    return Robot(plant=plant, model_instance=model_instance, description=description,
+                 limbs=limbs, model_file=model_file)
+
+
+def _check_chain(plant, center, joints, end_body, where: str) -> None:
+    """The joints must lead, in order, from the body center to the end frame's body
+    (welded links in between are allowed)."""
+    body = end_body
+    path = []  # the joints from the end body back to the body center
+    while body.index() != center.index():
+        joint = _inboard_joint(plant, body)
+        if joint is None:
+            raise InputError(f"{where}: '{end_body.name()}' is not reached from the body "
+                             f"center '{center.name()}'")
+        if joint.num_velocities() > 0:
+            path.append(joint.name())
+        body = joint.parent_body()
+    if path[::-1] != [j.name() for j in joints]:
+        raise InputError(f"{where}.joints: {[j.name() for j in joints]} is not the chain "
+                         f"from '{center.name()}' to '{end_body.name()}' "
+                         f"({path[::-1]})")
+
+
+def _inboard_joint(plant, body):
+    for index in plant.GetJointIndices(body.model_instance()):
+        joint = plant.get_joint(index)
+        if joint.child_body().index() == body.index():
+            return joint
+    return None
+
+
+def model_file_label(model_file: str) -> str:
+    """The model file relative to the folder that holds models/ when it is bundled (as
+    log.npz and metrics.json record it), else its absolute path."""
+    path = Path(model_file).resolve()
+    try:
+        return path.relative_to(models_dir().parent).as_posix()
+    except ValueError:
+        return str(path)
+
+
+def make_robot_plant(description: RobotDescription, time_step: float = 0.0
+                     ) -> tuple[MultibodyPlant, Robot]:
+    """A finalized plant holding only the robot, without SceneGraph (kinematics use)."""
+    plant = MultibodyPlant(time_step)
+    instance, model_file = add_robot(plant, description)
+    plant.Finalize()
+    return plant, make_robot(plant, instance, description, model_file)

@@ -1,0 +1,244 @@
+"""The KinematicResolver system: CoM velocity commands to joint servo commands.
+
+Each control tick resolves the CoM Jacobian with embedded motion (`com_jacobian`,
+paper Eq. 14-27) on a kinematic model of the robot held in the system's discrete
+state, integrates the resolved joint velocities, and emits joint position and velocity
+commands for the plant's joint servos. The model is anchored at the base sole: after
+each step its floating base is placed so the base sole sits exactly at its anchor pose,
+so the planted foot never drifts; the embedded limbs (the other foot, the arms) track
+their references with closed-loop kinematics (task-space error fed back into the
+embedded velocities), so integration does not drift either.
+"""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from drake_walk.gait.footsteps import SupportPhase
+from drake_walk.kinematics.com_jacobian import contiguous_index
+from drake_walk.kinematics.planted_leg import PlantedLegResolver
+from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.kinematics.rotations import rotation_error_fast
+
+
+class KinematicResolver(LeafSystem):
+    """Resolves CoM and limb motions to joint commands (paper Sec. IV, Eq. 14-27).
+
+    The base limb is the support leg (`support_phase` 1: left, 2: right); in double
+    support (0) the last base is kept. When the base changes, the new base sole is
+    anchored where the model has it, so the commands do not jump.
+
+    .. pydrake_system::
+
+        name: KinematicResolver
+        input_ports:
+        - com_velocity_command          # [m/s], (x, y); z holds the CoM height
+        - body_orientation_desired      # [rad], roll, pitch, yaw of the body center
+        - left_sole_pose_desired        # RigidTransform, in world
+        - left_sole_velocity_desired    # [rad/s, m/s], (omega; v) in world
+        - right_sole_pose_desired
+        - right_sole_velocity_desired
+        - arm_positions_desired         # [rad], arm after arm (robot.arm_q_indices)
+        - arm_velocities_desired        # [rad/s], the same joints
+        - support_phase                 # 0 double, 1 left, 2 right
+        output_ports:
+        - q_desired                     # the commanded model's configuration (nq)
+        - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
+        - servo_velocity_desired        # [rad/s], v of the actuated joints (held)
+        - com_commanded                 # [m], CoM of the commanded model, world
+        - base_sole_pose                # RigidTransform, anchor of the base sole
+        - base_limb                     # 0 the left (first) leg, 1 the right
+        - damping                       # largest damped-least-squares lambda used
+    """
+
+    def __init__(self, robot, initial_q: np.ndarray, control_period: float,
+                 com_height: float, initial_base: int = 1,
+                 gains: ResolverGains | None = None, actuated_v_indices=None):
+        """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
+        kinematic model); its q and v layout is the simulated robot's.
+        `actuated_v_indices` lists the velocity index of each actuated joint in
+        actuator order (default: the limbs' joints)."""
+        super().__init__()
+        self._plant = robot.plant
+        self._context = self._plant.CreateDefaultContext()
+        self._dt = control_period
+        self._com_height = com_height
+        self._gains = gains if gains is not None else ResolverGains()
+        self._body_center = robot.body_center()
+        if actuated_v_indices is None:
+            actuated_v_indices = np.concatenate(
+                [limb.v_indices for limb in robot.limbs.values()])
+        self._actuated_v = np.asarray(actuated_v_indices, dtype=int)
+        # Joints are 1-DOF revolute: position index = velocity index + 1 (quaternion).
+        self._actuated_q = self._actuated_v + 1
+        for limb in robot.limbs.values():
+            assert np.array_equal(limb.q_indices, limb.v_indices + 1)
+        self._leg_names = tuple(leg.name for leg in robot.legs)
+        # The per-tick fast path of body_kinematics + resolve (planted base leg, the
+        # other leg's sole velocity, the arms in joint space), and its index views.
+        self._kinematics = PlantedLegResolver(robot)
+        self._sole_frames = robot.sole_frames()
+        self._body_frame = robot.body_center_frame()
+        arm_q = robot.arm_q_indices()
+        self._arm_q = contiguous_index(arm_q)
+        limb_v = np.concatenate([limb.v_indices for limb in robot.limbs.values()])
+        self._limb_v = contiguous_index(limb_v)
+        self._limb_q = contiguous_index(limb_v + 1)  # q index = v index + 1, above
+        self._swing_velocity = np.zeros(6)
+        self._anchor_cache = (None, None)  # (anchor state as a list, its RigidTransform)
+
+        nq, nv = self._plant.num_positions(), self._plant.num_velocities()
+        self._plant.SetPositions(self._context, initial_q)
+        anchor = self._sole_frames[initial_base].CalcPoseInWorld(self._context)
+        self._q_index = self.DeclareDiscreteState(np.asarray(initial_q, dtype=float))
+        self._v_index = self.DeclareDiscreteState(nv)
+        self._base_index = self.DeclareDiscreteState([float(initial_base)])
+        self._anchor_index = self.DeclareDiscreteState(_pose_to_vector(anchor))
+        self._damping_index = self.DeclareDiscreteState(1)
+        self._update_time_index = self.DeclareDiscreteState(1)
+        self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
+
+        self._com_port = self.DeclareVectorInputPort("com_velocity_command", 2)
+        self._rpy_port = self.DeclareVectorInputPort("body_orientation_desired", 3)
+        self._sole_pose_ports, self._sole_velocity_ports = [], []
+        for side in ("left", "right"):
+            self._sole_pose_ports.append(self.DeclareAbstractInputPort(
+                f"{side}_sole_pose_desired", AbstractValue.Make(RigidTransform())))
+            self._sole_velocity_ports.append(
+                self.DeclareVectorInputPort(f"{side}_sole_velocity_desired", 6))
+        self._arm_q_port = self.DeclareVectorInputPort("arm_positions_desired",
+                                                       len(arm_q))
+        self._arm_v_port = self.DeclareVectorInputPort("arm_velocities_desired",
+                                                       len(arm_q))
+        self._support_port = self.DeclareVectorInputPort("support_phase", 1)
+
+        state_only = {self.xd_ticket()}
+        self.DeclareVectorOutputPort(
+            "q_desired", nq,
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._q_index).value()),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "servo_velocity_desired", len(self._actuated_v),
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._v_index).value()[self._actuated_v]),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "servo_state_desired", 2 * len(self._actuated_v), self._calc_servo_state,
+            prerequisites_of_calc={self.xd_ticket(), self.time_ticket()})
+        self.DeclareVectorOutputPort(
+            "com_commanded", 3, self._calc_com, prerequisites_of_calc=state_only)
+        self.DeclareAbstractOutputPort(
+            "base_sole_pose", lambda: AbstractValue.Make(RigidTransform()),
+            lambda context, out: out.set_value(_vector_to_pose(
+                context.get_discrete_state(self._anchor_index).value())),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "base_limb", 1,
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._base_index).value()),
+            prerequisites_of_calc=state_only)
+        self.DeclareVectorOutputPort(
+            "damping", 1,
+            lambda context, out: out.SetFromVector(
+                context.get_discrete_state(self._damping_index).value()),
+            prerequisites_of_calc=state_only)
+
+    def _calc_servo_state(self, context, output: BasicVector):
+        # Between ticks the joint commands move on at the resolved velocity (a first-
+        # order hold), so the servos see a continuous position command: a held one
+        # would step every tick and kick the feet with a torque impulse each time.
+        # The state already holds the configuration of the next tick (the update
+        # integrates q + dt v), so the command at t is that, less what remains of dt.
+        q = context.get_discrete_state(self._q_index).value()
+        v = context.get_discrete_state(self._v_index).value()
+        elapsed = context.get_time() - context.get_discrete_state(
+            self._update_time_index).value()[0]
+        remaining = min(max(self._dt - elapsed, 0.0), self._dt)
+        q_joints = q[self._actuated_q] - remaining * v[self._actuated_v]
+        output.SetFromVector(np.concatenate([q_joints, v[self._actuated_v]]))
+
+    def _calc_com(self, context, output: BasicVector):
+        self._plant.SetPositions(
+            self._context, context.get_discrete_state(self._q_index).value())
+        output.SetFromVector(self._plant.CalcCenterOfMassPositionInWorld(self._context))
+
+    def _update(self, context, discrete_state):
+        plant, gains, kin = self._plant, self._gains, self._kinematics
+        q = context.get_discrete_state(self._q_index).value().copy()
+        base = int(context.get_discrete_state(self._base_index).value()[0])
+        plant.SetPositions(self._context, q)
+        kin.update(self._context)  # the kinematics snapshot (Eq. 14-27) at q
+
+        support = int(round(self._support_port.Eval(context)[0]))
+        wanted_base = {SupportPhase.LEFT: 0, SupportPhase.RIGHT: 1}.get(support, base)
+        if wanted_base != base:
+            # The new base sole is anchored where the model has it (the snapshot's pose).
+            base = wanted_base
+            anchor_vector = _pose_to_vector(kin.sole_pose[base])
+        else:
+            anchor_vector = context.get_discrete_state(self._anchor_index).value()
+        anchor = self._anchor_pose(anchor_vector)
+
+        u = self._com_port.Eval(context)
+        com_velocity = np.array(
+            [u[0], u[1], gains.com_height * (self._com_height - kin.com[2])])
+        R_body = RollPitchYaw(self._rpy_port.Eval(context)).ToRotationMatrix().matrix()
+        body_angular_velocity = gains.body_orientation * rotation_error_fast(
+            R_body, kin.body_rotation)
+
+        # The other sole's embedded motion, with its pose error fed back: [v; omega].
+        other = 1 - base
+        X_desired = self._sole_pose_ports[other].Eval(context).GetAsMatrix34()
+        V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
+        swing_velocity = self._swing_velocity
+        swing_velocity[:3] = V_desired[3:] + gains.foot_position * (
+            X_desired[:, 3] - kin.sole_position(other))
+        swing_velocity[3:] = V_desired[:3] + gains.foot_orientation * rotation_error_fast(
+            X_desired[:, :3], kin.sole_rotation(other))
+        # The arms' joint-space motions, with their joint errors fed back.
+        arm_qdot = self._arm_v_port.Eval(context) + gains.arm_joints * (
+            self._arm_q_port.Eval(context) - q[self._arm_q])
+
+        v = kin.resolve(self._leg_names[base], com_velocity, body_angular_velocity,
+                        swing_velocity, arm_qdot)
+        q[self._limb_q] += self._dt * v[self._limb_v]  # the limb joints, forward Euler
+        q = self._anchored(q, base, anchor)
+
+        discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
+        discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
+        discrete_state.get_mutable_vector(self._base_index).SetFromVector([float(base)])
+        discrete_state.get_mutable_vector(self._anchor_index).SetFromVector(anchor_vector)
+        discrete_state.get_mutable_vector(self._damping_index).SetFromVector(
+            [max(kin.damping.values())])
+        discrete_state.get_mutable_vector(self._update_time_index).SetFromVector(
+            [context.get_time()])
+
+    def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
+        """The anchor state as a RigidTransform, rebuilt only when it changes."""
+        key = anchor_vector.tolist()
+        if key != self._anchor_cache[0]:
+            self._anchor_cache = (key, _vector_to_pose(anchor_vector))
+        return self._anchor_cache[1]
+
+    def _anchored(self, q: np.ndarray, base: int, anchor: RigidTransform) -> np.ndarray:
+        """q with its floating base moved so that the base sole sits at `anchor`.
+
+        Needed: the integrated q moves the base sole by O(dt^2) per tick, and this puts
+        it back exactly. One forward kinematics at the new q (the sole-to-body-center
+        transform depends on the new leg joints), about 4 us.
+        """
+        self._plant.SetPositions(self._context, q)
+        X_SP = self._plant.CalcRelativeTransform(
+            self._context, self._sole_frames[base], self._body_frame)
+        self._plant.SetFreeBodyPose(self._context, self._body_center, anchor @ X_SP)
+        return self._plant.GetPositions(self._context)
+
+
+def _pose_to_vector(pose: RigidTransform) -> np.ndarray:
+    return np.concatenate([pose.rotation().matrix().ravel(), pose.translation()])
+
+
+def _vector_to_pose(vector: np.ndarray) -> RigidTransform:
+    return RigidTransform(RotationMatrix(vector[:9].reshape(3, 3)), vector[9:])

@@ -1,0 +1,61 @@
+"""The swing-foot planner: sole poses and velocities of a footstep plan, in world."""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.systems.framework import LeafSystem
+
+from drake_walk.gait.footsteps import FootstepPlan, Side
+from drake_walk.gait.swing import SwingFootTrajectory
+from drake_walk.systems.time_cache import time_cache
+
+
+class SwingFootPlanner(LeafSystem):
+    """Desired pose and spatial velocity of both soles (swing arcs and planted feet),
+    and the body center's heading, which follows the feet (mean of the soles' yaw).
+
+    .. pydrake_system::
+
+        name: SwingFootPlanner
+        output_ports:
+        - left_sole_pose_desired       # RigidTransform, sole frame in world
+        - left_sole_velocity_desired   # [rad/s, m/s], (omega; v) in world
+        - right_sole_pose_desired
+        - right_sole_velocity_desired
+        - body_orientation_desired     # [rad], roll, pitch, yaw of the body center
+    """
+
+    def __init__(self, plan: FootstepPlan, step_height: float):
+        super().__init__()
+        self._trajectories = [SwingFootTrajectory(plan, side, step_height)
+                              for side in (Side.LEFT, Side.RIGHT)]
+        # Both feet at one time come from one evaluation of their trajectories.
+        self._samples = time_cache(self, lambda t: [
+            trajectory.state_at(t) for trajectory in self._trajectories])
+        time_only = {self._samples.ticket()}
+        for side in (Side.LEFT, Side.RIGHT):
+            prefix = side.name.lower()
+            self.DeclareAbstractOutputPort(
+                f"{prefix}_sole_pose_desired",
+                lambda: AbstractValue.Make(RigidTransform()),
+                lambda context, output, side=side: output.set_value(
+                    self._pose(self._samples.Eval(context)[side])),
+                prerequisites_of_calc=time_only)
+            self.DeclareVectorOutputPort(
+                f"{prefix}_sole_velocity_desired", 6,
+                lambda context, output, side=side: output.SetFromVector(
+                    self._velocity(self._samples.Eval(context)[side])),
+                prerequisites_of_calc=time_only)
+        self.DeclareVectorOutputPort(
+            "body_orientation_desired", 3,
+            lambda context, output: output.SetFromVector([0.0, 0.0, 0.5 * sum(
+                state.yaw for state in self._samples.Eval(context))]),
+            prerequisites_of_calc=time_only)
+
+    @staticmethod
+    def _pose(state):
+        return RigidTransform(RollPitchYaw(0, 0, state.yaw), state.position)
+
+    @staticmethod
+    def _velocity(state):
+        return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
