@@ -64,7 +64,7 @@ def _run_plan(args) -> None:
     from drake_walk.apps.plan import write_plan
     from drake_walk.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    scenario = load_scenario(args.scenario, args.robot)
     arrays = write_plan(scenario, out_dir=args.out, steps=args.steps,
                         periodic=args.periodic, dt=args.dt)
     omega_n = float(arrays["omega_n"])
@@ -79,14 +79,14 @@ def _run_diagrams(args) -> None:
     from drake_walk.apps.diagrams import write_all_diagrams
     from drake_walk.scenario import load_scenario
 
-    write_all_diagrams(load_scenario(args.scenario), args.out)
+    write_all_diagrams(load_scenario(args.scenario, args.robot), args.out)
 
 
 def _run_dance(args) -> None:
     from drake_walk.apps.dance import run_dance
     from drake_walk.scenario import load_scenario
 
-    metrics = run_dance(load_scenario(args.scenario), args.out, duration=args.duration,
+    metrics = run_dance(load_scenario(args.scenario, args.robot), args.out, duration=args.duration,
                         compensate=not args.no_compensation, replay=not args.no_replay)
     print(f"dance: CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
           f"ZMP {1000 * metrics['zmp_max_deviation_m']:.1f} mm; "
@@ -97,7 +97,7 @@ def _run_walk(args) -> None:
     from drake_walk.apps.walk import run_walk
     from drake_walk.scenario import load_scenario
 
-    metrics = run_walk(load_scenario(args.scenario), args.out, steps=args.steps,
+    metrics = run_walk(load_scenario(args.scenario, args.robot), args.out, steps=args.steps,
                        feedforward_only=args.feedforward_only,
                        replay=not args.no_replay)
     zmp = ", ".join(f"{100 * e:.2f}" for e in metrics["zmp_rms_error_m"])
@@ -141,6 +141,18 @@ def _run_report(args) -> None:
           f"{args.dir}")
 
 
+def _run_robots(args) -> None:
+    from drake_walk.apps.robots import robots_table
+
+    print(robots_table())
+
+
+def _add_robot_option(parser) -> None:
+    parser.add_argument(
+        "--robot", help="a bundled robot's name ('drake-walk robots' lists them) or a "
+                        "robot description file (.yaml); default: the scenario's")
+
+
 def _make_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="drake-walk",
@@ -151,6 +163,7 @@ def _make_parser() -> argparse.ArgumentParser:
     plan = commands.add_parser(
         "plan", help="plan a gait: desired ZMP and CoM, plots like the paper's Fig. 3")
     plan.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    _add_robot_option(plan)
     plan.add_argument("--steps", type=_step_count,
                       help="number of steps (or of periods with --periodic); "
                            "default: the scenario's")
@@ -165,6 +178,7 @@ def _make_parser() -> argparse.ArgumentParser:
         "dance", help="simulate the dual-arm dance with the legs keeping the CoM still "
                       "(paper Figs. 5, 6)")
     dance.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    _add_robot_option(dance)
     dance.add_argument("--duration", type=_positive_float,
                        help="length of the dance [s] (default: the scenario's, 12 s)")
     dance.add_argument("--no-compensation", action="store_true",
@@ -177,6 +191,7 @@ def _make_parser() -> argparse.ArgumentParser:
     walk = commands.add_parser(
         "walk", help="simulate closed-loop walking (paper Fig. 4, Fig. 7)")
     walk.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    _add_robot_option(walk)
     walk.add_argument("--steps", type=_step_count,
                       help="number of steps (default: the scenario's, 10)")
     walk.add_argument("--feedforward-only", action="store_true",
@@ -213,8 +228,14 @@ def _make_parser() -> argparse.ArgumentParser:
     diagrams = commands.add_parser(
         "diagrams", help="write .dot and .svg graphs of every diagram the project builds")
     diagrams.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    _add_robot_option(diagrams)
     diagrams.add_argument("--out", required=True, help="output folder")
     diagrams.set_defaults(run=_run_diagrams)
+
+    robots = commands.add_parser(
+        "robots", help="list the bundled robots: mass, joints per limb, leg length, sole, "
+                       "nominal CoM height, model")
+    robots.set_defaults(run=_run_robots)
     return parser
 
 

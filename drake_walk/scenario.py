@@ -1,12 +1,15 @@
 """Scenarios: everything a user would change, as dataclasses loaded from YAML.
 
-The defaults are the paper's Sec. VI values. A scenario file only names what differs from
-them; `load_scenario` reads it with `pydrake.common.yaml.yaml_load_typed` after checking
+The defaults are the paper's Sec. VI values (the controller gains always; the gait and
+the servo gains are the robot's, and the default robot's gait is the paper's). A scenario
+file only names what differs from them; `load_scenario` reads it with
+`pydrake.common.yaml.yaml_load_typed` over `default_scenario(robot)` after checking
 every key against the schema, so an unknown or misspelled field is named in the error.
 """
 
-import dataclasses
+import copy
 import math
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,8 +20,13 @@ from drake_walk.dance.arm_waves import DanceConfig
 from drake_walk.errors import InputError
 from drake_walk.gait.parameters import GaitParameters
 from drake_walk.kinematics.resolver_gains import ResolverGains
-from drake_walk.robots import DEFAULT_ROBOT, RobotDescription, load_robot_description
-from drake_walk.yaml_schema import load_yaml_file
+from drake_walk.robots import (
+    DEFAULT_ROBOT,
+    RobotDescription,
+    ServoGains,
+    load_robot_description,
+)
+from drake_walk.yaml_schema import load_yaml_file, read_yaml_mapping
 
 
 @dataclass
@@ -116,29 +124,14 @@ class WalkConfig:
 
 
 @dataclass
-class ServoConfig:
-    """Joint servos: Drake's PD-controlled actuators (effort limits from the model)."""
-
-    leg_kp: float = 20000.0  # [N m / rad]
-    leg_kd: float = 300.0  # [N m s / rad]
-    arm_kp: float = 300.0  # [N m / rad]
-    arm_kd: float = 10.0  # [N m s / rad]
-
-    def validate(self) -> None:
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if not (math.isfinite(value) and value >= 0):
-                raise InputError(f"robot.servos.{f.name} = {value!r}: must be >= 0")
-
-
-@dataclass
 class RobotConfig:
     """The robot and its joint servos."""
 
     # A bundled robot's name (`drake-walk robots` lists them) or a robot description
     # file (.yaml, see drake_walk.robots.RobotDescription).
     description: str = DEFAULT_ROBOT
-    servos: ServoConfig = field(default_factory=ServoConfig)
+    # The joint servos' gains; unset (null): the robot description's.
+    servos: typing.Optional[ServoGains] = None
     # Add the static torque for gravity and the planned ground reaction to the servos
     # (see drake_walk.feedforward); without it the load shared in double support is set
     # by the servos' sag.
@@ -186,8 +179,9 @@ class Scenario:
         self.gait.validate()
         self.controller.validate()
         self.walk.validate()
-        self.robot.servos.validate()
         robot = self.robot_description()
+        if self.robot.servos is not None:
+            self.robot.servos.validate("robot.servos")
         self.resolver.validate()
         self.dance.validate()
         for i, wave in enumerate(self.dance.waves or []):
@@ -210,11 +204,40 @@ class Scenario:
                 f"= {self.plant.time_step!r} s")
 
 
-def load_scenario(filename: str | Path | None = None) -> Scenario:
-    """The scenario in `filename` (YAML) over the defaults; the defaults if None."""
+    def servo_gains(self) -> ServoGains:
+        """The joint servo gains: robot.servos, or the robot description's."""
+        if self.robot.servos is not None:
+            return self.robot.servos
+        return self.robot_description().servos
+
+
+def default_scenario(robot: str = DEFAULT_ROBOT) -> Scenario:
+    """The defaults for a robot (a bundled name or a description file): its gait, the
+    paper's controller gains and everything else at its default."""
+    scenario = Scenario(robot=RobotConfig(description=robot))
+    scenario.gait = copy.deepcopy(scenario.robot_description().gait)
+    return scenario
+
+
+def load_scenario(filename: str | Path | None = None, robot: str | None = None
+                  ) -> Scenario:
+    """The scenario in `filename` (YAML) over `default_scenario` of its robot; the
+    defaults if None. `robot` (the CLI's --robot) replaces the file's robot."""
+    raw = {} if filename is None else read_yaml_mapping(filename, Scenario, "scenario")
+    where = f"--robot {robot!r}"
+    if robot is None:
+        robot_section = raw.get("robot") or {}
+        robot = robot_section.get("description", DEFAULT_ROBOT)
+        where = f"robot.description = {robot!r}"
+    try:
+        load_robot_description(robot)
+    except InputError as e:
+        raise InputError(f"{where}: {e}") from None
+    defaults = default_scenario(robot)
     if filename is None:
-        scenario = Scenario()
+        scenario = defaults
     else:
-        scenario = load_yaml_file(filename, Scenario, "scenario")
+        scenario = load_yaml_file(filename, Scenario, "scenario", defaults=defaults)
+        scenario.robot.description = robot
     scenario.validate()
     return scenario

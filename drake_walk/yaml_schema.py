@@ -73,11 +73,7 @@ def check_value(value, field_type, name: str, what: str = "scenario") -> None:
         check_keys(value, field_type, name, what)
 
 
-def load_yaml_file(path: str | Path, schema, what: str):
-    """The dataclass `schema` loaded from the YAML file at `path` over its defaults.
-
-    InputError (naming the file and the field) for a missing file, invalid YAML, an
-    unknown field or a value of the wrong kind."""
+def _read_checked(path: str | Path, schema, what: str) -> tuple[str, dict]:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"{what} file '{path}' does not exist or is not a file")
@@ -87,9 +83,26 @@ def load_yaml_file(path: str | Path, schema, what: str):
     except Exception as e:
         raise InputError(f"{what} file '{path}' is not valid YAML: "
                          f"{str(e).splitlines()[0]}") from None
-    check_keys(raw if raw is not None else {}, schema, "", what)
+    raw = raw if raw is not None else {}
+    check_keys(raw, schema, "", what)
+    return text, raw
+
+
+def read_yaml_mapping(path: str | Path, schema, what: str) -> dict:
+    """The YAML file at `path` as plain data, every key and kind checked against the
+    dataclass `schema` (InputError as load_yaml_file)."""
+    return _read_checked(path, schema, what)[1]
+
+
+def load_yaml_file(path: str | Path, schema, what: str, defaults=None):
+    """The dataclass `schema` loaded from the YAML file at `path` over `defaults` (an
+    instance of `schema`; its own defaults if None).
+
+    InputError (naming the file and the field) for a missing file, invalid YAML, an
+    unknown field or a value of the wrong kind."""
+    text, _ = _read_checked(path, schema, what)
     try:
-        return yaml_load_typed(schema=schema, data=text or "{}")
+        return yaml_load_typed(schema=schema, data=text or "{}", defaults=defaults)
     except Exception as e:
         raise InputError(f"{what} file '{path}': {type(e).__name__}: "
                          f"{str(e).splitlines()[0] if str(e) else 'bad value'}"

@@ -4,6 +4,7 @@ Outcomes are measured from the plant's true state and the contact forces. A shor
 runs in CI; the issue's 10-step targets, the 30-step walk and the push are slow.
 """
 
+import copy
 import json
 
 import numpy as np
@@ -65,6 +66,24 @@ def test_short_walk_tracks_the_plan(short_walk):
     assert metrics["zmp_inside_support_fraction"] >= 0.99
 
 
+def test_short_walk_servo_torques_are_logged_against_the_effort_limits(short_walk):
+    out, metrics = short_walk
+    with np.load(out / "log.npz") as log:
+        torque, limits = np.abs(log["actuation"]), log["effort_limits"]
+        names = [str(name) for name in log["actuator_names"]]
+    assert torque.shape[1] == len(limits) == len(names) == 24
+    assert np.all(limits > 0)
+    ratios = metrics["servo_peak_torque_over_limit"]
+    assert list(ratios) == names
+    for k, name in enumerate(names):
+        assert ratios[name] == pytest.approx(torque[:, k].max() / limits[k])
+    # The legs carry the robot: their torques are well above the arms', and no servo
+    # reaches its limit on this walk.
+    assert metrics["servo_peak_torque_over_limit_max"] == max(ratios.values()) < 1.0
+    assert "knee" in metrics["servo_peak_torque_over_limit_joint"]
+    assert metrics["servo_saturated_fraction"] == 0.0
+
+
 def test_report_recomputes_the_walk_metrics(short_walk, tmp_path):
     import shutil
     out, metrics = short_walk
@@ -90,6 +109,7 @@ def test_the_walk_diagram_is_the_papers_fig_4():
 def test_a_fall_is_detected(tmp_path):
     """With the servos nearly limp the robot falls, and the metrics say so."""
     scenario = Scenario()
+    scenario.robot.servos = copy.deepcopy(scenario.servo_gains())  # the robot's, limp
     scenario.robot.servos.leg_kp = 50.0
     scenario.robot.servos.leg_kd = 1.0
     scenario.robot.servo_feedforward = False

@@ -82,6 +82,26 @@ def dance_metrics(log: dict) -> dict:
     }
 
 
+def servo_torque_metrics(log: dict) -> dict:
+    """The servo torques against the model's effort limits: per joint the peak |torque|
+    over its limit, the largest of them, and the fraction of samples at which any
+    actuator sat at its limit (Drake clamps the servo torque there)."""
+    if "actuation" not in log:
+        return {}
+    torque = np.abs(log["actuation"])
+    limits = np.asarray(log["effort_limits"], dtype=float)
+    ratio = torque.max(axis=0) / limits
+    saturated = (torque >= limits * (1 - 1e-9)).any(axis=1)
+    names = [str(name) for name in log["actuator_names"]]
+    worst = int(np.argmax(ratio))
+    return {
+        "servo_peak_torque_over_limit": dict(zip(names, ratio.tolist())),
+        "servo_peak_torque_over_limit_max": float(ratio[worst]),
+        "servo_peak_torque_over_limit_joint": names[worst],
+        "servo_saturated_fraction": float(saturated.mean()),
+    }
+
+
 def common_metrics(log: dict) -> dict:
     sim_time = float(log["sim_time_s"])
     wall_time = float(log["wall_time_s"])
@@ -92,6 +112,7 @@ def common_metrics(log: dict) -> dict:
         "wall_time_s": wall_time,
         "real_time_factor": sim_time / wall_time if wall_time > 0 else None,
         "scenario": yaml_load(data=str(log["scenario_yaml"])),
+        **servo_torque_metrics(log),
     }
 
 

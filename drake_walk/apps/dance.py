@@ -19,6 +19,7 @@ from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.apps.simulation import (
+    actuation_log,
     add_loggers,
     add_replay_visualization,
     scenario_text,
@@ -26,7 +27,7 @@ from drake_walk.apps.simulation import (
     write_replay,
 )
 from drake_walk.output import atomic_output_dir
-from drake_walk.plant import add_servo_command_hold, add_simulated_robot
+from drake_walk.plant import SimulatedRobot, add_servo_command_hold, add_simulated_robot
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
 from drake_walk.systems import (
@@ -44,6 +45,7 @@ class DanceDiagram:
     diagram: object
     plant: object
     robot: Robot  # the simulated robot's handles
+    sim: SimulatedRobot
     initial_q: np.ndarray
     com_desired: np.ndarray
     loggers: dict
@@ -119,11 +121,12 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
         "plant_state": plant.get_state_output_port(),
         "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
         "arm_positions_desired": dance.GetOutputPort("arm_positions_desired"),
+        "actuation": sim.net_actuation_output(),
     })
     add_replay_visualization(builder, meshcat)
     diagram = builder.Build()
     diagram.set_name("dance" if compensate else "dance_without_compensation")
-    return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot,
+    return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                         initial_q=q0, com_desired=com_desired, loggers=loggers)
 
 
@@ -156,6 +159,7 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
         com_measured=true_com(state[:, :nq], built.robot.description),
         zmp_measured=run.signals["zmp_measured"],
         arm_positions_desired=run.signals["arm_positions_desired"],
+        **actuation_log(built.sim, run),
         arm_joint_names=position_names[arm_q_indices], arm_q_indices=arm_q_indices,
         model_file=np.array(built.robot.model_file),
         robot_yaml=np.array(description_yaml(built.robot.description)),

@@ -23,6 +23,14 @@ def add_loggers(builder, period: float, ports: dict) -> dict:
     return loggers
 
 
+def actuation_log(sim, run) -> dict:
+    """log.npz's arrays of the servo torques: each actuator's torque (from the
+    'actuation' logger), joint name and effort limit."""
+    return dict(actuation=run.signals["actuation"],
+                actuator_names=np.array(sim.actuator_names()),
+                effort_limits=sim.effort_limits())
+
+
 @dataclass
 class SimulationRun:
     """What a run recorded: each logger's samples, and how long it took."""

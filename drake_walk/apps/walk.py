@@ -18,6 +18,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.apps.planning import make_gait_plan
 from drake_walk.apps.simulation import (
+    actuation_log,
     add_loggers,
     add_replay_visualization,
     scenario_text,
@@ -35,6 +36,7 @@ from drake_walk.gait import (
 from drake_walk.output import atomic_output_dir
 from drake_walk.plant import (
     ServoFeedforward,
+    SimulatedRobot,
     add_servo_command_hold,
     add_simulated_robot,
 )
@@ -63,6 +65,7 @@ class WalkDiagram:
     diagram: object
     plant: object
     robot: Robot  # the simulated robot's handles
+    sim: SimulatedRobot
     footsteps: FootstepPlan
     plan: ZmpComPlan
     initial_q: np.ndarray
@@ -180,11 +183,12 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "support": zmp_planner.GetOutputPort("support_phase"),
         "non_sole_contacts": contact_monitor.GetOutputPort("non_sole_contacts"),
         "resolver_damping": resolver.GetOutputPort("damping"),
+        "actuation": sim.net_actuation_output(),
     })
     add_replay_visualization(builder, meshcat)
     diagram = builder.Build()
     diagram.set_name("walk_feedforward_only" if feedforward_only else "walk")
-    return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot,
+    return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
                        duration=plan.duration)
 
@@ -225,6 +229,7 @@ def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool)
         foot_normal_forces=run.signals["foot_normal_forces"],
         support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
         resolver_damping=run.signals["resolver_damping"],
+        **actuation_log(walk.sim, run),
         footsteps=footstep_array(walk.footsteps),
         touchdown_times=np.array([step.touchdown_time for step in walk.footsteps.steps]),
         planned_duration_s=np.array(walk.duration),

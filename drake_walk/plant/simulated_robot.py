@@ -36,6 +36,24 @@ class SimulatedRobot:
             plant.get_joint_actuator(index).joint().velocity_start()
             for index in plant.GetJointActuatorIndices(self.robot.model_instance)])
 
+    def actuator_names(self) -> list[str]:
+        """The joint of each actuator, in actuator order."""
+        plant = self.plant
+        return [plant.get_joint_actuator(index).joint().name()
+                for index in plant.GetJointActuatorIndices(self.robot.model_instance)]
+
+    def effort_limits(self) -> np.ndarray:
+        """Each actuator's effort limit [N m] from the model, in actuator order."""
+        plant = self.plant
+        return np.array([
+            plant.get_joint_actuator(index).effort_limit()
+            for index in plant.GetJointActuatorIndices(self.robot.model_instance)])
+
+    def net_actuation_output(self):
+        """The torque each actuator applies [N m] (servo PD plus feed-forward, clamped
+        at the effort limit), in actuator order."""
+        return self.plant.get_net_actuation_output_port(self.robot.model_instance)
+
     def desired_state_input(self):
         return self.plant.get_desired_state_input_port(self.robot.model_instance)
 
@@ -59,19 +77,25 @@ def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
                         description: RobotDescription) -> SimulatedRobot:
     """Adds the plant (scenario.plant config), the ground and the servoed robot.
 
-    Leg joints get the scenario's leg servo gains; every other actuated joint (arms,
-    joints of no limb) the arm gains."""
+    Leg joints get the leg servo gains, arm joints the arm gains, every other actuated
+    joint (waist, neck, fingers) the held-joint gains: the scenario's robot.servos, or
+    the robot description's."""
     plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
     add_ground(plant)
     model_instance, model_file = add_robot(plant, description)
     plant.Finalize()
     robot = make_robot(plant, model_instance, description, model_file)
     leg_joints = {name for leg in robot.legs for name in leg.joint_names}
-    servos = scenario.robot.servos
+    arm_joints = {name for arm in robot.arms for name in arm.joint_names}
+    servos = scenario.servo_gains()
     for index in plant.GetJointActuatorIndices(model_instance):
         actuator = plant.get_joint_actuator(JointActuatorIndex(int(index)))
-        gains = (PdControllerGains(p=servos.leg_kp, d=servos.leg_kd)
-                 if actuator.joint().name() in leg_joints
-                 else PdControllerGains(p=servos.arm_kp, d=servos.arm_kd))
+        joint = actuator.joint().name()
+        if joint in leg_joints:
+            gains = PdControllerGains(p=servos.leg_kp, d=servos.leg_kd)
+        elif joint in arm_joints:
+            gains = PdControllerGains(p=servos.arm_kp, d=servos.arm_kd)
+        else:
+            gains = PdControllerGains(p=servos.held_kp, d=servos.held_kd)
         actuator.set_controller_gains(gains)
     return SimulatedRobot(plant=plant, scene_graph=scene_graph, robot=robot)

@@ -6,7 +6,8 @@ ones), and the rest of drake-walk asks the `Robot` handles for them.
 
 Public API:
 - `RobotDescription` (and its parts `LegDescription`, `ArmDescription`,
-  `SoleDescription`, `FrameDescription`, `PackageDescription`): the description schema.
+  `SoleDescription`, `FrameDescription`, `PackageDescription`, `ServoGains`): the
+  description schema.
 - `load_robot_description(name_or_file)`, `bundled_robots()`, `DEFAULT_ROBOT`;
   `description_yaml` / `description_from_yaml`: a description as a run log keeps it.
 - `Robot`, `Limb`, `SoleSize`: handles on a robot inside a finalized plant.
@@ -30,6 +31,7 @@ from drake_walk.robots.description import (
     LegDescription,
     PackageDescription,
     RobotDescription,
+    ServoGains,
     SoleDescription,
 )
 from drake_walk.robots.posture import nominal_arm_positions, nominal_posture
@@ -46,6 +48,6 @@ __all__ = [
     "DEFAULT_ROBOT", "bundled_robots", "description_file", "description_from_yaml",
     "description_yaml", "load_robot_description",
     "ArmDescription", "FrameDescription", "LegDescription", "PackageDescription",
-    "RobotDescription", "SoleDescription", "nominal_arm_positions", "nominal_posture",
+    "RobotDescription", "ServoGains", "SoleDescription", "nominal_arm_positions", "nominal_posture",
     "Limb", "Robot", "SoleSize", "add_robot", "make_robot", "make_robot_plant",
 ]

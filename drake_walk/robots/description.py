@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 from drake_walk.dance.arm_waves import ArmJointWave
 from drake_walk.errors import InputError
+from drake_walk.gait.parameters import GaitParameters
 
 
 @dataclass
@@ -80,6 +81,28 @@ class ArmDescription:
 
 
 @dataclass
+class ServoGains:
+    """Joint servo gains: Drake's PD-controlled actuators (effort limits from the
+    model), per kind of joint."""
+
+    leg_kp: float = 0.0  # [N m / rad]
+    leg_kd: float = 0.0  # [N m s / rad]
+    arm_kp: float = 0.0  # [N m / rad]
+    arm_kd: float = 0.0  # [N m s / rad]
+    held_kp: float = 0.0  # [N m / rad], joints of no limb (waist, neck, fingers)
+    held_kd: float = 0.0  # [N m s / rad]
+
+    def validate(self, where: str) -> None:
+        for name in ("leg_kp", "leg_kd", "arm_kp", "arm_kd", "held_kp", "held_kd"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise InputError(f"{where}.{name} = {value!r}: must be >= 0")
+        if self.leg_kp <= 0:
+            raise InputError(f"{where}.leg_kp = {self.leg_kp!r}: must be > 0 (the legs "
+                             f"carry the robot)")
+
+
+@dataclass
 class PackageDescription:
     """A package the model's package:// URLs name, and the folder that holds it."""
 
@@ -105,6 +128,10 @@ class RobotDescription:
     initial_guess: dict[str, float] = field(default_factory=dict)
     body_center_height_above_com: float = 0.06  # [m]
     nominal_com_height: float = 0.0  # [m], the CoM height of the standing posture
+    # The gait that suits the robot (step length and width, period, CoM height) and its
+    # servo gains: the defaults of a scenario that walks this robot.
+    gait: GaitParameters = field(default_factory=GaitParameters)
+    servos: ServoGains = field(default_factory=ServoGains)
     # The generic name of each arm joint, by its place in the chain; dance waves name
     # arm joints by these labels, on every arm at once.
     arm_joint_labels: list[str] = field(default_factory=list)
@@ -152,6 +179,11 @@ class RobotDescription:
             if wave.joint not in self.arm_joint_labels:
                 raise InputError(f"robot '{self.name}': dance[{i}].joint = "
                                  f"{wave.joint!r}: must be one of arm_joint_labels")
+        self.servos.validate(f"robot '{self.name}': servos")
+        try:
+            self.gait.validate()
+        except InputError as e:
+            raise InputError(f"robot '{self.name}': {e}") from None
         if not (math.isfinite(self.nominal_com_height) and self.nominal_com_height > 0):
             raise InputError(f"robot '{self.name}': nominal_com_height = "
                              f"{self.nominal_com_height!r}: must be > 0 m")

@@ -39,6 +39,19 @@ initial_guess:  # knees bent
   right_ankle_pitch: -0.45
 body_center_height_above_com: 0.06
 nominal_com_height: 0.687
+gait:  # the paper's Sec. VI experiment, on the paper's robot's numbers
+  step_period: 1.0
+  double_support_change_time: 0.1
+  half_step_width: 0.09
+  half_step_length: 0.1
+  com_height: 0.687
+servos:
+  leg_kp: 20000.0
+  leg_kd: 300.0
+  arm_kp: 300.0
+  arm_kd: 10.0
+  held_kp: 300.0
+  held_kd: 10.0
 arm_joint_labels: [shoulder_pitch, shoulder_roll, shoulder_yaw, elbow, wrist_yaw,
                    wrist_pitch]
 # Both arms reach forward together (shoulders to -1 rad and back every 2 s), open, twist
