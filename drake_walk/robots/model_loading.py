@@ -164,34 +164,69 @@ def default_cache_dir() -> Path:
     return root / "meshes"
 
 
-def convert_mesh(source: str | os.PathLike, cache_dir: str | os.PathLike | None = None
-                 ) -> MeshConversion:
-    """Converts a mesh file to `.obj` in the cache (once per content), atomically."""
+def convert_mesh(source: str | os.PathLike, cache_dir: str | os.PathLike | None = None,
+                 hull: bool = True) -> MeshConversion:
+    """Converts a mesh file to `.obj` in the cache (once per content), atomically.
+
+    With `hull`, the `.obj` holds the mesh's convex hull only: what Drake's point contact
+    uses of a collision mesh anyway, and a large mesh's hull parses ~10x faster (G1's
+    2.7 MB meshes). Without it, every triangle (for rigid hydroelastic contact).
+    """
     source = Path(source)
     cache_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     data = source.read_bytes()
+    kind = "hull" if hull else "mesh"
     digest = hashlib.sha256(
-        f"{CONVERTER_VERSION}:{source.suffix.lower()}:".encode() + data).hexdigest()
-    target = cache_dir / f"{source.stem}-{digest[:20]}.obj"
+        f"{CONVERTER_VERSION}:{kind}:{source.suffix.lower()}:".encode() + data).hexdigest()
+    target = cache_dir / f"{source.stem}-{kind}-{digest[:20]}.obj"
     if target.is_file():
         return MeshConversion(source, target, cache_hit=True)
     vertices, faces = read_mesh(source, data)
     text = _obj_text(vertices, faces, f"converted by drake-walk from {source.name}")
     cache_dir.mkdir(parents=True, exist_ok=True)
-    handle, temp = tempfile.mkstemp(dir=cache_dir, prefix=f".{target.stem}.",
-                                    suffix=".tmp")
+    temp = _write_temp(cache_dir, target.stem, text)
+    try:
+        if hull:
+            hull_text = _hull_obj_text(temp, f"convex hull by drake-walk of {source.name}")
+            os.unlink(temp)
+            temp = _write_temp(cache_dir, target.stem, hull_text)
+        os.replace(temp, target)
+    finally:
+        if os.path.exists(temp):
+            os.unlink(temp)
+    return MeshConversion(source, target, cache_hit=False)
+
+
+def _write_temp(folder: Path, stem: str, text: str) -> str:
+    """`text` in a new temporary `.obj` file of `folder` (same file system as the cache
+    entry, so os.replace is atomic), readable by all like any cache file."""
+    handle, temp = tempfile.mkstemp(dir=folder, prefix=f".{stem}.", suffix=".tmp.obj")
     try:
         with os.fdopen(handle, "w") as stream:
             stream.write(text)
             stream.flush()
             os.fsync(stream.fileno())
         os.chmod(temp, 0o644)            # mkstemp makes it private; the cache is shared
-        os.replace(temp, target)
     except BaseException:
-        if os.path.exists(temp):
-            os.unlink(temp)
+        os.unlink(temp)
         raise
-    return MeshConversion(source, target, cache_hit=False)
+    return temp
+
+
+def _hull_obj_text(obj_path: str, comment: str) -> str:
+    """The convex hull (Drake's own, as its point contact computes it) of an .obj file."""
+    from pydrake.geometry import Mesh
+
+    hull = Mesh(obj_path).GetConvexHull()
+    lines = [f"# {comment}"]
+    lines += ["v {:.9g} {:.9g} {:.9g}".format(*hull.vertex(i))
+              for i in range(hull.num_vertices())]
+    data, k = hull.face_data(), 0
+    while k < len(data):
+        count = data[k]
+        lines.append("f " + " ".join(str(i + 1) for i in data[k + 1:k + 1 + count]))
+        k += count + 1
+    return "\n".join(lines) + "\n"
 
 
 def read_mesh(path: Path, data: bytes | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -410,7 +445,8 @@ def _resolve_uri(uri: str, package_map, base_dir: Path | None) -> Path:
 
 
 def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None = None,
-                  cache_dir: str | os.PathLike | None = None) -> PreparedModel:
+                  cache_dir: str | os.PathLike | None = None,
+                  hull: bool = True) -> PreparedModel:
     """Patches a URDF or SDF text for Drake (see the module docstring)."""
     file_type = file_type.lower().lstrip(".")
     if file_type not in ("urdf", "sdf"):
@@ -436,7 +472,7 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
                         not uri.lower().endswith(DRAKE_COLLISION_MESH_SUFFIXES):
                     source = _resolve_uri(uri, package_map, base_dir).resolve()
                     if source not in converted:
-                        converted[source] = convert_mesh(source, cache_dir)
+                        converted[source] = convert_mesh(source, cache_dir, hull=hull)
                     new_uri = converted[source].converted.resolve().as_uri()
                 elif "://" not in uri:
                     new_uri = _resolve_uri(uri, package_map, base_dir).resolve().as_uri()
@@ -450,7 +486,7 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
     if converted:
         hits = sum(c.cache_hit for c in converted.values())
         notes.append(f"{len(converted)} collision meshes converted to .obj "
-                     f"({hits} from the cache, {len(converted) - hits} new) in "
+                     f"{'convex hulls' if hull else 'meshes'} ({hits} from the cache, {len(converted) - hits} new) in "
                      f"{Path(cache_dir) if cache_dir is not None else default_cache_dir()}")
 
     if file_type == "urdf":
@@ -579,7 +615,8 @@ def _read_model(model: str, package_map) -> tuple[str, str, Path]:
     return path.read_text(), path.suffix.lstrip(".").lower(), path.parent
 
 
-def load_model(plant, model: str, packages=(), cache_dir=None, parser=None):
+def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
+               hull: bool = True):
     """Adds the robot model `model` (a package://, file:// URL or a path) to `plant`.
 
     `packages` are `PackageSpec`s (or dicts of their fields) registered first. Call
@@ -591,7 +628,7 @@ def load_model(plant, model: str, packages=(), cache_dir=None, parser=None):
     register_packages(parser.package_map(), packages)
     text, file_type, base_dir = _read_model(model, parser.package_map())
     prepared = prepare_model(text, file_type, parser.package_map(), base_dir=base_dir,
-                             cache_dir=cache_dir)
+                             cache_dir=cache_dir, hull=hull)
     instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
     if len(instances) != 1:
         raise ValueError(f"{model}: expected one model, found {len(instances)}")
