@@ -36,9 +36,13 @@ Patches (all by code, each one reported in the notes)
   converter's version), written to a temporary file in the cache folder and moved in
   place with `os.replace`, so two processes converting the same mesh at once are safe.
   A `.dae`'s `<unit>` and `<up_axis>` and its node transforms are applied (a small
-  COLLADA reader here does it: trimesh ignores unit and up axis, and needs pycollada).
-  Visual meshes are left as they are (Drake registers visual `.stl`/`.dae` and Meshcat
-  draws them).
+  COLLADA reader here does it: trimesh ignores unit and up axis, and needs pycollada,
+  which is not installed); `.stl` and others are read with trimesh.
+- Visual meshes Drake's Meshcat cannot show are converted too (every triangle, no
+  hull): Meshcat draws .obj, .gltf and .dae only (it skips `.stl` with a warning), and
+  of a .dae it ignores `<unit>` and `<up_axis>`, so a .dae that is not in meters with
+  Z_UP is converted (losing its textures). Other visual meshes are kept as they are
+  (`package://` URIs resolved by the parser, textures intact).
 - Mesh paths (relative or absolute) become `file://` URIs (the patched text is parsed
   from a string, which has no folder of its own, and Drake takes only URIs in strings);
   `package://` URIs of visual meshes are kept and resolved by the parser.
@@ -72,7 +76,7 @@ from pathlib import Path, PurePosixPath
 import numpy as np
 
 # Bump when the conversion's output changes, so stale cache entries are not reused.
-CONVERTER_VERSION = "1"
+CONVERTER_VERSION = "2"
 # Drake builds convex hulls (for point contact) of these mesh formats only.
 DRAKE_COLLISION_MESH_SUFFIXES = (".obj", ".vtk", ".gltf")
 SMALL_MASS = 1e-3          # kg, given to a massless movable body
@@ -182,7 +186,10 @@ def convert_mesh(source: str | os.PathLike, cache_dir: str | os.PathLike | None 
     if target.is_file():
         return MeshConversion(source, target, cache_hit=True)
     vertices, faces = read_mesh(source, data)
-    text = _obj_text(vertices, faces, f"converted by drake-walk from {source.name}")
+    # 6 significant digits (under a micron on a robot's links) keep a visual mesh, and a
+    # Meshcat replay embedding it, ~30 % smaller than 9; the hull comes from Drake.
+    text = _obj_text(vertices, faces, f"converted by drake-walk from {source.name}",
+                     digits=9 if hull else 6)
     cache_dir.mkdir(parents=True, exist_ok=True)
     temp = _write_temp(cache_dir, target.stem, text)
     try:
@@ -242,12 +249,13 @@ def read_mesh(path: Path, data: bytes | None = None) -> tuple[np.ndarray, np.nda
     return np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=int)
 
 
-def _obj_text(vertices: np.ndarray, faces: np.ndarray, comment: str) -> str:
+def _obj_text(vertices: np.ndarray, faces: np.ndarray, comment: str, digits: int = 9
+              ) -> str:
     if len(vertices) < 4 or len(faces) == 0:
         raise ValueError(f"mesh has no volume ({len(vertices)} vertices, "
                          f"{len(faces)} faces)")
     lines = [f"# {comment}"]
-    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in vertices]
+    lines += [f"v {x:.{digits}g} {y:.{digits}g} {z:.{digits}g}" for x, y, z in vertices]
     lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in faces]
     return "\n".join(lines) + "\n"
 
@@ -459,8 +467,11 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
     base_dir = Path(base_dir) if base_dir is not None else None
     converted: dict[Path, MeshConversion] = {}
 
-    # Meshes: collision ones converted, relative ones made absolute.
+    # Meshes: collision ones Drake cannot use converted (hulls), visual ones Meshcat
+    # cannot show converted (every triangle), other paths made file:// URIs.
     attribute = "filename" if file_type == "urdf" else None
+    collision_hulls: dict[Path, MeshConversion] = {}
+    visual_meshes: dict[Path, MeshConversion] = {}
     for role in ("collision", "visual"):
         for element in root.iter(role):
             for mesh in element.iter("mesh"):
@@ -468,26 +479,33 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
                 if uri_holder is None:
                     continue
                 uri = (mesh.get(attribute) if attribute else uri_holder.text or "").strip()
+                source = _resolve_uri(uri, package_map, base_dir).resolve()
                 if role == "collision" and \
-                        not uri.lower().endswith(DRAKE_COLLISION_MESH_SUFFIXES):
-                    source = _resolve_uri(uri, package_map, base_dir).resolve()
-                    if source not in converted:
-                        converted[source] = convert_mesh(source, cache_dir, hull=hull)
-                    new_uri = converted[source].converted.resolve().as_uri()
+                        not source.suffix.lower() in DRAKE_COLLISION_MESH_SUFFIXES:
+                    if source not in collision_hulls:
+                        collision_hulls[source] = convert_mesh(source, cache_dir, hull=hull)
+                    new_uri = collision_hulls[source].converted.resolve().as_uri()
+                elif role == "visual" and _meshcat_cannot_show(source):
+                    if source not in visual_meshes:
+                        visual_meshes[source] = convert_mesh(source, cache_dir, hull=False)
+                    new_uri = visual_meshes[source].converted.resolve().as_uri()
                 elif "://" not in uri:
-                    new_uri = _resolve_uri(uri, package_map, base_dir).resolve().as_uri()
+                    new_uri = source.as_uri()
                 else:
                     continue
                 if attribute:
                     mesh.set(attribute, new_uri)
                 else:
                     uri_holder.text = new_uri
-    prepared.conversions = list(converted.values())
-    if converted:
-        hits = sum(c.cache_hit for c in converted.values())
-        notes.append(f"{len(converted)} collision meshes converted to .obj "
-                     f"{'convex hulls' if hull else 'meshes'} ({hits} from the cache, {len(converted) - hits} new) in "
-                     f"{Path(cache_dir) if cache_dir is not None else default_cache_dir()}")
+    prepared.conversions = list(collision_hulls.values()) + list(visual_meshes.values())
+    folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    for what, done in (("collision meshes converted to .obj "
+                        + ("convex hulls" if hull else "meshes"), collision_hulls),
+                       ("visual meshes Meshcat cannot show converted to .obj", visual_meshes)):
+        if done:
+            hits = sum(c.cache_hit for c in done.values())
+            notes.append(f"{len(done)} {what} ({hits} from the cache, "
+                         f"{len(done) - hits} new) in {folder}")
 
     if file_type == "urdf":
         _patch_urdf(root, prepared)
@@ -495,6 +513,30 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
         _read_sdf_limits(root, prepared)
     prepared.text = ET.tostring(root, encoding="unicode")
     return prepared
+
+
+def _meshcat_cannot_show(path: Path) -> bool:
+    """Whether Drake's Meshcat would not draw (or misplace) a visual mesh file.
+
+    Drake's Meshcat draws .obj, .gltf and .dae only (it warns and skips .stl). Its
+    viewer (three.js ColladaLoader, then meshcat's merge of the node matrices) applies a
+    .dae's node transforms but not the scene's unit or up-axis rotation, so only .dae
+    files in meters with Z_UP are shown right; the others are converted.
+    """
+    suffix = path.suffix.lower()
+    if suffix in (".obj", ".gltf"):
+        return False
+    if suffix != ".dae":
+        return True
+    try:
+        asset = _child(ET.parse(path).getroot(), "asset")
+    except (ET.ParseError, OSError):
+        return False                      # let Drake report it
+    unit = _child(asset, "unit") if asset is not None else None
+    up = _child(asset, "up_axis") if asset is not None else None
+    meter = float(unit.get("meter", "1")) if unit is not None else 1.0
+    up_axis = (up.text or "").strip().upper() if up is not None else "Y_UP"
+    return meter != 1.0 or up_axis != "Z_UP"
 
 
 def _patch_urdf(robot, prepared: PreparedModel) -> None:
