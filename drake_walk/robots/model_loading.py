@@ -244,8 +244,9 @@ def read_mesh(path: Path, data: bytes | None = None) -> tuple[np.ndarray, np.nda
     import io
 
     import trimesh
+    # process=True merges the duplicate vertices of STL's separate triangles (~6x fewer).
     mesh = trimesh.load(io.BytesIO(data if data is not None else path.read_bytes()),
-                        file_type=suffix.lstrip("."), force="mesh", process=False)
+                        file_type=suffix.lstrip("."), force="mesh", process=True)
     return np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=int)
 
 
@@ -255,8 +256,10 @@ def _obj_text(vertices: np.ndarray, faces: np.ndarray, comment: str, digits: int
         raise ValueError(f"mesh has no volume ({len(vertices)} vertices, "
                          f"{len(faces)} faces)")
     lines = [f"# {comment}"]
-    lines += [f"v {x:.{digits}g} {y:.{digits}g} {z:.{digits}g}" for x, y, z in vertices]
-    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in faces]
+    # Python floats and ints (tolist) format several times faster than numpy scalars.
+    lines += [f"v {x:.{digits}g} {y:.{digits}g} {z:.{digits}g}"
+              for x, y, z in np.asarray(vertices, dtype=float).tolist()]
+    lines += [f"f {a} {b} {c}" for a, b, c in (np.asarray(faces) + 1).tolist()]
     return "\n".join(lines) + "\n"
 
 
@@ -648,7 +651,9 @@ def add_missing_actuators(plant, model_instance, prepared: PreparedModel) -> lis
     return notes
 
 
-def _read_model(model: str, package_map) -> tuple[str, str, Path]:
+def read_model(model: str, package_map) -> tuple[str, str, Path]:
+    """(text, file type, folder) of a model given as a package:// or file:// URL or a
+    path."""
     if "://" in model:
         path = Path(package_map.ResolveUrl(model))
     else:
@@ -668,7 +673,7 @@ def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
 
     parser = parser if parser is not None else Parser(plant)
     register_packages(parser.package_map(), packages)
-    text, file_type, base_dir = _read_model(model, parser.package_map())
+    text, file_type, base_dir = read_model(model, parser.package_map())
     prepared = prepare_model(text, file_type, parser.package_map(), base_dir=base_dir,
                              cache_dir=cache_dir, hull=hull)
     instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
