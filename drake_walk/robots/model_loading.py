@@ -62,8 +62,6 @@ URDF models get every patch; SDF models get the mesh conversion, absolute paths 
 actuators (SDF mimic and inertia patches are not implemented).
 """
 
-from __future__ import annotations
-
 import hashlib
 import importlib.metadata
 import math
@@ -85,9 +83,12 @@ SMALL_INERTIA = 1e-6       # kg m^2, each principal moment of that body
 
 @dataclass
 class PackageSpec:
-    """Where to find one `package://name/` of a model (see the module docstring)."""
+    """Where to find one `package://name/` of a model (see the module docstring).
 
-    name: str
+    Every field has a default so that `pydrake.common.yaml.yaml_load_typed` can build it.
+    """
+
+    name: str = ""
     distribution: str = ""
     path: str = ""
     folder: str = ""
@@ -118,6 +119,8 @@ def resolve_package_folder(spec: PackageSpec | dict) -> Path:
     """The folder a `PackageSpec` (or a dict of its fields) points at."""
     if isinstance(spec, dict):
         spec = PackageSpec(**spec)
+    if not spec.name:
+        raise ValueError(f"a package spec without a name: {spec}")
     if bool(spec.distribution) == bool(spec.folder):
         raise ValueError(f"package {spec.name!r}: give exactly one of `distribution` "
                          f"(with `path`) and `folder`")
