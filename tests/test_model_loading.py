@@ -240,6 +240,16 @@ def _box_dae(unit: float, up_axis: str, size, translate=(0.0, 0.0, 0.0)) -> str:
         """)
 
 
+def test_the_cache_is_outside_the_package_and_follows_drake_walk_cache(monkeypatch, tmp_path):
+    monkeypatch.delenv("DRAKE_WALK_CACHE", raising=False)
+    assert model_loading.default_cache_dir() == Path.home() / ".cache/drake-walk/meshes"
+    monkeypatch.setenv("DRAKE_WALK_CACHE", str(tmp_path))
+    assert model_loading.default_cache_dir() == tmp_path / "meshes"
+    dae = tmp_path / "box.dae"
+    dae.write_text(_box_dae(1.0, "Z_UP", (1, 2, 3)))
+    assert convert_mesh(dae).converted.parent == tmp_path / "meshes"
+
+
 def test_dae_up_axis_unit_and_node_transform_are_applied(tmp_path):
     # 100 x 200 x 300 mm in a Y-up file, its center moved by (10, 20, 30) mm.
     dae = tmp_path / "box.dae"
@@ -281,17 +291,18 @@ def test_concurrent_conversions_of_one_mesh_are_safe(tmp_path):
     source = (resolve_package_folder(EXAMPLE_ROBOT_DATA)
               / "robots/g1_description/meshes/pelvis_contour_link.STL")
     context = multiprocessing.get_context("spawn")
-    barrier, queue = context.Barrier(3), context.Queue()
+    barrier, queue = context.Barrier(2), context.Queue()   # two: the machine has 2 cores
     workers = [context.Process(target=_convert_after, args=(barrier, source, tmp_path, queue))
-               for _ in range(3)]
+               for _ in range(2)]
     for worker in workers:
         worker.start()
     results = [queue.get(timeout=60) for _ in workers]
     for worker in workers:
         worker.join(timeout=60)
         assert worker.exitcode == 0
-    # At least two processes converted at the same time (else this proved nothing).
-    assert sum(not hit for _, hit in results) >= 2
+    # Both converted at the same time, neither found the other's file (else this
+    # proved nothing), and they agree.
+    assert [hit for _, hit in results] == [False, False]
     assert len({path for path, _ in results}) == 1
     assert os.listdir(tmp_path) == [Path(results[0][0]).name]   # no temporary file left
     alone = convert_mesh(source, tmp_path / "alone")
