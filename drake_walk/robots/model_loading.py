@@ -59,7 +59,7 @@ Patches (all by code, each one reported in the notes)
   gives none or 0. Joints that mimic another are not actuated: the coupler drives them.
 
 URDF models get every patch; SDF models get the mesh conversion, absolute paths and
-actuators (SDF mimic and inertia patches are not implemented).
+actuators (SDF mimic and inertia patches, and SDF <include>s, are not handled).
 """
 
 import hashlib
@@ -197,7 +197,10 @@ def convert_mesh(source: str | os.PathLike, cache_dir: str | os.PathLike | None 
     temp = _write_temp(cache_dir, target.stem, text)
     try:
         if hull:
-            hull_text = _hull_obj_text(temp, f"convex hull by drake-walk of {source.name}")
+            try:
+                hull_text = _hull_obj_text(temp, f"convex hull by drake-walk of {source.name}")
+            except RuntimeError as error:       # e.g. a flat mesh has no 3D hull
+                raise ValueError(f"{source}: no convex hull ({error})") from error
             os.unlink(temp)
             temp = _write_temp(cache_dir, target.stem, hull_text)
         os.replace(temp, target)
@@ -471,7 +474,6 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
     prepared = PreparedModel(text="", file_type=file_type)
     notes = prepared.notes
     base_dir = Path(base_dir) if base_dir is not None else None
-    converted: dict[Path, MeshConversion] = {}
 
     # Meshes: collision ones Drake cannot use converted (hulls), visual ones Meshcat
     # cannot show converted (every triangle), other paths made file:// URIs.
@@ -637,8 +639,9 @@ def add_missing_actuators(plant, model_instance, prepared: PreparedModel) -> lis
     added, unlimited = [], []
     for index in plant.GetJointIndices(model_instance):
         joint = plant.get_joint(index)
-        if joint.num_velocities() == 0 or int(index) in actuated or \
-                joint.name() in prepared.mimic_followers or joint.num_velocities() != 1:
+        # 1-DOF joints only: the floating joint and any ball/planar joint stay unactuated.
+        if joint.num_velocities() != 1 or int(index) in actuated or \
+                joint.name() in prepared.mimic_followers:
             continue
         effort = prepared.effort_limits.get(joint.name(), math.inf)
         plant.AddJointActuator(joint.name(), joint, effort)
