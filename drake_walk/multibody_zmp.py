@@ -32,7 +32,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-GRAVITY = 9.81  # [m/s^2], the value of gait.natural_frequency
+from drake_walk.gait import GRAVITY  # the rolling-sphere model's g
 
 
 @dataclass

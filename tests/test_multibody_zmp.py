@@ -1,0 +1,260 @@
+"""The multibody ZMP of a plan and its exact compensation in the closed-form CoM plan."""
+
+import numpy as np
+import pytest
+from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
+
+from drake_walk.com_plan import plan_zmp_and_com
+from drake_walk.footsteps import straight_walk, turning_walk
+from drake_walk.gait import GaitParameters
+from drake_walk.multibody_zmp import (
+    MomentumSamples,
+    error_statistics,
+    multibody_zmp_of_plan,
+    multibody_zmp_of_states,
+    phase_boundaries,
+    piecewise_gradient,
+    zmp_from_momentum,
+)
+from drake_walk.planners import make_gait_plan
+from drake_walk.robot import make_humanoid_plant, nominal_posture
+from drake_walk.scenario import Scenario
+from drake_walk.zmp_compensation import compensate_multibody_zmp, plan_with_zmp_offset
+
+
+@pytest.fixture(scope="module")
+def humanoid():
+    plant, model = make_humanoid_plant()
+    return plant, model, nominal_posture(model)
+
+
+def _sphere_samples(plan, t, mass=67.68):
+    """Momenta of a rolling sphere on the plan: all mass at the CoM, L_O = c x P."""
+    com = plan.com(t)
+    linear = mass * plan.com_velocity(t)
+    return MomentumSamples(t, com, linear, np.cross(com, linear), mass)
+
+
+def test_the_zmp_of_a_rolling_sphere_on_the_plan_is_the_plan_zmp():
+    footsteps = straight_walk(GaitParameters(), 4)
+    plan = plan_zmp_and_com(footsteps, GaitParameters())
+    t = np.arange(0.0, plan.duration, 0.005)
+    samples = _sphere_samples(plan, t)
+    zmp = zmp_from_momentum(samples, phase_boundaries(footsteps))
+    # Only the finite differences of P err (O(dt^2) inside a phase, O(dt) at its ends).
+    assert np.abs(zmp - plan.zmp(t)).max() < 2e-4
+    # Differencing across the single/double support boundaries smears the ZMP steps.
+    smeared = zmp_from_momentum(samples)
+    assert np.abs(smeared - plan.zmp(t)).max() > 0.02
+
+
+def test_piecewise_gradient_does_not_cross_breaks():
+    t = np.linspace(0.0, 2.0, 201)
+    kinked = np.where(t < 1.0, t, 1.0 + 3.0 * (t - 1.0))[:, None]
+    slope = piecewise_gradient(kinked, t, breaks=[1.0])
+    assert np.allclose(slope[t < 1.0 - 1e-9], 1.0) and np.allclose(slope[t >= 1.0 - 1e-9], 3.0)
+
+
+def test_at_rest_the_multibody_zmp_is_under_the_com(humanoid):
+    plant, _, q0 = humanoid
+    t = np.linspace(0.0, 0.1, 11)
+    q = np.tile(q0, (len(t), 1))
+    v = np.zeros((len(t), plant.num_velocities()))
+    zmp = multibody_zmp_of_states(plant, t, q, v)
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q0)
+    com = plant.CalcCenterOfMassPositionInWorld(context)
+    assert np.allclose(zmp, com[:2], atol=1e-12)
+
+
+def _ground_wrench_zmp(plant, model, q, v, vdot):
+    """Independent check: the ZMP of the ground wrench that inverse dynamics needs at
+    the floating pelvis (no momentum, no finite differences)."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    plant.SetVelocities(context, v)
+    forces = MultibodyForces(plant)
+    plant.CalcForceElementsContribution(context, forces)  # gravity
+    tau = plant.CalcInverseDynamics(context, vdot, forces)
+    frame = model.body_center_frame()
+    J = plant.CalcJacobianSpatialVelocity(context, JacobianWrtVariable.kV, frame,
+                                          np.zeros(3), plant.world_frame(),
+                                          plant.world_frame())
+    base = model.floating_v_indices()
+    # The generalized forces of the base are J_base^T W, W = [moment; force] at the
+    # pelvis origin in world, the wrench the ground must supply.
+    moment, force = np.split(np.linalg.solve(J[:, base].T, tau[base]), 2)
+    o = frame.CalcPoseInWorld(context).translation()
+    p_x = o[0] - (moment[1] + o[2] * force[0]) / force[2]
+    p_y = o[1] + (moment[0] - o[2] * force[1]) / force[2]
+    return np.array([p_x, p_y])
+
+
+def test_multibody_zmp_matches_inverse_dynamics_on_a_swinging_motion(humanoid):
+    """Arms and a leg swing, the pelvis sways: the momentum ZMP equals the ZMP of the
+    ground wrench from inverse dynamics (analytic accelerations)."""
+    plant, model, q0 = humanoid
+    joints = np.concatenate([model.limbs[name].v_indices
+                             for name in ("left_leg", "left_arm", "right_arm")])
+    amplitude = 0.3 * np.sin(np.arange(len(joints)) + 1.0)
+    base = model.floating_v_indices()[3:]  # pelvis translation (orientation kept)
+    base_q = model.floating_q_indices()[4:]
+    sway = np.array([0.02, 0.03, 0.01])
+    w = 2 * np.pi * 1.3
+
+    def state(t):
+        q, v, vdot = q0.copy(), np.zeros(plant.num_velocities()), np.zeros(
+            plant.num_velocities())
+        q[joints + 1] += amplitude * np.sin(w * t)  # joint q index = v index + 1
+        v[joints] = amplitude * w * np.cos(w * t)
+        vdot[joints] = -amplitude * w * w * np.sin(w * t)
+        q[base_q] += sway * np.sin(w * t)
+        v[base] = sway * w * np.cos(w * t)
+        vdot[base] = -sway * w * w * np.sin(w * t)
+        return q, v, vdot
+
+    t = np.arange(0.0, 1.0, 0.001)
+    states = [state(ti) for ti in t]
+    q = np.array([s[0] for s in states])
+    v = np.array([s[1] for s in states])
+    zmp = multibody_zmp_of_states(plant, t, q, v)
+    check = np.array([_ground_wrench_zmp(plant, model, *s) for s in states[::50]])
+    assert np.abs(zmp[::50] - check).max() < 2e-5  # 2.7 um measured
+    # The motion does move the ZMP off the CoM by centimetres (the check is not empty).
+    com = np.array([model.plant.CalcCenterOfMassPositionInWorld(
+        _context_at(plant, qi)) for qi in q[::50]])
+    assert np.abs(check - com[:, :2]).max() > 0.01
+
+
+def _context_at(plant, q):
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    return context
+
+
+# ----- the offset planner --------------------------------------------------------------
+
+
+def _base_plan(steps=4, turn=0.0):
+    gait = GaitParameters()
+    footsteps = turning_walk(gait, steps, turn)
+    return footsteps, plan_zmp_and_com(footsteps, gait)
+
+
+def test_a_zero_offset_gives_the_base_plan():
+    _, base = _base_plan()
+    t = np.arange(0.0, base.duration, 0.005)
+    plan = plan_with_zmp_offset(base, t, np.zeros((len(t), 2)))
+    probe = np.random.default_rng(0).uniform(0.0, base.duration, 500)
+    for name in ("zmp", "com", "com_velocity", "com_acceleration"):
+        assert np.allclose(getattr(plan, name)(probe), getattr(base, name)(probe),
+                           atol=1e-12), name
+
+
+def test_an_offset_plan_is_continuous_at_rest_and_obeys_the_sphere_dynamics():
+    _, base = _base_plan(turn=0.2)
+    t = np.arange(0.0, base.duration, 0.005)
+    moving = (t > 1.0) & (t < base.duration - 1.0)
+    offset = 0.01 * np.column_stack([np.sin(5 * t), np.cos(7 * t)]) * moving[:, None]
+    plan = plan_with_zmp_offset(base, t, offset)
+    fine = np.linspace(0.0, base.duration, 100001)
+    com, velocity = plan.com(fine), plan.com_velocity(fine)
+    step = fine[1] - fine[0]
+    assert np.abs(np.diff(com, axis=0)).max() < 0.5 * step  # no jump (|cdot| < 0.5 m/s)
+    assert np.abs(np.diff(velocity, axis=0)).max() < 10 * step  # |cddot| < 10 m/s^2
+    # cddot = w^2 (c - sphere ZMP) and the sphere ZMP is the desired one plus the offset.
+    accel = np.gradient(velocity[:, :2], fine, axis=0)
+    sphere = plan.sphere_zmp(fine)
+    assert np.percentile(np.abs(accel - plan.omega ** 2 * (com[:, :2] - sphere)),
+                         99) < 1e-4
+    assert np.allclose(sphere - plan.zmp(fine),
+                       np.column_stack([np.interp(fine, t, offset[:, i]) for i in (0, 1)]),
+                       atol=1e-12)
+    # Starts and stops at rest over the feet midpoints, like the base plan.
+    for end in (0.0, base.duration):
+        assert np.allclose(plan.com(end), base.com(end), atol=1e-12)
+        assert np.allclose(plan.com_velocity(end), 0.0, atol=1e-12)
+    # In single support the desired ZMP is still the support sole center.
+    single = base.support_phase(fine) != 0
+    assert np.allclose(plan.zmp(fine)[single], base.zmp(fine)[single], atol=1e-12)
+    # The scalar per-tick path agrees with the arrays.
+    s = plan.sample(4.123)
+    assert np.allclose(s.zmp, plan.zmp(4.123)[0]) and np.allclose(s.com, plan.com(4.123)[0])
+
+
+def test_the_offset_planner_is_linear_in_the_offset():
+    _, base = _base_plan()
+    t = np.arange(0.0, base.duration, 0.01)
+    rng = np.random.default_rng(3)
+    a, b = 0.01 * rng.standard_normal((2, len(t), 2))
+    probe = rng.uniform(0.0, base.duration, 300)
+    d = {key: plan_with_zmp_offset(base, t, off).com(probe) - base.com(probe)
+         for key, off in (("a", a), ("b", b), ("ab", a + b))}
+    assert np.allclose(d["ab"], d["a"] + d["b"], atol=1e-12)
+
+
+# ----- the multibody ZMP of a plan and its compensation ---------------------------------
+
+
+@pytest.fixture(scope="module")
+def short_walk(humanoid):
+    scenario = Scenario()
+    scenario.walk.steps = 3
+    scenario.walk.initial_standing_time = scenario.walk.final_standing_time = 0.3
+    footsteps, plan = make_gait_plan(scenario)
+    return scenario, footsteps, plan
+
+
+def test_compensation_puts_the_multibody_zmp_on_the_desired_zmp(humanoid, short_walk):
+    _, model, _ = humanoid
+    scenario, footsteps, base = short_walk
+
+    def error(plan):
+        t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, plan, model=model)
+        return t, zmp - plan.zmp(t)
+
+    result = compensate_multibody_zmp(base, error, max_passes=3)
+    before = error_statistics(result.error_before)
+    after = error_statistics(result.error_after)
+    # The rolling-sphere plan is off by centimetres (the swing leg's momentum) ...
+    assert max(before["max"]) > 0.015
+    # ... the compensated one by well under the 2 mm target, each pass ~6x better.
+    assert result.passes >= 2
+    assert max(after["max"]) < 2e-3
+    assert all(b < 0.3 * a for a, b in zip(result.max_errors[:2], result.max_errors[1:3]))
+    # The CoM plan moves by millimetres, not more, and still starts and stops at rest.
+    t = result.t
+    assert np.abs(result.plan.com(t) - base.com(t)).max() < 0.015
+    for end in (0.0, base.duration):
+        assert np.allclose(result.plan.com_velocity(end), 0.0, atol=1e-12)
+
+
+@pytest.mark.slow
+def test_multibody_zmp_of_the_true_state_matches_the_contact_force_zmp():
+    """Independent check on a simulated walk: the momentum ZMP of the plant's true state
+    and the ZMP of the sole contact forces (ZmpEstimator) agree to a few millimetres
+    once both are averaged over 50 ms (contact impacts are not resolved at 10 ms)."""
+    from drake_walk.run_output import simulate
+    from drake_walk.walking import build_walk_diagram, fall_monitor
+
+    scenario = Scenario()
+    scenario.walk.steps = 3
+    walk = build_walk_diagram(scenario)
+    run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
+                   walk.loggers, monitor=fall_monitor(walk))
+    plant, _ = make_humanoid_plant()
+    nq = plant.num_positions()
+    state = run.signals["plant_state"]
+    zmp = multibody_zmp_of_states(plant, run.times, state[:, :nq], state[:, nq:])
+    contact = run.signals["zmp_measured"]
+    kernel = np.ones(5) / 5
+
+    def smooth(x):
+        return np.column_stack([np.convolve(x[:, i], kernel, mode="same") for i in (0, 1)])
+
+    inside = (run.times > 0.1) & (run.times < run.times[-1] - 0.1)
+    difference = (smooth(zmp) - smooth(contact))[inside]
+    signal = (contact - run.signals["zmp_desired"])[inside]
+    rms = np.sqrt(np.mean(difference ** 2, axis=0))
+    assert rms.max() < 3e-3
+    assert np.sqrt(np.mean(signal ** 2, axis=0)).min() > 3 * rms.max()
