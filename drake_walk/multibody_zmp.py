@@ -225,3 +225,21 @@ def error_statistics(error: np.ndarray) -> dict:
     error = np.asarray(error, dtype=float)
     return dict(max=np.abs(error).max(axis=0).tolist(),
                 rms=np.sqrt(np.mean(error ** 2, axis=0)).tolist())
+
+
+def compensated_plan(scenario, footsteps, plan, model=None, max_passes: int = 4,
+                     tolerance: float = 2e-4):
+    """`zmp_compensation.compensate_multibody_zmp` of `plan` with this module's
+    multibody ZMP error (the resolver fed each candidate plan): a CompensationResult."""
+    from drake_walk.robot import make_humanoid_plant
+    from drake_walk.zmp_compensation import compensate_multibody_zmp
+
+    if model is None:
+        _, model = make_humanoid_plant()
+
+    def error(candidate):
+        t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, candidate, model=model)
+        return t, zmp - candidate.zmp(t)
+
+    return compensate_multibody_zmp(plan, error, max_passes=max_passes,
+                                    tolerance=tolerance)

@@ -205,8 +205,11 @@ def compensate_multibody_zmp(base: ZmpComPlan, multibody_error, max_passes: int 
     """Iterates delta_{n+1} = delta_n - e_n, e_n = multibody_error(plan_n) (an (t, (N, 2))
     pair: the whole-robot ZMP of plan_n minus plan_n.zmp(t)), from delta_0 = 0.
 
-    Stops after max_passes passes, when max |e| < tolerance [m], or when a pass does not
-    shrink max |e| by at least the factor min_ratio (that pass is then dropped).
+    Stops after max_passes passes, when max |e| < tolerance [m], or when a pass shrinks
+    max |e| by less than the factor min_ratio (a pass that does not shrink it at all is
+    dropped). The error is linear in delta only to first order (the resolved motion
+    changes with the CoM plan), so the passes converge geometrically down to the
+    resolution of the multibody error itself.
     """
     start = time.perf_counter()
     t, e = multibody_error(base)
@@ -221,12 +224,14 @@ def compensate_multibody_zmp(base: ZmpComPlan, multibody_error, max_passes: int 
         candidate = plan_with_zmp_offset(base, t, candidate_delta)
         t_new, e_new = multibody_error(candidate)
         m = float(np.abs(e_new).max())
-        if not m < min_ratio * maxima[-1]:
-            maxima.append(m)
+        previous = maxima[-1]
+        maxima.append(m)
+        if not m < previous:
             break
         plan, delta, e, t = candidate, candidate_delta, e_new, t_new
-        maxima.append(m)
         passes += 1
+        if not m < min_ratio * previous:
+            break
     return CompensationResult(plan=plan, base=base, t=t, error_before=before,
                               error_after=e, max_errors=maxima, passes=passes,
                               seconds=time.perf_counter() - start)

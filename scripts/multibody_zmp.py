@@ -1,0 +1,126 @@
+"""Measure the multibody ZMP error of a gait plan and its exact compensation (issue 14).
+
+    python scripts/multibody_zmp.py [--scenario FILE] [--steps N] [--walk] [--out DIR]
+                                    [--quick]
+
+Prints and writes DIR/multibody_zmp.json: the multibody ZMP error (whole-robot ZMP of
+the plan's resolved motion minus the desired ZMP; max and RMS per axis) before and
+after compensation, the passes and how fast they converge, the planning cost with and
+without compensation, and with --walk the closed-loop walk's metrics without and with
+the compensated plan. DIR/multibody_zmp_error.png plots the error before and after.
+"""
+
+import argparse
+import copy
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from drake_walk.multibody_zmp import compensated_plan, error_statistics
+from drake_walk.planners import make_gait_plan
+from drake_walk.robot import make_humanoid_plant
+from drake_walk.scenario import load_scenario
+
+
+def plain_planning_seconds(scenario, repeats: int = 200) -> float:
+    start = time.perf_counter()
+    for _ in range(repeats):
+        make_gait_plan(scenario)
+    return (time.perf_counter() - start) / repeats
+
+
+def closed_loop(scenario, plan_override, out: Path) -> dict:
+    """The walk's metrics, with the walking diagram's plan replaced if given."""
+    import drake_walk.walking as walking
+
+    original = walking.make_gait_plan
+    if plan_override is not None:
+        walking.make_gait_plan = lambda scenario, steps=None: plan_override
+    try:
+        metrics = walking.run_walk(scenario, out, replay=False)
+    finally:
+        walking.make_gait_plan = original
+    keys = ("zmp_rms_error_m", "com_rms_error_m", "zmp_max_error_m", "com_max_error_m",
+            "steps_completed", "fell", "distance_travelled_m")
+    return {key: metrics[key] for key in keys}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default=None, help="scenario YAML (default: paper)")
+    parser.add_argument("--steps", type=int, default=None, help="override the steps")
+    parser.add_argument("--walk", action="store_true",
+                        help="also simulate the closed-loop walk without and with it")
+    parser.add_argument("--out", default="multibody_zmp", help="output folder")
+    parser.add_argument("--quick", action="store_true", help="a 2-step plan (for tests)")
+    args = parser.parse_args()
+    scenario = load_scenario(args.scenario)
+    if args.quick:
+        scenario.walk.steps = 2
+    elif args.steps is not None:
+        scenario.walk.steps = args.steps
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    footsteps, plan = make_gait_plan(scenario)
+    _, model = make_humanoid_plant()
+    result = compensated_plan(scenario, footsteps, plan, model=model)
+    plain = plain_planning_seconds(scenario)
+    maxima = result.max_errors
+    report = dict(
+        steps=scenario.walk.steps,
+        error_before_m=error_statistics(result.error_before),
+        error_after_m=error_statistics(result.error_after),
+        passes=result.passes,
+        max_error_per_evaluation_m=maxima,
+        reduction_per_pass=[b / a for a, b in zip(maxima, maxima[1:])],
+        com_change_max_m=np.abs(result.plan.com(result.t) - plan.com(result.t))
+        .max(axis=0)[:2].tolist(),
+        plain_planning_s=plain,
+        compensated_planning_s=result.seconds,
+        planning_cost_ratio=result.seconds / plain,
+    )
+    if args.walk and not args.quick:
+        report["walk_plain"] = closed_loop(copy.deepcopy(scenario), None, out / "walk_plain")
+        report["walk_compensated"] = closed_loop(
+            copy.deepcopy(scenario), (footsteps, result.plan), out / "walk_compensated")
+    (out / "multibody_zmp.json").write_text(json.dumps(report, indent=2))
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(10, 6))
+    for i, (ax, name) in enumerate(zip(axes, "xy")):
+        ax.plot(result.t, 1000 * result.error_before[:, i], lw=0.8, label="rolling-sphere plan")
+        ax.plot(result.t, 1000 * result.error_after[:, i], lw=0.8,
+                label=f"compensated ({result.passes} passes)")
+        ax.set_ylabel(f"{name} error [mm]")
+        ax.grid(True)
+    axes[0].legend()
+    axes[0].set_title("Multibody ZMP of the plan minus the desired ZMP")
+    axes[1].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(out / "multibody_zmp_error.png", dpi=100)
+
+    def mm(values):
+        return "[" + ", ".join(f"{1000 * v:.2f}" for v in values) + "] mm"
+
+    print(f"multibody ZMP error before: max {mm(report['error_before_m']['max'])}, RMS "
+          f"{mm(report['error_before_m']['rms'])}; after {result.passes} passes: max "
+          f"{mm(report['error_after_m']['max'])}, RMS {mm(report['error_after_m']['rms'])}")
+    print("max error per evaluation " + mm(maxima) + "; reduction per pass "
+          + ", ".join(f"{r:.3f}" for r in report["reduction_per_pass"]))
+    print(f"planning: plain {1e3 * plain:.3f} ms, compensated {result.seconds:.2f} s "
+          f"(x{report['planning_cost_ratio']:.0f})")
+    for key in ("walk_plain", "walk_compensated"):
+        if key in report:
+            w = report[key]
+            print(f"{key}: ZMP RMS {mm(w['zmp_rms_error_m'])}, CoM RMS "
+                  f"{mm(w['com_rms_error_m'])}, {w['steps_completed']} steps")
+    print(f"wrote {out}/multibody_zmp.json and multibody_zmp_error.png")
+
+
+if __name__ == "__main__":
+    main()
