@@ -11,6 +11,7 @@ the compensated plan. DIR/multibody_zmp_error.png plots the error before and aft
 """
 
 import argparse
+import bisect
 import copy
 import json
 import time
@@ -31,20 +32,71 @@ def plain_planning_seconds(scenario, repeats: int = 200) -> float:
     return (time.perf_counter() - start) / repeats
 
 
-def closed_loop(scenario, plan_override, out: Path) -> dict:
-    """The walk's metrics, with the walking diagram's plan replaced if given."""
-    import drake_walk.walking as walking
+def zmp_error_by_phase(log, footsteps) -> dict:
+    """Where the closed-loop ZMP error (measured - desired) comes from: per class of
+    samples, its share of the time and of the squared error per axis, and its RMS."""
+    t, support = log["t"], log["support"][:, 0]
+    error = log["zmp_measured"] - log["zmp_desired"]
+    finite = np.isfinite(error).all(axis=1)
+    liftoff = [step.liftoff_time for step in footsteps.steps]
+    touchdown = [step.touchdown_time for step in footsteps.steps]
+    classes = np.where(support != 0, "single support core", "stands and shifts").astype(object)
+    for up, down in zip(liftoff, touchdown):
+        classes[(t >= up) & (t < up + 0.1)] = "100 ms after liftoff"
+        classes[(t >= down - 0.1) & (t < down)] = "100 ms before touchdown"
+        classes[(t >= down) & (t < down + 0.2)] = "double support after touchdown"
+    total = np.sum(error[finite] ** 2, axis=0)
+    out = {}
+    for name in sorted(set(classes.tolist())):
+        mask = finite & (classes == name)
+        if mask.any():
+            out[name] = dict(time_fraction=float(mask.mean()),
+                             squared_error_share=(np.sum(error[mask] ** 2, axis=0)
+                                                  / total).tolist(),
+                             rms_m=np.sqrt(np.mean(error[mask] ** 2, axis=0)).tolist())
+    return out
 
-    original = walking.make_gait_plan
+
+def closed_loop(scenario, plan_override, out: Path, swing_sink: float = 0.0) -> dict:
+    """The walk's metrics, with the walking diagram's plan replaced if given.
+
+    swing_sink > 0 [m] is an experiment outside issue 14: each swing sole's reference
+    is raised by swing_sink * s(tau) (the quintic blend, 0 at liftoff, 1 at touchdown)
+    so that a robot sunk that much into the ground touches down at the end of the swing
+    rather than ~50 ms early while still descending.
+    """
+    import drake_walk.swing as swing
+    import drake_walk.walking as walking
+    from drake_walk.report import load_log
+
+    original_plan = walking.make_gait_plan
+    original_state_at = swing.SwingFootTrajectory.state_at
     if plan_override is not None:
         walking.make_gait_plan = lambda scenario, steps=None: plan_override
+    if swing_sink > 0:
+        def state_at(self, t):
+            state = original_state_at(self, t)
+            j = bisect.bisect_right(self._liftoff_list, float(t)) - 1
+            if j >= 0 and t < self._touchdown_list[j]:
+                duration = self._touchdown_list[j] - self._liftoff_list[j]
+                tau = min(max((t - self._liftoff_list[j]) / duration, 0.0), 1.0)
+                s = tau ** 3 * (10 - 15 * tau + 6 * tau * tau)
+                state.position[2] += swing_sink * s
+                state.velocity[2] += swing_sink * 30 * tau * tau * (1 - tau) ** 2 / duration
+            return state
+        swing.SwingFootTrajectory.state_at = state_at
     try:
         metrics = walking.run_walk(scenario, out, replay=False)
     finally:
-        walking.make_gait_plan = original
+        walking.make_gait_plan = original_plan
+        swing.SwingFootTrajectory.state_at = original_state_at
     keys = ("zmp_rms_error_m", "com_rms_error_m", "zmp_max_error_m", "com_max_error_m",
             "steps_completed", "fell", "distance_travelled_m")
-    return {key: metrics[key] for key in keys}
+    result = {key: metrics[key] for key in keys}
+    footsteps = (plan_override[0] if plan_override is not None
+                 else make_gait_plan(scenario)[0])
+    result["zmp_error_by_phase"] = zmp_error_by_phase(load_log(out), footsteps)
+    return result
 
 
 def main():
@@ -53,6 +105,8 @@ def main():
     parser.add_argument("--steps", type=int, default=None, help="override the steps")
     parser.add_argument("--walk", action="store_true",
                         help="also simulate the closed-loop walk without and with it")
+    parser.add_argument("--swing-sink", type=float, default=0.0,
+                        help="experiment: raise the swing soles' touchdown by this [m]")
     parser.add_argument("--out", default="multibody_zmp", help="output folder")
     parser.add_argument("--quick", action="store_true", help="a 2-step plan (for tests)")
     args = parser.parse_args()
@@ -83,9 +137,12 @@ def main():
         planning_cost_ratio=result.seconds / plain,
     )
     if args.walk and not args.quick:
-        report["walk_plain"] = closed_loop(copy.deepcopy(scenario), None, out / "walk_plain")
+        report["swing_sink_m"] = args.swing_sink
+        report["walk_plain"] = closed_loop(copy.deepcopy(scenario), None, out / "walk_plain",
+                                           args.swing_sink)
         report["walk_compensated"] = closed_loop(
-            copy.deepcopy(scenario), (footsteps, result.plan), out / "walk_compensated")
+            copy.deepcopy(scenario), (footsteps, result.plan), out / "walk_compensated",
+            args.swing_sink)
     (out / "multibody_zmp.json").write_text(json.dumps(report, indent=2))
 
     import matplotlib
@@ -119,6 +176,10 @@ def main():
             w = report[key]
             print(f"{key}: ZMP RMS {mm(w['zmp_rms_error_m'])}, CoM RMS "
                   f"{mm(w['com_rms_error_m'])}, {w['steps_completed']} steps")
+            for name, part in w["zmp_error_by_phase"].items():
+                share = ", ".join(f"{100 * v:.0f}%" for v in part["squared_error_share"])
+                print(f"    {name}: {100 * part['time_fraction']:.0f}% of the time, "
+                      f"{share} of the squared error, RMS {mm(part['rms_m'])}")
     print(f"wrote {out}/multibody_zmp.json and multibody_zmp_error.png")
 
 
