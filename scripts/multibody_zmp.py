@@ -57,6 +57,28 @@ def zmp_error_by_phase(log, footsteps) -> dict:
     return out
 
 
+def contact_force_check(log) -> dict:
+    """Independent check of the momentum ZMP on a simulated walk: the multibody ZMP of
+    the plant's true state (logged q, v; momentum rates by finite differences) against
+    the ZMP of the sole contact forces (ZmpEstimator), raw and averaged over 50 ms."""
+    from drake_walk.multibody_zmp import multibody_zmp_of_states
+
+    plant, _ = make_humanoid_plant()
+    t = log["t"]
+    zmp = multibody_zmp_of_states(plant, t, log["q"], log["v"])
+    contact = log["zmp_measured"]
+    kernel = np.ones(5) / 5
+
+    def smooth(x):
+        return np.column_stack([np.convolve(x[:, i], kernel, mode="same") for i in (0, 1)])
+
+    inside = (t > 0.1) & (t < t[-1] - 0.1) & np.isfinite(contact).all(axis=1)
+    return dict(raw=error_statistics((zmp - contact)[inside]),
+                averaged_50ms=error_statistics((smooth(zmp) - smooth(contact))[inside]),
+                contact_minus_desired=error_statistics(
+                    (contact - log["zmp_desired"])[inside]))
+
+
 def closed_loop(scenario, plan_override, out: Path, swing_sink: float = 0.0) -> dict:
     """The walk's metrics, with the walking diagram's plan replaced if given.
 
@@ -95,7 +117,9 @@ def closed_loop(scenario, plan_override, out: Path, swing_sink: float = 0.0) -> 
     result = {key: metrics[key] for key in keys}
     footsteps = (plan_override[0] if plan_override is not None
                  else make_gait_plan(scenario)[0])
-    result["zmp_error_by_phase"] = zmp_error_by_phase(load_log(out), footsteps)
+    log = load_log(out)
+    result["zmp_error_by_phase"] = zmp_error_by_phase(log, footsteps)
+    result["momentum_vs_contact_zmp_m"] = contact_force_check(log)
     return result
 
 
@@ -176,6 +200,11 @@ def main():
             w = report[key]
             print(f"{key}: ZMP RMS {mm(w['zmp_rms_error_m'])}, CoM RMS "
                   f"{mm(w['com_rms_error_m'])}, {w['steps_completed']} steps")
+            check = w["momentum_vs_contact_zmp_m"]
+            print(f"    momentum ZMP of the true state - contact-force ZMP: RMS "
+                  f"{mm(check['raw']['rms'])} raw, {mm(check['averaged_50ms']['rms'])} "
+                  f"averaged over 50 ms (contact ZMP - desired: RMS "
+                  f"{mm(check['contact_minus_desired']['rms'])})")
             for name, part in w["zmp_error_by_phase"].items():
                 share = ", ".join(f"{100 * v:.0f}%" for v in part["squared_error_share"])
                 print(f"    {name}: {100 * part['time_fraction']:.0f}% of the time, "
