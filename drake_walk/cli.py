@@ -66,11 +66,24 @@ def _run_plan(args) -> None:
 
     scenario = load_scenario(args.scenario, args.robot)
     arrays = write_plan(scenario, out_dir=args.out, steps=args.steps,
-                        periodic=args.periodic, dt=args.dt)
+                        periodic=args.periodic, dt=args.dt, multibody=args.multibody_zmp)
     omega_n = float(arrays["omega_n"])
     realised = (arrays["com_desired"][:, :2]
                 - arrays["com_acceleration_desired"][:, :2] / omega_n**2)
-    residual = abs(arrays["zmp_desired"] - realised).max()
+    # A compensated plan's CoM obeys its rolling-sphere ZMP (the desired one is the
+    # whole-body ZMP it should produce).
+    residual = abs(arrays.get("zmp_sphere", arrays["zmp_desired"]) - realised).max()
+    summary = arrays.get("multibody_zmp")
+    if summary is not None:
+        def mm(values):
+            return "[" + ", ".join(f"{1000 * v:.2f}" for v in values) + "] mm"
+
+        before, after = summary["error_before_m"], summary["error_after_m"]
+        print(f"plan: multibody ZMP error (x, y) before compensation: max "
+              f"{mm(before['max'])}, RMS {mm(before['rms'])}; after {summary['passes']} "
+              f"passes: max {mm(after['max'])}, RMS {mm(after['rms'])} "
+              f"({summary['seconds']:.1f} s; the plan written is "
+              f"{'compensated' if summary['compensated'] else 'not compensated'})")
     print(f"plan: {len(arrays['t'])} samples over {arrays['t'][-1]:.2f} s; "
           f"max |p_d - (c_d - cddot_d / omega_n^2)| = {residual:.2e} m; wrote {args.out}")
 
@@ -171,6 +184,9 @@ def _make_parser() -> argparse.ArgumentParser:
                       help="the paper's periodic solution, Eq. (4)-(13), from t = 0")
     plan.add_argument("--dt", type=_positive_float, default=0.005,
                       help="sample period [s] (default 0.005)")
+    plan.add_argument("--multibody-zmp", action="store_true",
+                      help="also report the plan's multibody ZMP error before and after "
+                           "compensation (always when planner.multibody_compensation)")
     plan.add_argument("--out", required=True, help="output folder")
     plan.set_defaults(run=_run_plan)
 

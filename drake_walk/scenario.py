@@ -52,6 +52,28 @@ class ControllerConfig:
 
 
 @dataclass
+class PlannerConfig:
+    """The gait planner: the closed-form ZMP/CoM plan of the footsteps (paper Sec. III).
+
+    With multibody_compensation the CoM is planned for the desired ZMP minus the
+    multibody ZMP error of the plan (the swing leg's and arms' momentum, which the
+    rolling sphere leaves out), iterated up to compensation_passes times; see
+    drake_walk.gait.zmp_compensation and drake_walk.apps.multibody_plan. Off by
+    default: on the bundled humanoid it puts the plan's whole-body ZMP within 1 mm of
+    the desired one, but the closed-loop walk's ZMP error does not improve (its
+    touchdowns are harder; see the README).
+    """
+
+    multibody_compensation: bool = False
+    compensation_passes: int = 4
+
+    def validate(self) -> None:
+        if not 0 <= self.compensation_passes <= 20:
+            raise InputError(f"planner.compensation_passes = {self.compensation_passes!r}"
+                             f": must be a whole number in [0, 20]")
+
+
+@dataclass
 class FootstepRow:
     """One explicit footstep: the swing foot's landing pose in world."""
 
@@ -157,6 +179,7 @@ class Scenario:
     gait: GaitParameters = field(default_factory=GaitParameters)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     walk: WalkConfig = field(default_factory=WalkConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     resolver: ResolverGains = field(default_factory=ResolverGains)
     dance: DanceConfig = field(default_factory=DanceConfig)
@@ -179,6 +202,7 @@ class Scenario:
         self.gait.validate()
         self.controller.validate()
         self.walk.validate()
+        self.planner.validate()
         robot = self.robot_description()
         if self.robot.servos is not None:
             self.robot.servos.validate("robot.servos")

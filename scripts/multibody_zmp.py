@@ -19,16 +19,19 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_walk.multibody_zmp import compensated_plan, error_statistics
-from drake_walk.planners import make_gait_plan
-from drake_walk.robot import make_humanoid_plant
+from drake_walk.apps.multibody_plan import compensated_plan
+from drake_walk.apps.planning import make_footstep_plan
+from drake_walk.gait import plan_zmp_and_com
+from drake_walk.kinematics import error_statistics, multibody_zmp_of_states
+from drake_walk.robots import make_robot_plant
 from drake_walk.scenario import load_scenario
 
 
 def plain_planning_seconds(scenario, repeats: int = 200) -> float:
+    """The plain plan's cost: the footsteps and their closed-form ZMP/CoM plan."""
     start = time.perf_counter()
     for _ in range(repeats):
-        make_gait_plan(scenario)
+        plan_zmp_and_com(make_footstep_plan(scenario), scenario.gait)
     return (time.perf_counter() - start) / repeats
 
 
@@ -57,13 +60,11 @@ def zmp_error_by_phase(log, footsteps) -> dict:
     return out
 
 
-def contact_force_check(log) -> dict:
+def contact_force_check(log, description) -> dict:
     """Independent check of the momentum ZMP on a simulated walk: the multibody ZMP of
     the plant's true state (logged q, v; momentum rates by finite differences) against
     the ZMP of the sole contact forces (ZmpEstimator), raw and averaged over 50 ms."""
-    from drake_walk.multibody_zmp import multibody_zmp_of_states
-
-    plant, _ = make_humanoid_plant()
+    plant, _ = make_robot_plant(description)
     t = log["t"]
     zmp = multibody_zmp_of_states(plant, t, log["q"], log["v"])
     contact = log["zmp_measured"]
@@ -79,22 +80,21 @@ def contact_force_check(log) -> dict:
                     (contact - log["zmp_desired"])[inside]))
 
 
-def closed_loop(scenario, plan_override, out: Path, swing_sink: float = 0.0) -> dict:
-    """The walk's metrics, with the walking diagram's plan replaced if given.
+def closed_loop(scenario, compensate: bool, out: Path, swing_sink: float = 0.0) -> dict:
+    """The walk's metrics, planned with or without planner.multibody_compensation.
 
     swing_sink > 0 [m] is an experiment outside issue 14: each swing sole's reference
     is raised by swing_sink * s(tau) (the quintic blend, 0 at liftoff, 1 at touchdown)
     so that a robot sunk that much into the ground touches down at the end of the swing
     rather than ~50 ms early while still descending.
     """
-    import drake_walk.swing as swing
-    import drake_walk.walking as walking
-    from drake_walk.report import load_log
+    from drake_walk.analysis import load_log
+    from drake_walk.apps.walk import run_walk
+    from drake_walk.gait import swing
 
-    original_plan = walking.make_gait_plan
+    scenario = copy.deepcopy(scenario)
+    scenario.planner.multibody_compensation = compensate
     original_state_at = swing.SwingFootTrajectory.state_at
-    if plan_override is not None:
-        walking.make_gait_plan = lambda scenario, steps=None: plan_override
     if swing_sink > 0:
         def state_at(self, t):
             state = original_state_at(self, t)
@@ -108,18 +108,16 @@ def closed_loop(scenario, plan_override, out: Path, swing_sink: float = 0.0) -> 
             return state
         swing.SwingFootTrajectory.state_at = state_at
     try:
-        metrics = walking.run_walk(scenario, out, replay=False)
+        metrics = run_walk(scenario, out, replay=False)
     finally:
-        walking.make_gait_plan = original_plan
         swing.SwingFootTrajectory.state_at = original_state_at
     keys = ("zmp_rms_error_m", "com_rms_error_m", "zmp_max_error_m", "com_max_error_m",
             "steps_completed", "fell", "distance_travelled_m")
     result = {key: metrics[key] for key in keys}
-    footsteps = (plan_override[0] if plan_override is not None
-                 else make_gait_plan(scenario)[0])
     log = load_log(out)
-    result["zmp_error_by_phase"] = zmp_error_by_phase(log, footsteps)
-    result["momentum_vs_contact_zmp_m"] = contact_force_check(log)
+    result["zmp_error_by_phase"] = zmp_error_by_phase(log, make_footstep_plan(scenario))
+    result["momentum_vs_contact_zmp_m"] = contact_force_check(
+        log, scenario.robot_description())
     return result
 
 
@@ -142,8 +140,9 @@ def main():
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    footsteps, plan = make_gait_plan(scenario)
-    _, model = make_humanoid_plant()
+    footsteps = make_footstep_plan(scenario)
+    plan = plan_zmp_and_com(footsteps, scenario.gait)
+    _, model = make_robot_plant(scenario.robot_description())
     result = compensated_plan(scenario, footsteps, plan, model=model)
     plain = plain_planning_seconds(scenario)
     maxima = result.max_errors
@@ -162,11 +161,10 @@ def main():
     )
     if args.walk and not args.quick:
         report["swing_sink_m"] = args.swing_sink
-        report["walk_plain"] = closed_loop(copy.deepcopy(scenario), None, out / "walk_plain",
+        report["walk_plain"] = closed_loop(scenario, False, out / "walk_plain",
                                            args.swing_sink)
-        report["walk_compensated"] = closed_loop(
-            copy.deepcopy(scenario), (footsteps, result.plan), out / "walk_compensated",
-            args.swing_sink)
+        report["walk_compensated"] = closed_loop(scenario, True, out / "walk_compensated",
+                                                 args.swing_sink)
     (out / "multibody_zmp.json").write_text(json.dumps(report, indent=2))
 
     import matplotlib

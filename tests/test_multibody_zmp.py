@@ -4,22 +4,24 @@ import numpy as np
 import pytest
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
 
-from drake_walk.com_plan import plan_zmp_and_com
-from drake_walk.footsteps import straight_walk, turning_walk
-from drake_walk.gait import GaitParameters
-from drake_walk.multibody_zmp import (
+from drake_walk.apps.multibody_plan import compensated_plan, phase_boundaries
+from drake_walk.apps.planning import make_gait_plan
+from drake_walk.gait import (
+    GaitParameters,
+    plan_zmp_and_com,
+    plan_with_zmp_offset,
+    straight_walk,
+    turning_walk,
+)
+from drake_walk.kinematics import (
     MomentumSamples,
     error_statistics,
-    multibody_zmp_of_plan,
     multibody_zmp_of_states,
-    phase_boundaries,
     piecewise_gradient,
     zmp_from_momentum,
 )
-from drake_walk.planners import make_gait_plan
-from drake_walk.robot import make_humanoid_plant, nominal_posture
 from drake_walk.scenario import Scenario
-from drake_walk.zmp_compensation import compensate_multibody_zmp, plan_with_zmp_offset
+from humanoid_model import make_humanoid_plant, nominal_posture
 
 
 @pytest.fixture(scope="module")
@@ -94,8 +96,7 @@ def test_multibody_zmp_matches_inverse_dynamics_on_a_swinging_motion(humanoid):
     """Arms and a leg swing, the pelvis sways: the momentum ZMP equals the ZMP of the
     ground wrench from inverse dynamics (analytic accelerations)."""
     plant, model, q0 = humanoid
-    joints = np.concatenate([model.limbs[name].v_indices
-                             for name in ("left_leg", "left_arm", "right_arm")])
+    joints = np.concatenate([limb.v_indices for limb in (model.legs[0], *model.arms)])
     amplitude = 0.3 * np.sin(np.arange(len(joints)) + 1.0)
     base = model.floating_v_indices()[3:]  # pelvis translation (orientation kept)
     base_q = model.floating_q_indices()[4:]
@@ -121,8 +122,8 @@ def test_multibody_zmp_matches_inverse_dynamics_on_a_swinging_motion(humanoid):
     check = np.array([_ground_wrench_zmp(plant, model, *s) for s in states[::50]])
     assert np.abs(zmp[::50] - check).max() < 2e-5  # 2.7 um measured
     # The motion does move the ZMP off the CoM by centimetres (the check is not empty).
-    com = np.array([model.plant.CalcCenterOfMassPositionInWorld(
-        _context_at(plant, qi)) for qi in q[::50]])
+    com = np.array([plant.CalcCenterOfMassPositionInWorld(_context_at(plant, qi))
+                    for qi in q[::50]])
     assert np.abs(check - com[:, :2]).max() > 0.01
 
 
@@ -208,12 +209,7 @@ def short_walk(humanoid):
 def test_compensation_puts_the_multibody_zmp_on_the_desired_zmp(humanoid, short_walk):
     _, model, _ = humanoid
     scenario, footsteps, base = short_walk
-
-    def error(plan):
-        t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, plan, model=model)
-        return t, zmp - plan.zmp(t)
-
-    result = compensate_multibody_zmp(base, error, max_passes=3)
+    result = compensated_plan(scenario, footsteps, base, model=model, max_passes=3)
     before = error_statistics(result.error_before)
     after = error_statistics(result.error_after)
     # The rolling-sphere plan is off by centimetres (the swing leg's momentum) ...
@@ -234,8 +230,8 @@ def test_multibody_zmp_of_the_true_state_matches_the_contact_force_zmp():
     """Independent check on a simulated walk: the momentum ZMP of the plant's true state
     and the ZMP of the sole contact forces (ZmpEstimator) agree to a few millimetres
     once both are averaged over 50 ms (contact impacts are not resolved at 10 ms)."""
-    from drake_walk.run_output import simulate
-    from drake_walk.walking import build_walk_diagram, fall_monitor
+    from drake_walk.apps.simulation import simulate
+    from drake_walk.apps.walk import build_walk_diagram, fall_monitor
 
     scenario = Scenario()
     scenario.walk.steps = 3

@@ -77,3 +77,22 @@ def plot_top_view(path, footsteps, zmp, com, sole_sizes, zmp_measured=None,
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plot_multibody_zmp_error(path, t, error_before, error_after, passes: int, title=""):
+    """x and y of the multibody ZMP error of a plan (its whole-body ZMP minus the
+    desired ZMP) [mm] against time, before and after compensation."""
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for i, (ax, axis_name) in enumerate(zip(axes, "xy")):
+        ax.plot(t, 1000 * error_before[:, i], color="tab:red", lw=0.8,
+                label="rolling-sphere plan")
+        ax.plot(t, 1000 * error_after[:, i], color="tab:blue", lw=0.8,
+                label=f"compensated ({passes} passes)")
+        ax.set_ylabel(f"{axis_name} error [mm]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", ncol=2, fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

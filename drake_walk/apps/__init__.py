@@ -6,6 +6,8 @@
 - `iss`: the input-to-state stability study of Sec. V (`run_iss`, `run_iss_map`).
 - `plan`: `write_plan` and `build_planning_diagram` (`drake-walk plan`).
 - `planning`: `make_gait_plan`, a scenario's footsteps and their ZMP/CoM plan.
+- `multibody_plan`: the multibody ZMP of a gait plan (the resolver fed the plan) and
+  the plan compensated for it (`multibody_zmp_of_plan`, `compensated_plan`).
 - `diagrams`: `write_all_diagrams` (`drake-walk diagrams`).
 - `simulation`: loggers, `simulate`, the Meshcat replay and graph export.
 """

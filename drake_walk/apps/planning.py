@@ -1,4 +1,5 @@
-"""A scenario's gait plan: its footsteps and their exact ZMP and CoM plan."""
+"""A scenario's gait plan: its footsteps and their exact ZMP and CoM plan (compensated
+for the robot's multibody ZMP error when the scenario's planner says so)."""
 
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
 from drake_walk.gait.footsteps import (
@@ -34,6 +35,13 @@ def make_footstep_plan(scenario: Scenario, steps: int | None = None) -> Footstep
 
 def make_gait_plan(scenario: Scenario, steps: int | None = None
                    ) -> tuple[FootstepPlan, ZmpComPlan]:
-    """The footstep plan and its exact ZMP/CoM plan."""
+    """The footstep plan and its exact ZMP/CoM plan; with planner.multibody_compensation
+    the CoM plan is compensated for the multibody ZMP error (a CompensatedPlan, see
+    `drake_walk.apps.multibody_plan.compensated_plan`; it costs seconds, not ms)."""
     footsteps = make_footstep_plan(scenario, steps)
-    return footsteps, plan_zmp_and_com(footsteps, scenario.gait)
+    plan = plan_zmp_and_com(footsteps, scenario.gait)
+    if scenario.planner.multibody_compensation:
+        from drake_walk.apps.multibody_plan import compensated_plan
+
+        plan = compensated_plan(scenario, footsteps, plan).plan
+    return footsteps, plan

@@ -12,6 +12,9 @@
   rest: `plan_zmp_and_com` -> `ZmpComPlan`.
 - `swing`: swing-foot trajectories: `SwingFootTrajectory`, `swing_trajectories`,
   `foot_state`.
+- `zmp_compensation`: the same plan for the desired ZMP plus a piecewise-linear offset
+  (`plan_with_zmp_offset` -> `CompensatedPlan`), and the iteration that cancels a
+  multibody ZMP error with it (`compensate_multibody_zmp` -> `CompensationResult`).
 """
 
 from drake_walk.gait.com_plan import PlanSample, ZmpComPlan, plan_zmp_and_com
@@ -42,6 +45,12 @@ from drake_walk.gait.swing import (
     foot_state,
     swing_trajectories,
 )
+from drake_walk.gait.zmp_compensation import (
+    CompensatedPlan,
+    CompensationResult,
+    compensate_multibody_zmp,
+    plan_with_zmp_offset,
+)
 
 __all__ = [
     "PlanSample", "ZmpComPlan", "plan_zmp_and_com", "Footstep", "FootstepPlan",
@@ -49,5 +58,6 @@ __all__ = [
     "sideways_walk", "straight_walk", "turning_walk", "GRAVITY", "GaitParameters",
     "natural_frequency", "PeriodicSample", "lateral_offset", "periodic_footsteps",
     "periodic_reference", "sagittal_offset", "FootSample", "FootState",
-    "SwingFootTrajectory", "foot_state", "swing_trajectories",
+    "SwingFootTrajectory", "foot_state", "swing_trajectories", "CompensatedPlan",
+    "CompensationResult", "compensate_multibody_zmp", "plan_with_zmp_offset",
 ]

@@ -11,6 +11,9 @@
 - `rotations`: `rotation_error` (world-frame rotation vectors).
 - `resolver_gains`: `ResolverGains`, the closed-loop kinematics gains (a scenario
   section).
+- `multibody_zmp`: the flat-ground ZMP of a sampled whole-body motion from Drake's
+  spatial momentum (`multibody_zmp_of_states`, `momentum_samples`,
+  `zmp_from_momentum`, `velocities_from_positions`, `error_statistics`).
 """
 
 from drake_walk.kinematics.com_jacobian import (
@@ -26,6 +29,15 @@ from drake_walk.kinematics.com_jacobian import (
     damped_solve,
     resolve,
 )
+from drake_walk.kinematics.multibody_zmp import (
+    MomentumSamples,
+    error_statistics,
+    momentum_samples,
+    multibody_zmp_of_states,
+    piecewise_gradient,
+    velocities_from_positions,
+    zmp_from_momentum,
+)
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.kinematics.rotations import rotation_error, rotation_error_fast
@@ -34,5 +46,7 @@ __all__ = [
     "BodyKinematics", "JointVelocity", "LimbKinematics", "LimbVelocity", "Resolution",
     "body_kinematics", "com_jacobian_with_embedded_motion", "com_velocity_whole_body",
     "damped_inverse", "damped_solve", "resolve", "PlantedLegResolver", "ResolverGains",
-    "rotation_error", "rotation_error_fast",
+    "rotation_error", "rotation_error_fast", "MomentumSamples", "error_statistics",
+    "momentum_samples", "multibody_zmp_of_states", "piecewise_gradient",
+    "velocities_from_positions", "zmp_from_momentum",
 ]

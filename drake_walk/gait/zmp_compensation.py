@@ -38,8 +38,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_walk.com_plan import PlanSample, ZmpComPlan
-from drake_walk.footsteps import PhaseKind
+from drake_walk.gait.com_plan import PlanSample, ZmpComPlan
+from drake_walk.gait.footsteps import PhaseKind
 
 _STANDS = (PhaseKind.INITIAL_STAND, PhaseKind.FINAL_STAND)
 
