@@ -254,3 +254,70 @@ def test_multibody_zmp_of_the_true_state_matches_the_contact_force_zmp():
     rms = np.sqrt(np.mean(difference ** 2, axis=0))
     assert rms.max() < 3e-3
     assert np.sqrt(np.mean(signal ** 2, axis=0)).min() > 3 * rms.max()
+
+
+# ----- the scenario option and drake-walk plan -----------------------------------------
+
+
+def test_the_planner_section_is_off_by_default_and_loads_from_yaml(tmp_path):
+    from drake_walk.errors import InputError
+    from drake_walk.scenario import load_scenario
+
+    assert Scenario().planner.multibody_compensation is False
+    path = tmp_path / "compensated.yaml"
+    path.write_text("planner:\n  multibody_compensation: true\n  compensation_passes: 2\n")
+    scenario = load_scenario(path)
+    assert scenario.planner.multibody_compensation is True
+    assert scenario.planner.compensation_passes == 2
+    path.write_text("planner:\n  compensation_passes: -1\n")
+    with pytest.raises(InputError, match="planner.compensation_passes"):
+        load_scenario(path)
+    path.write_text("planner:\n  multibody_compensaton: true\n")
+    with pytest.raises(InputError, match="multibody_compensaton"):
+        load_scenario(path)
+
+
+def test_drake_walk_plan_reports_and_writes_the_multibody_zmp_error(tmp_path, capsys):
+    import json
+
+    from drake_walk.cli import main
+
+    scenario = tmp_path / "compensated.yaml"
+    scenario.write_text("planner:\n  multibody_compensation: true\n")
+    out = tmp_path / "plan"
+    assert main(["plan", "--scenario", str(scenario), "--steps", "2",
+                 "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "multibody ZMP error (x, y) before compensation" in printed
+    assert "the plan written is compensated" in printed
+    summary = json.loads((out / "multibody_zmp.json").read_text())
+    assert max(summary["error_before_m"]["max"]) > 0.01
+    assert max(summary["error_after_m"]["max"]) < 2e-3
+    assert summary["compensated"] and summary["passes"] >= 2
+    arrays = np.load(out / "plan.npz")
+    # The CoM written obeys the sphere ZMP; the desired ZMP is the whole-body one.
+    realised = (arrays["com_desired"][:, :2]
+                - arrays["com_acceleration_desired"][:, :2] / arrays["omega_n"] ** 2)
+    assert np.abs(arrays["zmp_sphere"] - realised).max() < 1e-9
+    assert np.abs(arrays["zmp_sphere"] - arrays["zmp_desired"]).max() > 5e-3
+    assert (out / "multibody_zmp_error.png").stat().st_size > 0
+    # Without the option (and without --multibody-zmp) the plan is the plain one.
+    plain = tmp_path / "plain"
+    assert main(["plan", "--steps", "2", "--out", str(plain)]) == 0
+    assert not (plain / "multibody_zmp.json").exists()
+    assert "zmp_sphere" not in np.load(plain / "plan.npz").files
+
+
+@pytest.mark.slow
+def test_a_walk_with_the_compensated_plan_completes(tmp_path):
+    """planner.multibody_compensation reaches the walking diagram: its planners replay
+    the compensated plan, and a 3-step walk on it lands every step."""
+    from drake_walk.apps.walk import build_walk_diagram, run_walk
+    from drake_walk.gait import CompensatedPlan
+
+    scenario = Scenario()
+    scenario.walk.steps = 3
+    scenario.planner.multibody_compensation = True
+    assert isinstance(build_walk_diagram(scenario).plan, CompensatedPlan)
+    metrics = run_walk(scenario, tmp_path / "walk", replay=False)
+    assert not metrics["fell"] and metrics["steps_completed"] == 3
