@@ -73,6 +73,16 @@ class PushConfig:
 
 
 @dataclass
+class WalkCommand:
+    """A walk command from `time` on, held until the next one (path frame)."""
+
+    time: float = 0.0  # [s]
+    forward: float = 0.0  # [m/s]
+    lateral: float = 0.0  # [m/s], > 0 to the left
+    yaw_rate: float = 0.0  # [rad/s], > 0 turns left
+
+
+@dataclass
 class WalkConfig:
     """The footstep plan: generated (straight, turning, sideways) or listed."""
 
@@ -88,6 +98,10 @@ class WalkConfig:
     # When not empty, these footsteps replace the generated ones.
     footsteps: list[FootstepRow] = field(default_factory=list)
     push: PushConfig = field(default_factory=PushConfig)
+    # When not empty, the robot is steered by these commands (times increasing) and
+    # its footsteps are made online; the run ends 3 step periods + final_standing_time
+    # after the last command.
+    commands: list[WalkCommand] = field(default_factory=list)
 
     def validate(self) -> None:
         if self.steps < 0:
@@ -113,6 +127,20 @@ class WalkConfig:
                     raise InputError(
                         f"walk.footsteps[{i}].{name} = {getattr(row, name)!r}: must "
                         f"be a finite number")
+        for i, command in enumerate(self.commands):
+            for name in ("time", "forward", "lateral", "yaw_rate"):
+                if not math.isfinite(getattr(command, name)):
+                    raise InputError(
+                        f"walk.commands[{i}].{name} = {getattr(command, name)!r}: must "
+                        f"be a finite number")
+            if command.time < 0:
+                raise InputError(f"walk.commands[{i}].time = {command.time!r}: must be "
+                                 f">= 0 s")
+            if i and command.time <= self.commands[i - 1].time:
+                raise InputError(
+                    f"walk.commands[{i}].time = {command.time!r}: must be after "
+                    f"walk.commands[{i - 1}].time = {self.commands[i - 1].time!r} s "
+                    f"(times in increasing order)")
 
 
 @dataclass

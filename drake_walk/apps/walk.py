@@ -16,6 +16,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_walk.analysis import save_log, true_com, write_report
+from drake_walk.apps.commanded_walk import add_commanded_planner, commanded_log
 from drake_walk.apps.planning import make_gait_plan
 from drake_walk.apps.simulation import (
     add_loggers,
@@ -68,14 +69,23 @@ class WalkDiagram:
     initial_q: np.ndarray
     loggers: dict
     duration: float
+    commanded: object = None  # apps.commanded_walk.CommandedPlanner, if steered
 
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
-                       feedforward_only: bool = False, meshcat=None) -> WalkDiagram:
-    """The walking diagram for the scenario's footstep plan (`steps` overrides)."""
-    footsteps, plan = make_gait_plan(scenario, steps)
+                       feedforward_only: bool = False, meshcat=None,
+                       walk_command_source=None) -> WalkDiagram:
+    """The walking diagram for the scenario's footstep plan (`steps` overrides), or,
+    with walk.commands or a walk_command_source(builder) -> port, steered by commands."""
     gait = scenario.gait
     builder = DiagramBuilder()
+    commanded = None
+    if scenario.walk.commands or walk_command_source is not None:
+        # One online planner stands in for the three fixed-plan planners (issue 11).
+        commanded = add_commanded_planner(builder, scenario, walk_command_source)
+        footsteps, plan = commanded.footsteps, commanded.plan
+    else:
+        footsteps, plan = make_gait_plan(scenario, steps)
     description = scenario.robot_description()
     sim = add_simulated_robot(builder, scenario, description)
     plant = sim.plant
@@ -83,10 +93,13 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     _, model = make_robot_plant(description)
     q0 = nominal_posture(model, gait.com_height, gait.half_step_width)
 
-    zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
-    com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
-    foot_planner = builder.AddNamedSystem(
-        "swing_foot_planner", SwingFootPlanner(footsteps, scenario.walk.step_height))
+    if commanded is not None:
+        zmp_planner = com_planner = foot_planner = commanded.planner
+    else:
+        zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
+        com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
+        foot_planner = builder.AddNamedSystem(
+            "swing_foot_planner", SwingFootPlanner(footsteps, scenario.walk.step_height))
     gains = scenario.controller
     controller = builder.AddNamedSystem("walking_controller", WalkingController(
         [0.0, 0.0] if feedforward_only else gains.k_p,
@@ -180,13 +193,15 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "support": zmp_planner.GetOutputPort("support_phase"),
         "non_sole_contacts": contact_monitor.GetOutputPort("non_sole_contacts"),
         "resolver_damping": resolver.GetOutputPort("damping"),
+        **(commanded.log_ports() if commanded is not None else {}),
     })
     add_replay_visualization(builder, meshcat)
     diagram = builder.Build()
     diagram.set_name("walk_feedforward_only" if feedforward_only else "walk")
     return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
-                       duration=plan.duration)
+                       duration=commanded.duration if commanded else plan.duration,
+                       commanded=commanded)
 
 
 def fall_monitor(walk: WalkDiagram):
@@ -247,6 +262,8 @@ def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk))
     log = walk_log(walk, run, scenario, feedforward_only)
+    if walk.commanded is not None:
+        log.update(commanded_log(run, walk.footsteps))
     with atomic_output_dir(out_dir) as staging:
         save_log(staging, log)
         metrics = write_report(log, staging)

@@ -16,7 +16,7 @@ class GaitParameters:
     step_period: float = 1.0  # T [s]
     double_support_change_time: float = 0.1  # t_d [s]
     half_step_width: float = 0.09  # A [m]
-    half_step_length: float = 0.1  # B [m]
+    half_step_length: float = 0.1  # B [m]; < 0 walks backwards
     com_height: float = 0.687  # c_z [m]
 
     def validate(self) -> None:
@@ -31,9 +31,11 @@ class GaitParameters:
         if not (math.isfinite(self.half_step_width) and self.half_step_width >= 0):
             raise InputError(
                 f"gait.half_step_width = {self.half_step_width!r}: must be a finite number >= 0 m")
-        if not (math.isfinite(self.half_step_length) and self.half_step_length >= 0):
+        # B < 0 walks backwards: the plan (com_plan) is exact for any footsteps.
+        if not math.isfinite(self.half_step_length):
             raise InputError(
-                f"gait.half_step_length = {self.half_step_length!r}: must be a finite number >= 0 m")
+                f"gait.half_step_length = {self.half_step_length!r}: must be a finite "
+                f"number [m] (< 0 walks backwards)")
         if not (math.isfinite(self.com_height) and self.com_height > 0):
             raise InputError(f"gait.com_height = {self.com_height!r}: must be a finite number > 0 m")
 
