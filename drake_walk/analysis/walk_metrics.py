@@ -7,6 +7,7 @@ from drake_walk.analysis.plots import (
     plot_zmp_com_against_time,
     sole_corners,
 )
+from drake_walk.analysis.command_metrics import command_metrics
 from drake_walk.gait.footsteps import SupportPhase
 from drake_walk.robots import make_robot_plant
 from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE
@@ -133,7 +134,7 @@ def walk_metrics(log: dict, description) -> dict:
         if np.hypot(*(soles[int(side)][after, :2] - (x, y))) > FOOTSTEP_TOLERANCE:
             break
         completed += 1
-    return {
+    metrics = {
         "steps_planned": int(len(touchdowns)),
         "steps_completed": completed,
         "fell": fell,
@@ -154,6 +155,10 @@ def walk_metrics(log: dict, description) -> dict:
         "distance_travelled_m": float(np.linalg.norm(com[-1, :2] - com[0, :2])),
         "feedforward_only": bool(log["feedforward_only"]),
     }
+    if "reference_pose" in log:  # steered by commands (issue 11)
+        body_center_x = robot.floating_q_indices()[4]
+        metrics.update(command_metrics(log, q[:, body_center_x:body_center_x + 2]))
+    return metrics
 
 
 def write_walk_plots(log: dict, folder, description) -> None:

@@ -100,6 +100,8 @@ def commanded_log(run, footsteps: FootstepPlan) -> dict:
     return dict(
         footsteps=np.array(initial + [tuple(r) for r in rows], dtype=float).reshape(-1, 4),
         touchdown_times=np.array(touchdowns, dtype=float),
+        liftoff_times=np.array(touchdowns, dtype=float) - (
+            footsteps.step_period - 2 * footsteps.double_support_change_time),
         walk_command=run.signals["walk_command"],
         walk_command_applied=run.signals["walk_command_applied"],
         reference_pose=run.signals["reference_pose"],

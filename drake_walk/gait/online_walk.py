@@ -103,6 +103,8 @@ def standing_piece(left, right, gait: GaitParameters,
 
 def is_standing(piece: WalkPiece, t: float) -> bool:
     """Whether the piece is at rest for good at t (no step ahead)."""
+    if not piece.footsteps.steps:
+        return True  # a plan without steps is at rest throughout
     return piece.next_replan_time is None and t >= piece.rest_time
 
 
