@@ -108,6 +108,18 @@ def _run_walk(args) -> None:
           f"wrote {args.out}")
 
 
+def _run_steer(args) -> None:
+    from drake_walk.apps.steer import run_steer
+    from drake_walk.scenario import load_scenario
+
+    metrics = run_steer(load_scenario(args.scenario), out_dir=args.out,
+                        duration=args.duration)
+    if metrics is not None:
+        print(f"steer: {metrics['steps_completed']} steps, "
+              f"{'FELL' if metrics['fell'] else 'no fall'}; "
+              f"{metrics['sim_time_s']:.1f} s; wrote {args.out}")
+
+
 def _run_iss(args) -> None:
     from drake_walk.apps.iss import run_iss, run_iss_map
 
@@ -185,6 +197,16 @@ def _make_parser() -> argparse.ArgumentParser:
                       help="skip the Meshcat recording (replay.html)")
     walk.add_argument("--out", required=True, help="output folder")
     walk.set_defaults(run=_run_walk)
+
+    steer = commands.add_parser(
+        "steer", help="walk live from a Meshcat browser (sliders, arrows, Space stops), "
+                      "at real-time rate")
+    steer.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    steer.add_argument("--duration", type=_positive_float,
+                       help="end the run after this long [s] (default: at Ctrl-C)")
+    steer.add_argument("--out", help="output folder for the log, metrics and replay "
+                                     "(default: none written)")
+    steer.set_defaults(run=_run_steer)
 
     iss = commands.add_parser(
         "iss", help="the walking controller around the rolling-sphere model (Sec. V)")

@@ -1,0 +1,107 @@
+"""`drake-walk steer`: walk the robot live from a Meshcat browser, at real-time rate.
+
+The walking diagram of `drake-walk walk` with the commanded footstep planner fed by
+Meshcat sliders (forward, lateral, yaw rate; arrow keys and A / D move them, Space
+stops). With --duration the run ends by itself; otherwise it runs until Ctrl-C. With an
+output folder it writes the same log, metrics, plots and replay as `walk`.
+"""
+
+import copy
+import sys
+import time
+
+from pydrake.geometry import StartMeshcat
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+
+from drake_walk.analysis import save_log, write_report
+from drake_walk.apps.commanded_walk import commanded_log, step_limits
+from drake_walk.apps.simulation import SimulationRun, write_replay
+from drake_walk.apps.walk import build_walk_diagram, fall_monitor, walk_log
+from drake_walk.output import atomic_output_dir
+from drake_walk.scenario import Scenario
+from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
+
+# The simulator advances in slices this long, so Ctrl-C and the end of a --duration
+# are honoured promptly.
+SLICE = 0.1  # [s]
+
+
+def build_steer_diagram(scenario: Scenario, meshcat):
+    """The walking diagram steered from `meshcat`; returns (WalkDiagram, command)."""
+    scenario = copy.deepcopy(scenario)
+    scenario.walk.commands = []  # the sliders steer
+    bounds = step_limits(scenario).command_bounds(scenario.gait.step_period)
+    holder = {}
+
+    def source(builder):
+        holder["command"] = builder.AddNamedSystem(
+            "meshcat_walk_command", MeshcatWalkCommand(meshcat, bounds))
+        return holder["command"].get_output_port()
+
+    walk = build_walk_diagram(scenario, meshcat=meshcat, walk_command_source=source)
+    return walk, holder["command"]
+
+
+def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
+              meshcat=None, realtime_rate: float = 1.0, on_slice=None) -> dict | None:
+    """Runs the steered walk (see the module docstring); returns the metrics if
+    out_dir is given. on_slice(simulator, time), if given, is called after each slice
+    (a test sets the sliders there)."""
+    meshcat = meshcat if meshcat is not None else StartMeshcat()
+    walk, command = build_steer_diagram(scenario, meshcat)
+    simulator = Simulator(walk.diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    simulator.set_target_realtime_rate(realtime_rate)
+    root = simulator.get_mutable_context()
+    walk.plant.SetPositions(walk.plant.GetMyMutableContextFromRoot(root), walk.initial_q)
+    simulator.set_monitor(fall_monitor(walk))
+    print(f"steer: open {meshcat.web_url()} ; arrows go and turn, A / D step sideways, "
+          f"Space stops" + ("" if duration else "; Ctrl-C ends the run"), file=sys.stderr)
+    meshcat.StartRecording()
+    simulator.Initialize()
+    start = time.perf_counter()
+    fell = False
+    try:
+        while duration is None or root.get_time() < duration - 1e-9:
+            target = root.get_time() + SLICE
+            if duration is not None:
+                target = min(target, duration)
+            status = simulator.AdvanceTo(target)
+            if status.reason() == status.ReturnReason.kReachedTerminationCondition:
+                fell = True
+                break
+            if on_slice is not None:
+                on_slice(simulator, root.get_time())
+    except KeyboardInterrupt:
+        pass
+    wall = time.perf_counter() - start
+    meshcat.StopRecording()
+    command.remove_controls()
+    if out_dir is None:
+        return None
+    meshcat.PublishRecording()
+    run = _collect(walk.loggers, root, wall)
+    # The run lasted as long as asked (or until Ctrl-C): only a fall ends it early.
+    walk.duration = duration if (fell and duration) else run.sim_time_s
+    log = walk_log(walk, run, scenario, feedforward_only=False)
+    log.update(commanded_log(run, walk.footsteps))
+    with atomic_output_dir(out_dir) as staging:
+        save_log(staging, log)
+        metrics = write_report(log, staging)
+        write_replay(meshcat, staging / "replay.html")
+    return metrics
+
+
+def _collect(loggers: dict, root, wall: float) -> SimulationRun:
+    signals, times = {}, None
+    for name, logger in loggers.items():
+        log = logger.FindLog(root)
+        signals[name] = log.data().T.copy()
+        if times is None or len(log.sample_times()) < len(times):
+            times = log.sample_times().copy()
+    n = len(times)
+    return SimulationRun(times=times, signals={k: v[:n] for k, v in signals.items()},
+                         sim_time_s=float(root.get_time()), wall_time_s=wall)
+
+
+__all__ = ["build_steer_diagram", "run_steer"]
