@@ -12,6 +12,13 @@
   rest: `plan_zmp_and_com` -> `ZmpComPlan`.
 - `swing`: swing-foot trajectories: `SwingFootTrajectory`, `swing_trajectories`,
   `foot_state`.
+- `replanning`: the exact ZMP/CoM of new footsteps from the CoM state of the old plan
+  (the ZMP offset in the support sole as the freedom): `replan_zmp_and_com` -> `Replan`,
+  `continuity_jump`.
+- `online_footsteps`: footsteps from a walk command (forward, lateral, yaw rate):
+  `StepLimits`, `steps_ahead`, `integrate_pose`.
+- `online_walk`: a walk made online, piece by piece: `OnlineWalkState`,
+  `initial_walk_state`, `advance_walk`, `replan_walk`, `start_walk`, `WalkPiece`.
 """
 
 from drake_walk.gait.com_plan import PlanSample, ZmpComPlan, plan_zmp_and_com
@@ -27,6 +34,15 @@ from drake_walk.gait.footsteps import (
     straight_walk,
     turning_walk,
 )
+from drake_walk.gait.online_footsteps import StepLimits, integrate_pose, steps_ahead
+from drake_walk.gait.online_walk import (
+    OnlineWalkState,
+    WalkPiece,
+    advance_walk,
+    initial_walk_state,
+    replan_walk,
+    start_walk,
+)
 from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
 from drake_walk.gait.periodic import (
     PeriodicSample,
@@ -35,6 +51,7 @@ from drake_walk.gait.periodic import (
     periodic_reference,
     sagittal_offset,
 )
+from drake_walk.gait.replanning import Replan, continuity_jump, replan_zmp_and_com
 from drake_walk.gait.swing import (
     FootSample,
     FootState,
@@ -50,4 +67,7 @@ __all__ = [
     "natural_frequency", "PeriodicSample", "lateral_offset", "periodic_footsteps",
     "periodic_reference", "sagittal_offset", "FootSample", "FootState",
     "SwingFootTrajectory", "foot_state", "swing_trajectories",
+    "Replan", "continuity_jump", "replan_zmp_and_com", "StepLimits", "integrate_pose",
+    "steps_ahead", "OnlineWalkState", "WalkPiece", "advance_walk", "initial_walk_state",
+    "replan_walk", "start_walk",
 ]

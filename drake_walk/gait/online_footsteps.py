@@ -57,15 +57,17 @@ def integrate_pose(pose, command, duration: float) -> np.ndarray:
 
 def sole_corners_in(frame_pose, pose, length: float, width: float) -> np.ndarray:
     """The 4 corners (4, 2) of a sole rectangle at `pose`, in the frame `frame_pose`."""
-    x, y, th = pose
-    c, s = math.cos(th), math.sin(th)
-    half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
-    world = np.array([x, y]) + half @ np.array([[c, s], [-s, c]])
-    fx, fy, fth = frame_pose
+    # Scalar math: four corners are cheaper in Python floats than in numpy calls
+    # (this runs a few times per replan).
+    x, y, th = (float(v) for v in pose)
+    fx, fy, fth = (float(v) for v in frame_pose)
+    c, s = math.cos(th - fth), math.sin(th - fth)
     cf, sf = math.cos(fth), math.sin(fth)
-    offset = world - [fx, fy]
-    return np.column_stack([cf * offset[:, 0] + sf * offset[:, 1],
-                            -sf * offset[:, 0] + cf * offset[:, 1]])
+    dx, dy = x - fx, y - fy
+    ox, oy = cf * dx + sf * dy, -sf * dx + cf * dy  # the sole center in the frame
+    hl, hw = 0.5 * length, 0.5 * width
+    return np.array([[ox + c * u - s * v, oy + s * u + c * v]
+                     for u, v in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw))])
 
 
 @dataclass(frozen=True)

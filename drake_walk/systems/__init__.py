@@ -5,6 +5,11 @@ Planners (time-driven, over an exact `drake_walk.gait.ZmpComPlan`):
 - `ComPlanner`: com_desired, com_velocity_desired, com_acceleration_desired.
 - `SwingFootPlanner`: each sole's pose and velocity, body_orientation_desired.
 
+A planner steered by a walk command (it has the three planners' output ports):
+- `CommandedFootstepPlanner`: footsteps a few steps ahead from `walk_command`, the
+  exact ZMP/CoM replanned at each liftoff, the swing feet; `ScriptedWalkCommand` and
+  `MeshcatWalkCommand` (sliders and keys) feed it.
+
 Controller and resolver:
 - `WalkingController`: Eq. (31), com_velocity_command from the CoM and ZMP errors.
 - `KinematicResolver`: Eq. (14)-(27), joint servo commands from the CoM velocity
@@ -25,12 +30,15 @@ Each system's docstring lists its ports, their units and the paper's equations.
 from drake_walk.systems.arm_dance_source import ArmDanceSource
 from drake_walk.systems.body_push import BodyPush
 from drake_walk.systems.com_estimator import ComEstimator
+from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
 from drake_walk.systems.com_planner import ComPlanner
 from drake_walk.systems.com_regulator import ComRegulator
 from drake_walk.systems.fixed_legs_command import FixedLegsCommand
 from drake_walk.systems.footstep_zmp_planner import FootstepZmpPlanner
 from drake_walk.systems.ground_contact_monitor import GroundContactMonitor
 from drake_walk.systems.kinematic_resolver import KinematicResolver
+from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
+from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner
 from drake_walk.systems.walking_controller import WalkingController
@@ -46,5 +54,5 @@ __all__ = [
     "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor",
     "KinematicResolver", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
-    "ZmpFilter",
+    "ZmpFilter", "CommandedFootstepPlanner", "MeshcatWalkCommand", "ScriptedWalkCommand",
 ]
