@@ -128,7 +128,6 @@ BAD_FIELDS = {
     "A infinite": ("gait:\n  half_step_width: .inf\n", "gait.half_step_width"),
     "B infinite": ("gait:\n  half_step_length: .inf\n", "gait.half_step_length"),
     "A negative": ("gait:\n  half_step_width: -0.01\n", "gait.half_step_width"),
-    "B negative": ("gait:\n  half_step_length: -0.01\n", "gait.half_step_length"),
     "k_p one gain": ("controller:\n  k_p: [3.0]\n", "controller.k_p"),
     "unknown top-level": ("gaits:\n  step_period: 1.0\n", "gaits"),
     "unknown nested": ("gait:\n  step_periods: 1.0\n", "gait.step_periods"),
@@ -153,6 +152,12 @@ def test_bad_input_names_the_field(tmp_path, text, field):
     message = str(error.value)
     assert field in message
     assert "\n" not in message  # the CLI prints it as one line
+
+
+def test_a_negative_half_step_length_walks_backwards(tmp_path):
+    # Issue 11: B < 0 is a backward walk (the ZMP/CoM plan is exact for any footsteps).
+    scenario = load_scenario(_write(tmp_path, "gait:\n  half_step_length: -0.1\n"))
+    assert scenario.gait.half_step_length == -0.1
 
 
 def test_unknown_field_error_lists_the_valid_ones(tmp_path):

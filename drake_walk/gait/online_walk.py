@@ -197,13 +197,13 @@ class OnlineWalkState:
     max_zmp_offset: float = 0.0  # the largest |d| of an accepted replan [m]
     committed: tuple = ()  # the landing decided last: (side, x, y, yaw, touchdown time)
     last_report: ReplanReport | None = None
-    clipping: bool = False  # whether the last command was clipped to the limits
+    clipping: tuple = ()  # the last command clipped to the limits (raw), () if none
     clipped_ticks: int = 0  # control ticks with a clipped command
 
     def with_queue(self, queue) -> "OnlineWalkState":
         return dataclasses.replace(self, queue=tuple(queue))
 
-    def with_clipping(self, clipping: bool, clipped_ticks: int) -> "OnlineWalkState":
+    def with_clipping(self, clipping: tuple, clipped_ticks: int) -> "OnlineWalkState":
         return dataclasses.replace(self, clipping=clipping, clipped_ticks=clipped_ticks)
 
 

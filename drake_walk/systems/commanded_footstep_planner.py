@@ -155,7 +155,8 @@ class CommandedFootstepPlanner(LeafSystem):
         command = self._limits.clip(raw, self._gait.step_period)
         walk = self._state(context)
         clipped = not np.array_equal(command, raw)
-        if clipped and not walk.clipping:
+        raw_key = tuple(map(repr, raw.tolist())) if clipped else ()  # NaN-safe
+        if clipped and raw_key != walk.clipping:  # once per clipped command
             low, high = self._limits.command_bounds(self._gait.step_period)
             _log.warning(
                 "walk_command (%s) at t = %.3f s clipped to (%s): the limits are forward "
@@ -165,7 +166,7 @@ class CommandedFootstepPlanner(LeafSystem):
                 low[2], high[2])
         new = advance_walk(walk, context.get_time(), self._dt, command, self._gait,
                            self._limits, self._preview)
-        new = new.with_clipping(clipped, walk.clipped_ticks + int(clipped))
+        new = new.with_clipping(raw_key, walk.clipped_ticks + int(clipped))
         state.get_mutable_abstract_state(self._state_index).set_value(new)
 
     def set_footsteps_ahead(self, context, rows) -> None:
