@@ -181,14 +181,14 @@ def _run(schedule, duration, preview_steps=2):
         for start, u in schedule:
             if start <= t + 1e-9:
                 command = LIMITS.clip(u, GAIT.step_period)
-        previous = state.piece
+        previous, report = state.piece, state.last_report
         state = advance_walk(state, t, DT, command, GAIT, LIMITS, preview_steps)
         if state.piece is not previous:
             pieces.append((t, state.piece))
-            if state.last_report is not None and state.last_report.accepted \
-                    and state.last_report.time <= t + DT:
-                assert continuity_jump(previous.plan, state.piece.plan,
-                                       state.last_report.time) <= 1e-9
+            # A replan keeps the CoM at its liftoff, a start from rest at its tick.
+            replanned = state.last_report is not report
+            t_change = state.last_report.time if replanned else t
+            assert continuity_jump(previous.plan, state.piece.plan, t_change) <= 1e-9
         times.append(t)
         states.append(state)
         t = round(t + DT, 9)
@@ -264,3 +264,20 @@ def test_walking_backwards_is_allowed_and_exact():
     assert plan.final_midpoint()[0] == pytest.approx(9 * -0.1)  # (2n - 3) B
     zc = plan_zmp_and_com(plan, gait)
     _check_exact(zc, 0.0)
+
+
+def test_stop_and_go_backwards_restarts_from_rest_without_a_jump():
+    schedule = [(0.5, (0.2, 0, 0)), (2.5, (0, 0, 0)), (7.0, (-0.1, 0, -0.2)),
+                (9.0, (0, 0, 0))]
+    states, times, pieces = _run(schedule, 15.0)
+    final = states[-1]
+    assert final.rejected == 0 and final.max_jump <= 1e-9
+    # Stopped in between: a piece that ends at rest before the second start.
+    starts = [t for t, piece in pieces if piece.next_step == 0 and piece.footsteps.steps]
+    assert len(starts) == 2 and starts[1] >= 7.0
+    com = np.array([s.piece.plan.sample(t).com for s, t in zip(states, times)])
+    assert np.abs(np.diff(com, axis=0)).max() < 0.3 * DT
+    assert is_standing(final.piece, times[-1])
+    assert_allclose(final.piece.plan.sample(times[-1]).com[:2], final.reference[:2],
+                    atol=1e-9)
+    assert final.reference[0] < 0.4 + 1e-9  # it went back from where it stopped

@@ -250,8 +250,12 @@ def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
         changes.update(last_report=report, committed=(
             float(step.side), step.x, step.y, step.yaw, step.touchdown_time))
     elif (moving or queue) and is_standing(piece, t):
-        piece = start_walk(piece, t, reference, command, gait, limits, preview_steps,
-                           footsteps=queue)
+        started = start_walk(piece, t, reference, command, gait, limits, preview_steps,
+                             footsteps=queue)
+        # Both at rest over the same feet: the CoM does not move (kept in the record).
+        changes.update(max_jump=max(state.max_jump,
+                                    continuity_jump(piece.plan, started.plan, t)))
+        piece = started
     return dataclasses.replace(
         state, piece=piece, reference=integrate_pose(reference, command, dt),
         queue=queue, **changes)
