@@ -8,6 +8,8 @@
 - `planning`: `make_gait_plan`, a scenario's footsteps and their ZMP/CoM plan.
 - `diagrams`: `write_all_diagrams` (`drake-walk diagrams`).
 - `simulation`: loggers, `simulate`, the Meshcat replay and graph export.
+- `commanded_walk`: the commanded footstep planner in the walking diagram (walks
+  steered by `walk.commands`); `steer`: `run_steer` (`drake-walk steer`, live Meshcat).
 """
 
 from drake_walk.apps.dance import build_dance_diagram, run_dance
