@@ -117,7 +117,9 @@ class StepLimits:
                    sole_width=width, half_stance_width=A, clearance=clearance)
 
     def command_bounds(self, step_period: float) -> np.ndarray:
-        """(3,) largest |forward| ... as upper bounds; rows (lower, upper) (2, 3)."""
+        """The command's bounds (2, 3): rows lower and upper; columns forward [m/s],
+        lateral [m/s], yaw rate [rad/s] (one step's limit per step period; a sideways
+        stride is two steps)."""
         T = step_period
         return np.array([
             [-self.max_backward_step / T, -self.max_lateral_step / (2 * T),

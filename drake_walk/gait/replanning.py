@@ -141,6 +141,7 @@ def replan_zmp_and_com(footsteps: FootstepPlan, gait: GaitParameters, t_replan: 
             q = f * (1.0 - e)
             A[k], B[k] = e * e * A_out, e * (A_out * q + B_out) + q
         else:  # double support, ZMP = CoM
+            assert codes_list[k] == _DS
             r = 0.5 * w * h_list[k]
             a = 1.0 / (1.0 + r)
             b = r * a
