@@ -130,10 +130,16 @@ class StepLimits:
     def clip(self, command, step_period: float) -> np.ndarray:
         """The command (forward, lateral, yaw_rate) clipped to the limits; non-finite
         entries become 0 (a robot does not walk on a NaN)."""
-        u = np.array([float(v) for v in command], dtype=float)
-        u[~np.isfinite(u)] = 0.0
-        low, high = self.command_bounds(step_period)
-        return np.clip(u, low, high)
+        T = step_period
+        # Scalar math: this runs every control tick.
+        highs = (self.max_forward_step / T, self.max_lateral_step / (2 * T),
+                 self.max_yaw_step / T)
+        lows = (-self.max_backward_step / T, -highs[1], -highs[2])
+        out = []
+        for value, low, high in zip(command, lows, highs):
+            value = float(value)
+            out.append(min(max(value, low), high) if math.isfinite(value) else 0.0)
+        return np.array(out)
 
 
 def separate_feet(landing, other_pose, side: Side, limits: StepLimits) -> np.ndarray:

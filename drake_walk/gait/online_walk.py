@@ -200,6 +200,15 @@ class OnlineWalkState:
     clipping: tuple = ()  # the last command clipped to the limits (raw), () if none
     clipped_ticks: int = 0  # control ticks with a clipped command
 
+    def __deepcopy__(self, memo) -> "OnlineWalkState":
+        # Immutable (frozen, and nothing in it is ever written after construction):
+        # a copy may share it. Drake copies abstract state at every unrestricted update,
+        # and a deep copy of the plans cost ~0.4 ms per control tick.
+        return self
+
+    def __copy__(self) -> "OnlineWalkState":
+        return self
+
     def with_queue(self, queue) -> "OnlineWalkState":
         return dataclasses.replace(self, queue=tuple(queue))
 

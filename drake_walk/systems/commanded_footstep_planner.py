@@ -166,7 +166,8 @@ class CommandedFootstepPlanner(LeafSystem):
                 low[2], high[2])
         new = advance_walk(walk, context.get_time(), self._dt, command, self._gait,
                            self._limits, self._preview)
-        new = new.with_clipping(raw_key, walk.clipped_ticks + int(clipped))
+        if clipped or walk.clipping:
+            new = new.with_clipping(raw_key, walk.clipped_ticks + int(clipped))
         state.get_mutable_abstract_state(self._state_index).set_value(new)
 
     def set_footsteps_ahead(self, context, rows) -> None:
