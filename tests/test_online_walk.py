@@ -244,6 +244,23 @@ def test_tour_planned_zmp_stays_in_the_support_sole(tour):
             assert abs(-s * d[0] + c * d[1]) <= SOLE_WIDTH / 2 - 0.02
 
 
+def test_tour_planned_zmp_in_double_support_stays_between_the_feet(tour):
+    # In double support the planned ZMP is the CoM (the paper's choice): inside the
+    # convex hull of both soles at every sample of the tour.
+    from drake_walk.analysis.walk_metrics import convex_hull, inside_polygon
+
+    _, _, pieces = tour
+    for (t0, piece), (t1, _) in zip(pieces, pieces[1:] + [(20.0, None)]):
+        t = np.arange(t0, t1, 0.01)
+        support = piece.plan.support_phase(t)
+        zmp = piece.plan.zmp(t)
+        for k in np.flatnonzero(support == SupportPhase.DOUBLE):
+            feet = piece.footsteps.foot_poses(t[k])
+            corners = np.vstack([sole_corners_in((0, 0, 0), feet[side], SOLE_LENGTH,
+                                                 SOLE_WIDTH) for side in Side])
+            assert inside_polygon(zmp[k], convex_hull(corners))
+
+
 def test_a_stop_stands_within_two_steps_and_stays_at_rest():
     # Stop at 3.2 s, in a single support: at most two liftoffs after it.
     states, times, _ = _run([(0.5, (0.2, 0, 0)), (3.2, (0, 0, 0))], 9.0)
