@@ -6,6 +6,7 @@ planner's outputs replace the fixed-plan planners' and the rest of the diagram i
 same. `commanded_log` adds what the planner did to log.npz.
 """
 
+import copy
 import logging
 from dataclasses import dataclass
 
@@ -14,7 +15,7 @@ import numpy as np
 from drake_walk.gait import FootstepPlan, ZmpComPlan
 from drake_walk.gait.online_footsteps import StepLimits
 from drake_walk.robots import SoleSize
-from drake_walk.scenario import Scenario
+from drake_walk.scenario import Scenario, WalkCommand
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 
@@ -54,6 +55,17 @@ def commands_duration(scenario: Scenario) -> float:
     walk = scenario.walk
     last = walk.commands[-1].time if walk.commands else 0.0
     return last + STOP_PERIODS * scenario.gait.step_period + walk.final_standing_time
+
+
+def steered_scenario(scenario: Scenario) -> Scenario:
+    """The scenario steered by commands: its own walk.commands, or walking ahead at the
+    paper's speed (2B / T) from t = 0 (e.g. to draw the steered diagram)."""
+    steered = copy.deepcopy(scenario)
+    if not steered.walk.commands:
+        gait = steered.gait
+        steered.walk.commands = [WalkCommand(
+            0.0, 2 * gait.half_step_length / gait.step_period)]
+    return steered
 
 
 def add_commanded_planner(builder, scenario: Scenario,

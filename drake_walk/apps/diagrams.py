@@ -3,6 +3,7 @@
 import shutil
 from pathlib import Path
 
+from drake_walk.apps.commanded_walk import steered_scenario
 from drake_walk.apps.dance import build_dance_diagram
 from drake_walk.apps.iss import build_iss_diagram
 from drake_walk.apps.plan import build_planning_diagram
@@ -21,6 +22,7 @@ def project_diagrams(scenario: Scenario) -> dict:
         "walk": build_walk_diagram(scenario).diagram,
         "walk_feedforward_only": build_walk_diagram(
             scenario, feedforward_only=True).diagram,
+        "walk_steered": build_walk_diagram(steered_scenario(scenario)).diagram,
         "dance": build_dance_diagram(scenario).diagram,
         "dance_without_compensation": build_dance_diagram(
             scenario, compensate=False).diagram,
