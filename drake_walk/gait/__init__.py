@@ -15,6 +15,13 @@
 - `zmp_compensation`: the same plan for the desired ZMP plus a piecewise-linear offset
   (`plan_with_zmp_offset` -> `CompensatedPlan`), and the iteration that cancels a
   multibody ZMP error with it (`compensate_multibody_zmp` -> `CompensationResult`).
+- `replanning`: the exact ZMP/CoM of new footsteps from the CoM state of the old plan
+  (the ZMP offset in the support sole as the freedom): `replan_zmp_and_com` -> `Replan`,
+  `continuity_jump`.
+- `online_footsteps`: footsteps from a walk command (forward, lateral, yaw rate):
+  `StepLimits`, `steps_ahead`, `integrate_pose`.
+- `online_walk`: a walk made online, piece by piece: `OnlineWalkState`,
+  `initial_walk_state`, `advance_walk`, `replan_walk`, `start_walk`, `WalkPiece`.
 """
 
 from drake_walk.gait.com_plan import PlanSample, ZmpComPlan, plan_zmp_and_com
@@ -30,6 +37,15 @@ from drake_walk.gait.footsteps import (
     straight_walk,
     turning_walk,
 )
+from drake_walk.gait.online_footsteps import StepLimits, integrate_pose, steps_ahead
+from drake_walk.gait.online_walk import (
+    OnlineWalkState,
+    WalkPiece,
+    advance_walk,
+    initial_walk_state,
+    replan_walk,
+    start_walk,
+)
 from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
 from drake_walk.gait.periodic import (
     PeriodicSample,
@@ -38,6 +54,7 @@ from drake_walk.gait.periodic import (
     periodic_reference,
     sagittal_offset,
 )
+from drake_walk.gait.replanning import Replan, continuity_jump, replan_zmp_and_com
 from drake_walk.gait.swing import (
     FootSample,
     FootState,
@@ -60,4 +77,7 @@ __all__ = [
     "periodic_reference", "sagittal_offset", "FootSample", "FootState",
     "SwingFootTrajectory", "foot_state", "swing_trajectories", "CompensatedPlan",
     "CompensationResult", "compensate_multibody_zmp", "plan_with_zmp_offset",
+    "Replan", "continuity_jump", "replan_zmp_and_com", "StepLimits", "integrate_pose",
+    "steps_ahead", "OnlineWalkState", "WalkPiece", "advance_walk", "initial_walk_state",
+    "replan_walk", "start_walk",
 ]
