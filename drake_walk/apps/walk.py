@@ -42,15 +42,10 @@ from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal
 from drake_walk.scenario import Scenario
 from drake_walk.systems import (
     BodyPush,
-    ComEstimator,
-    ComPlanner,
-    FootstepZmpPlanner,
     GroundContactMonitor,
     KinematicResolver,
     SwingFootPlanner,
-    WalkingController,
-    ZmpEstimator,
-    ZmpFilter,
+    WalkBlocks,
 )
 
 # The run stops as a fall when the body center leaves its nominal height by more than
@@ -71,8 +66,13 @@ class WalkDiagram:
 
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
-                       feedforward_only: bool = False, meshcat=None) -> WalkDiagram:
-    """The walking diagram for the scenario's footstep plan (`steps` overrides)."""
+                       feedforward_only: bool = False, meshcat=None,
+                       fast_blocks: bool = True) -> WalkDiagram:
+    """The walking diagram for the scenario's footstep plan (`steps` overrides).
+
+    `fast_blocks` builds the blocks whose math allows it as Drake primitives behind the
+    reference systems' names and ports (drake_walk.systems.WalkBlocks)."""
+    blocks = WalkBlocks(fast=fast_blocks, control_period=scenario.control_period)
     footsteps, plan = make_gait_plan(scenario, steps)
     gait = scenario.gait
     builder = DiagramBuilder()
@@ -83,12 +83,12 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     _, model = make_robot_plant(description)
     q0 = nominal_posture(model, gait.com_height, gait.half_step_width)
 
-    zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
-    com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
+    zmp_planner = builder.AddNamedSystem("zmp_planner", blocks.zmp_planner(plan))
+    com_planner = builder.AddNamedSystem("com_planner", blocks.com_planner(plan))
     foot_planner = builder.AddNamedSystem(
         "swing_foot_planner", SwingFootPlanner(footsteps, scenario.walk.step_height))
     gains = scenario.controller
-    controller = builder.AddNamedSystem("walking_controller", WalkingController(
+    controller = builder.AddNamedSystem("walking_controller", blocks.walking_controller(
         [0.0, 0.0] if feedforward_only else gains.k_p,
         [0.0, 0.0] if feedforward_only else gains.k_c,
         natural_frequency(gait.com_height), feedforward_only=feedforward_only))
@@ -97,17 +97,18 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         model, q0, scenario.control_period, gait.com_height,
         initial_base=int(first_support), gains=scenario.resolver,
         actuated_v_indices=sim.actuated_v_indices()))
-    com_estimator = builder.AddNamedSystem("com_estimator", ComEstimator(
+    com_estimator = builder.AddNamedSystem("com_estimator", blocks.com_estimator(
         model, plant.num_positions(), plant.num_velocities()))
     feet = sim.robot.foot_body_names()
-    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant, feet))
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator",
+                                           blocks.zmp_estimator(plant, feet))
     # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
     # through the same filter so the controller compares like with like: its ZMP term
     # acts on the filtered error and perfect tracking leaves no lag-induced error.
     zmp_filters = {
-        name: builder.AddNamedSystem(f"{name}_filter", ZmpFilter(
-            gains.zmp_filter_time_constant, scenario.control_period,
-            footsteps.initial_midpoint()[:2]))
+        name: builder.AddNamedSystem(f"{name}_filter", blocks.zmp_filter(
+            f"{name}_filter", gains.zmp_filter_time_constant, scenario.control_period,
+            footsteps.initial_midpoint()[:2], never_nan=name == "zmp_desired"))
         for name in ("zmp_desired", "zmp_measured")}
     contact_monitor = builder.AddNamedSystem(
         "ground_contact_monitor",

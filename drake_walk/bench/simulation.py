@@ -115,11 +115,13 @@ def timed_run(diagram, plant, q0, duration: float, scenario: Scenario) -> dict:
     """Simulates `duration` seconds; wall time of AdvanceTo only."""
     simulator = _simulator(diagram, plant, q0, scenario)
     start_height = _body_center_height(plant, simulator)
+    start_cpu = time.process_time()
     start = time.perf_counter()
     simulator.AdvanceTo(duration)
     wall = time.perf_counter() - start
+    cpu = time.process_time() - start_cpu
     end_height = _body_center_height(plant, simulator)
-    return dict(sim_s=float(simulator.get_context().get_time()), wall_s=wall,
+    return dict(sim_s=float(simulator.get_context().get_time()), wall_s=wall, cpu_s=cpu,
                 body_center_height_change_m=end_height - start_height)
 
 

@@ -76,9 +76,12 @@ class ServoFeedforward(LeafSystem):
         plant.SetPositions(self._context, self._q_port.Eval(context))
         generalized = plant.CalcGravityGeneralizedForces(self._context)
         soles = self._soles
-        centers = [sole.CalcPoseInWorld(self._context).translation() for sole in soles]
-        share = load_share_left(self._zmp_port.Eval(context), centers[0][:2],
-                                centers[1][:2], int(round(self._support_port.Eval(context)[0])))
+        support = int(round(self._support_port.Eval(context)[0]))
+        left = right = None  # single support puts the load on one sole, wherever it is
+        if support == SupportPhase.DOUBLE:
+            left, right = (sole.CalcPoseInWorld(self._context).translation()[:2]
+                           for sole in soles)
+        share = load_share_left(self._zmp_port.Eval(context), left, right, support)
         reaction = self._mass * (self._acceleration_port.Eval(context) + GRAVITY)
         for sole, fraction in zip(soles, (share, 1.0 - share)):
             if fraction == 0.0:

@@ -14,6 +14,10 @@ What the robot measures:
 - `ZmpEstimator` (zmp_measured from contact forces), `ZmpFilter`, `ComEstimator`
   (com_measured from joint encoders), `GroundContactMonitor` (non-sole contacts).
 
+Faster forms behind the same names and ports (`WalkBlocks` picks the form):
+`fast_planners` (TrajectorySources), `fast_linear` (Eq. 31 as a MatrixGain, the
+desired-ZMP filter as a LinearSystem), `FastZmpEstimator`.
+
 Sources and helpers of the runs:
 - `ArmDanceSource` (the dance's arm references), `ComRegulator` (the dance's CoM
   feedback), `FixedLegsCommand` (the dance without compensation), `BodyPush`.
@@ -33,6 +37,7 @@ from drake_walk.systems.ground_contact_monitor import GroundContactMonitor
 from drake_walk.systems.kinematic_resolver import KinematicResolver
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner
+from drake_walk.systems.walk_blocks import WalkBlocks
 from drake_walk.systems.walking_controller import WalkingController
 from drake_walk.systems.zmp_estimator import (
     MIN_NORMAL_FORCE,
@@ -46,5 +51,5 @@ __all__ = [
     "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor",
     "KinematicResolver", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
-    "ZmpFilter",
+    "ZmpFilter", "WalkBlocks",
 ]

@@ -26,11 +26,16 @@ class ZmpFilter(LeafSystem):
 
     def __init__(self, time_constant: float, period: float, initial_zmp):
         super().__init__()
-        self._alpha = min(1.0, period / time_constant) if time_constant > 0 else 1.0
+        self._alpha = self.smoothing(time_constant, period)
         self._measured = self.DeclareVectorInputPort("zmp_measured", 2)
         self._state = self.DeclareDiscreteState(np.asarray(initial_zmp, dtype=float))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.DeclareStateOutputPort("zmp_filtered", self._state)
+
+    @staticmethod
+    def smoothing(time_constant: float, period: float) -> float:
+        """alpha of x <- x + alpha (u - x): period / time_constant, at most 1."""
+        return min(1.0, period / time_constant) if time_constant > 0 else 1.0
 
     def _update(self, context, discrete_state):
         filtered = context.get_discrete_state(self._state).value()
