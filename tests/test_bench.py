@@ -100,7 +100,7 @@ def test_resolution_task_errors(quick_run):
 def test_targets_are_reported(quick_run):
     _, result = quick_run
     names = [t["name"] for t in result["targets"]]
-    assert len(names) == 7
+    assert len(names) == 7  # planning 3, resolution 2, simulation 2
     for t in result["targets"]:
         assert t["met"] in (True, False, None)
 

@@ -55,6 +55,9 @@ HEADLINE_KEYS = (
     "diffik_us_per_tick",
     "walking_real_time_factor",
     "plant_only_real_time_factor",
+    "walking_to_plant_only_rtf_ratio",
+    "reference_walking_to_plant_only_rtf_ratio",
+    "default_walk_real_time_factor",
 )
 """Keys of bench.json that the issue asks for (numbers; null only where not measured)."""
 
@@ -70,6 +73,7 @@ class BenchSettings:
     sim_duration: float  # simulated seconds per timed run [s]
     sim_repeats: int  # timed runs per diagram (alternating)
     sim_profile_duration: float  # simulated seconds of the profiled run [s]
+    sim_whole_walk: bool = False  # also time the whole default walk
 
 
 QUICK = BenchSettings(planning_repeats=10, planning_eval_samples=300,
@@ -77,7 +81,8 @@ QUICK = BenchSettings(planning_repeats=10, planning_eval_samples=300,
                       sim_duration=0.5, sim_repeats=2, sim_profile_duration=0.3)
 FULL = BenchSettings(planning_repeats=200, planning_eval_samples=5000,
                      resolution_ticks=5000, resolution_profile_ticks=1000,
-                     sim_duration=5.0, sim_repeats=3, sim_profile_duration=2.0)
+                     sim_duration=5.0, sim_repeats=3, sim_profile_duration=2.0,
+                     sim_whole_walk=True)
 
 
 # ----- statistics --------------------------------------------------------------------

@@ -1,30 +1,31 @@
 """Part 3 of `drake-walk bench`: the walking diagram's real-time factor vs the plant's.
 
-Both diagrams simulate the same plant: the scenario's MultibodyPlantConfig (time step,
+All diagrams simulate the same plant: the scenario's MultibodyPlantConfig (time step,
 discrete contact approximation, contact model), the same ground and the same joint
 servos (`drake_walk.plant.add_simulated_robot`), from the nominal posture at rest,
 under the scenario's SimulatorConfig.
 
 - plant alone: the servos' desired state fixed at the nominal posture (a
   ConstantVectorSource), so the robot stands;
-- walking: `walking.build_walk_diagram(scenario)` (planners, controller, resolver,
-  estimators and loggers around the same plant), simulated over its first seconds.
-  If that diagram cannot be built, the dance diagram
+- walking: `build_walk_diagram(scenario)` (planners, controller, resolver, estimators
+  and loggers around the same plant) with its fast blocks (the default), simulated over
+  its first seconds;
+- walking, reference blocks: the same diagram with `fast_blocks=False` (every Fig. 4
+  block the readable LeafSystem), the "before" of issue 13 in the same run.
+  If the walking diagram cannot be built, the dance diagram
   (`dancing.build_dance_diagram(scenario, compensate=True)`) stands in, and
   walking_real_time_factor is null with a note saying why.
 
-The runs alternate (plant, walking, plant, walking, ...); each is a fresh Simulator on
-the already-built diagram, and only AdvanceTo is timed. The real-time factor is
-simulated time over wall time. The profile (cProfile over one run of the controlled
-diagram) separates Drake's own C++ work (AdvanceTo's own time: the plant's discrete
-update, contact solver, diagram bookkeeping) from the Python systems' calcs and
-updates, with calls per control tick, which shows what runs more often than needed.
+The runs alternate (plant, walking, reference, plant, ...); each is a fresh Simulator on
+the already-built diagram, and only AdvanceTo is timed, by the wall clock and by the
+process's CPU time (less sensitive to other work on the machine). The real-time factor
+is simulated time over that time. The whole default walk (all its steps) is also timed
+once per repeat. The per-system profile (`tick_profile`) says what each Python block
+costs per control tick, and how much of it is Drake calls, numpy calls and Python.
 """
 
-import cProfile
-import pstats
+import os
 import time
-from pathlib import Path
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
@@ -41,14 +42,14 @@ from drake_walk.bench.common import (
     summary,
     target,
 )
+from drake_walk.bench.tick_profile import run_tick_profile
 from drake_walk.plant import add_simulated_robot
 from drake_walk.robots import make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
 
 RATIO_TARGET = 0.6
-REAL_TIME_TARGET = 2.0
+REAL_TIME_TARGET = 4.0  # the whole default walk, on one core (issue 13)
 FALL_DEVIATION = 0.15  # [m] of body center height: a fallen robot makes other contact work
-PROFILE_ROWS = 14
 
 
 def build_plant_only(scenario: Scenario):
@@ -75,10 +76,10 @@ def _reason(error: Exception) -> str:
     return f"{type(error).__name__}: {text}"
 
 
-def build_controlled(scenario: Scenario) -> dict:
+def build_controlled(scenario: Scenario, fast_blocks: bool = True) -> dict:
     """The walking diagram, or the dance diagram as a stand-in (with the reason)."""
     try:
-        walk = build_walk_diagram(scenario)
+        walk = build_walk_diagram(scenario, fast_blocks=fast_blocks)
         return dict(kind="walking", diagram=walk.diagram, plant=walk.plant,
                     initial_q=walk.initial_q, duration=walk.duration, note="")
     except Exception as e:  # the walking diagram is work in progress: say so, go on
@@ -125,89 +126,77 @@ def timed_run(diagram, plant, q0, duration: float, scenario: Scenario) -> dict:
                 body_center_height_change_m=end_height - start_height)
 
 
-def profile_run(diagram, plant, q0, duration: float, scenario: Scenario) -> dict:
-    """cProfile over one run: Drake's C++ share, Python by module, and the top functions
-    by own time (with calls per control tick)."""
-    simulator = _simulator(diagram, plant, q0, scenario)
-    profiler = cProfile.Profile()
-    profiler.enable()
-    simulator.AdvanceTo(duration)
-    profiler.disable()
-    stats = pstats.Stats(profiler)
-    total = max(stats.total_tt, 1e-12)
-    ticks = duration / scenario.control_period
-    rows, modules, drake_cpp = [], {}, 0.0
-    for (file, line, name), (_, calls, own, cumulative, _) in stats.stats.items():
-        if file == "~" and "AdvanceTo" in name:
-            drake_cpp += own
-            continue
-        module = _module_of(file, name)
-        modules[module] = modules.get(module, 0.0) + own
-        rows.append((own, calls, cumulative, module, f"{Path(file).name}:{line} {name}"
-                     if file != "~" else name))
-    rows.sort(reverse=True)
-    return dict(
-        simulated_s=duration, wall_s=total, control_ticks=ticks,
-        drake_cpp_share=drake_cpp / total, drake_cpp_ms_per_tick=1e3 * drake_cpp / ticks,
-        python_share=1.0 - drake_cpp / total,
-        python_ms_per_tick=1e3 * (total - drake_cpp) / ticks,
-        modules=sorted(({"module": m, "share": t / total, "ms_per_tick": 1e3 * t / ticks}
-                        for m, t in modules.items()), key=lambda r: -r["share"])[:10],
-        top=[dict(function=label, module=module, calls_per_tick=calls / ticks,
-                  own_ms_per_tick=1e3 * own / ticks,
-                  cumulative_ms_per_tick=1e3 * cumulative / ticks, share=own / total)
-             for own, calls, cumulative, module, label in rows[:PROFILE_ROWS]])
-
-
-def _module_of(file: str, name: str) -> str:
-    if file == "~":
-        text = name.strip("<>")
-        for prefix in ("built-in method ", "method "):
-            if text.startswith(prefix):
-                text = text[len(prefix):]
-        return text.split(".")[0] if "." in text else "builtins"
-    parts = Path(file).parts
-    if "drake_walk" in parts:
-        return "drake_walk/" + parts[-1]
-    if "site-packages" in parts:
-        return parts[parts.index("site-packages") + 1]
-    return Path(file).name
-
-
-def _alternating_runs(plant_only, controlled: dict, settings, scenario: Scenario):
-    duration = min(settings.sim_duration, controlled["duration"])
-    runs = {"plant_only": [], "controlled": []}
+def _alternating_runs(diagrams: dict, settings, scenario: Scenario, duration: float):
+    runs = {name: [] for name in diagrams}
     for _ in range(max(1, settings.sim_repeats)):
-        runs["plant_only"].append(timed_run(*plant_only, duration, scenario))
-        runs["controlled"].append(timed_run(
-            controlled["diagram"], controlled["plant"], controlled["initial_q"], duration,
-            scenario))
-    return duration, runs
+        for name, (diagram, plant, q0) in diagrams.items():
+            runs[name].append(timed_run(diagram, plant, q0, duration, scenario))
+    return runs
+
+
+def _diagram_of(controlled: dict):
+    return controlled["diagram"], controlled["plant"], controlled["initial_q"]
+
+
+def _rates(runs: list, clock: str) -> list:
+    return [r["sim_s"] / r[clock] for r in runs]
 
 
 def run_simulation(settings) -> dict:
     """Part 3: headline keys, targets, details, and its Markdown."""
     scenario = Scenario()
+    load_before = list(os.getloadavg())
     plant_only = build_plant_only(scenario)
     controlled = build_controlled(scenario)
+    reference = (build_controlled(scenario, fast_blocks=False)
+                 if controlled["kind"] == "walking" else None)
+    diagrams = {"plant_only": plant_only, "controlled": _diagram_of(controlled)}
+    if reference is not None and reference["kind"] == "walking":
+        diagrams["reference"] = _diagram_of(reference)
+    duration = min(settings.sim_duration, controlled["duration"])
     try:
-        duration, runs = _alternating_runs(plant_only, controlled, settings, scenario)
+        runs = _alternating_runs(diagrams, settings, scenario, duration)
     except Exception as e:  # a walking diagram that builds but does not run
         if controlled["kind"] != "walking":
             raise
         controlled = build_stand_in(scenario, _reason(e))
-        duration, runs = _alternating_runs(plant_only, controlled, settings, scenario)
-    rtf = {name: [r["sim_s"] / r["wall_s"] for r in rs] for name, rs in runs.items()}
-    rtf_summary = {name: summary(values) for name, values in rtf.items()}
-    ratio = paired_ratio(rtf["controlled"], rtf["plant_only"])
+        diagrams = {"plant_only": plant_only, "controlled": _diagram_of(controlled)}
+        duration = min(settings.sim_duration, controlled["duration"])
+        runs = _alternating_runs(diagrams, settings, scenario, duration)
+    is_walking = controlled["kind"] == "walking"
+    rtf = {clock: {name: _rates(rs, clock) for name, rs in runs.items()}
+           for clock in ("wall_s", "cpu_s")}
+    rtf_summary = {clock: {name: summary(values) for name, values in rates.items()}
+                   for clock, rates in rtf.items()}
+    ratio = {clock: {name: paired_ratio(rates[name], rates["plant_only"])
+                     for name in rates if name != "plant_only"}
+             for clock, rates in rtf.items()}
     fell = {name: any(abs(r["body_center_height_change_m"]) > FALL_DEVIATION for r in rs)
             for name, rs in runs.items()}
-    is_walking = controlled["kind"] == "walking"
-    walking_rtf = rtf_summary["controlled"]["median"] if is_walking else None
+    whole = None
+    if is_walking and settings.sim_whole_walk:
+        whole = [timed_run(*diagrams["controlled"], controlled["duration"], scenario)
+                 for _ in range(max(1, min(2, settings.sim_repeats)))]
+    walking_rtf = rtf_summary["wall_s"]["controlled"]["median"] if is_walking else None
+    has_reference = "reference" in ratio["wall_s"]
+
+    def median(clock, name, table):
+        return table[clock][name]["median"] if name in table[clock] else None
+
     headline = dict(
         walking_real_time_factor=walking_rtf,
-        plant_only_real_time_factor=rtf_summary["plant_only"]["median"],
-        walking_to_plant_only_rtf_ratio=ratio["median"] if is_walking else None,
+        plant_only_real_time_factor=rtf_summary["wall_s"]["plant_only"]["median"],
+        walking_to_plant_only_rtf_ratio=(
+            ratio["wall_s"]["controlled"]["median"] if is_walking else None),
+        walking_to_plant_only_cpu_ratio=(
+            ratio["cpu_s"]["controlled"]["median"] if is_walking else None),
+        reference_walking_real_time_factor=median("wall_s", "reference", rtf_summary),
+        reference_walking_to_plant_only_rtf_ratio=median("wall_s", "reference", ratio),
+        reference_walking_to_plant_only_cpu_ratio=median("cpu_s", "reference", ratio),
+        default_walk_real_time_factor=(
+            float(np.median([r["sim_s"] / r["wall_s"] for r in whole])) if whole else None),
+        default_walk_cpu_real_time_factor=(
+            float(np.median([r["sim_s"] / r["cpu_s"] for r in whole])) if whole else None),
         simulation_stand_in=None if is_walking else controlled["kind"],
     )
     note = controlled["note"]
@@ -215,17 +204,17 @@ def run_simulation(settings) -> dict:
         target("walking diagram real-time factor / plant alone",
                headline["walking_to_plant_only_rtf_ratio"], RATIO_TARGET, "min", "x",
                note),
-        target("walking diagram real-time factor", walking_rtf, REAL_TIME_TARGET, "min",
-               "x", note),
+        target("default 10-step walk real-time factor",
+               headline["default_walk_real_time_factor"], REAL_TIME_TARGET, "min", "x",
+               note or ("" if whole else "not timed (--quick)")),
     ]
-    profiles = None
-    missed = any(t["met"] is not True for t in targets)
-    if missed:
-        profile_duration = min(settings.sim_profile_duration, duration)
-        profiles = dict(
-            controlled=profile_run(controlled["diagram"], controlled["plant"],
-                                   controlled["initial_q"], profile_duration, scenario),
-            plant_only=profile_run(*plant_only, profile_duration, scenario))
+    profile_duration = min(settings.sim_profile_duration, duration)
+    profiles = {"controlled": run_tick_profile(*diagrams["controlled"], profile_duration,
+                                               scenario)}
+    if has_reference:
+        profiles["reference"] = run_tick_profile(*diagrams["reference"], profile_duration,
+                                                 scenario)
+    load_after = list(os.getloadavg())
     details = dict(
         controlled_diagram=controlled["kind"], note=note,
         method=dict(
@@ -234,33 +223,76 @@ def run_simulation(settings) -> dict:
                   f"{scenario.plant.contact_model} contact; same servos and ground",
             plant_only="servos' desired state fixed at the nominal posture",
             controlled=f"{controlled['kind']} diagram as built by drake_walk "
-                       f"({controlled['diagram'].get_name()})",
-            runs=f"{len(runs['plant_only'])} alternating pairs of {duration:g} s each, "
-                 "fresh Simulator per run, AdvanceTo timed",
+                       f"({controlled['diagram'].get_name()}, fast blocks)",
+            reference="the walking diagram with fast_blocks=False",
+            runs=f"{len(runs['plant_only'])} alternating rounds of {duration:g} s each, "
+                 "fresh Simulator per run, AdvanceTo timed (wall clock and CPU time)",
             control_period_s=scenario.control_period),
+        load_average_before=load_before, load_average_after=load_after,
         simulated_s_per_run=duration,
-        real_time_factor=rtf_summary, ratio_controlled_to_plant_only=ratio,
-        runs=runs, fell=fell, profiles=profiles)
+        real_time_factor=rtf_summary["wall_s"], cpu_real_time_factor=rtf_summary["cpu_s"],
+        ratio_to_plant_only=ratio["wall_s"], cpu_ratio_to_plant_only=ratio["cpu_s"],
+        whole_walk=whole, runs=runs, fell=fell, profiles=profiles)
     return dict(headline=headline, targets=targets, details=details,
                 summary_rows=_summary_rows(controlled["kind"], rtf_summary, ratio,
-                                           targets),
+                                           headline, targets),
                 markdown=_markdown(controlled, duration, rtf_summary, ratio, fell,
-                                   profiles, scenario))
+                                   headline, profiles, scenario, load_before, load_after))
 
 
-def _summary_rows(kind, rtf, ratio, targets) -> list[str]:
+def _summary_rows(kind, rtf, ratio, headline, targets) -> list[str]:
     label = "walking" if kind == "walking" else f"{kind} (stand-in for walking)"
+    wall = rtf["wall_s"]
+    reference = ratio["wall_s"].get("reference")
     return [
-        f"| real-time factor: {label} vs plant alone | {fmt_spread(rtf['controlled'])} | "
-        f"plant alone {fmt_spread(rtf['plant_only'])} | "
-        f"{fmt_number(ratio['median'])}x the rate | >= 0.6x | "
+        f"| real-time factor: {label} vs plant alone | {fmt_spread(wall['controlled'])} | "
+        f"plant alone {fmt_spread(wall['plant_only'])}"
+        + (f"; reference blocks {fmt_number(reference['median'])}x the rate"
+           if reference else "") + " | "
+        f"{fmt_number(ratio['wall_s']['controlled']['median'])}x the rate (CPU time: "
+        f"{fmt_number(ratio['cpu_s']['controlled']['median'])}x) | >= 0.6x | "
         f"{met_text(targets[0]['met'])} |",
-        f"| real-time factor: {label} | {fmt_spread(rtf['controlled'])} | - | - | "
-        f">= 2x real time | {met_text(targets[1]['met'])} |",
+        f"| real-time factor: default 10-step walk, whole | "
+        f"{fmt_number(headline['default_walk_real_time_factor'])} (CPU time: "
+        f"{fmt_number(headline['default_walk_cpu_real_time_factor'])}) | - | - | "
+        f">= {REAL_TIME_TARGET:g}x real time | {met_text(targets[1]['met'])} |",
     ]
 
 
-def _markdown(controlled, duration, rtf, ratio, fell, profiles, scenario) -> list[str]:
+_PROFILE_NOTE = (
+    "Per Python system, per control tick: calls (a span: Drake calling the system's "
+    "Python back, an output, an update or a cache entry), microseconds (the median span "
+    "times the number of spans, robust to the run being descheduled) and their split "
+    "into Drake calls (pybind11 methods), numpy calls (numpy's functions and array "
+    "methods; arithmetic through operators counts as Python) and Python. Measured "
+    "under a sys.setprofile tracer with its own time and its per-event cost taken "
+    "out; what it cannot take out (about {bias:.2g} us per Python or C call, "
+    "removed as a calibrated average) makes these upper bounds of the unprofiled "
+    "cost. Systems that are Drake primitives do not appear: they run no Python.")
+
+
+def _profile_table(profile: dict) -> list[str]:
+    lines = ["| system | calls per tick | us per tick | Drake | numpy | Python | "
+             "per callback: calls x median us |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    for row in profile["systems"]:
+        callbacks = ", ".join(
+            f"{name} {c['calls_per_tick']:.3g} x {fmt_number(c['median_us_per_call'])}"
+            for name, c in row["callbacks"].items())
+        lines.append(
+            f"| {row['system']} | {row['calls_per_tick']:.3g} | "
+            f"{fmt_number(row['us_per_tick'])} | {fmt_number(row['drake_us_per_tick'])} | "
+            f"{fmt_number(row['numpy_us_per_tick'])} | "
+            f"{fmt_number(row['python_us_per_tick'])} | {callbacks} |")
+    lines.append(f"| all Python systems | | {fmt_number(profile['systems_us_per_tick'])} "
+                 "| | | | |")
+    return lines
+
+
+def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenario,
+              load_before, load_after) -> list[str]:
+    kind = controlled["kind"]
+    wall, cpu = rtf["wall_s"], rtf["cpu_s"]
     lines = [
         "## 3. Simulation: the walking diagram against the plant alone",
         "",
@@ -268,56 +300,54 @@ def _markdown(controlled, duration, rtf, ratio, fell, profiles, scenario) -> lis
         f"{scenario.plant.discrete_contact_approximation}, "
         f"{scenario.plant.contact_model} contact), ground and servos; the plant alone "
         f"holds the nominal posture. Alternating runs of {duration:g} simulated s, "
-        "AdvanceTo timed.",
+        "AdvanceTo timed by the wall clock and by CPU time. Load average (1, 5, 15 min) "
+        f"before this part: {', '.join(f'{x:.2f}' for x in load_before)}; after: "
+        f"{', '.join(f'{x:.2f}' for x in load_after)}.",
     ]
     if controlled["note"]:
         lines += ["", f"Note: {controlled['note']}."]
+    names = [("plant_only", "plant alone"), ("controlled", f"{kind} (fast blocks)"),
+             ("reference", f"{kind} (reference blocks)")]
     lines += [
         "",
-        "| diagram | real-time factor | fell? |",
-        "| --- | --- | --- |",
-        f"| plant alone | {fmt_spread(rtf['plant_only'])} | "
-        f"{'yes' if fell['plant_only'] else 'no'} |",
-        f"| {controlled['kind']} | {fmt_spread(rtf['controlled'])} | "
-        f"{'yes' if fell['controlled'] else 'no'} |",
-        f"| ratio {controlled['kind']} / plant alone | {fmt_spread(ratio)} | |",
+        "| diagram | real-time factor (wall) | ratio to plant alone (wall) | "
+        "real-time factor (CPU) | ratio to plant alone (CPU) | fell? |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
-    if profiles is not None:
-        c, p = profiles["controlled"], profiles["plant_only"]
-        period_ms = 1e3 * scenario.control_period
-        plant_ms = period_ms / rtf["plant_only"]["median"]
-        controlled_ms = period_ms / rtf["controlled"]["median"]
-        budget_ms = min(period_ms / REAL_TIME_TARGET, plant_ms / RATIO_TARGET)
-        lines += [
-            "",
-            f"Per control tick ({period_ms:g} ms simulated) the plant alone takes "
-            f"{fmt_number(plant_ms)} ms of wall time and the {controlled['kind']} "
-            f"diagram {fmt_number(controlled_ms)} ms; meeting both targets allows at "
-            f"most {fmt_number(budget_ms)} ms, i.e. "
-            f"{fmt_number(budget_ms - plant_ms)} ms on top of the plant.",
-            "",
-            f"Why the simulation targets are missed: profile of {c['simulated_s']:g} "
-            f"simulated s ({c['control_ticks']:.0f} control ticks of "
-            f"{scenario.control_period * 1e3:g} ms). The {controlled['kind']} diagram "
-            f"spends {fmt_number(c['drake_cpp_ms_per_tick'])} ms per tick in Drake's "
-            f"C++ (plant alone: {fmt_number(p['drake_cpp_ms_per_tick'])} ms) and "
-            f"{fmt_number(c['python_ms_per_tick'])} ms in Python "
-            f"({100 * c['python_share']:.0f}% of its wall time; profiler overhead "
-            "included). Python time by module:",
-            "",
-            "| module | ms per tick | share |",
-            "| --- | --- | --- |",
-        ]
-        for row in c["modules"]:
-            lines.append(f"| {row['module']} | {fmt_number(row['ms_per_tick'])} | "
-                         f"{100 * row['share']:.0f}% |")
-        lines += ["", "Top functions by own time (calls per control tick show what runs "
-                      "more often than once per tick):", "",
-                  "| function | calls per tick | own ms per tick | cumulative ms per tick "
-                  "| share |", "| --- | --- | --- | --- | --- |"]
-        for row in c["top"]:
-            lines.append(f"| `{row['function']}` | {row['calls_per_tick']:.3g} | "
-                         f"{fmt_number(row['own_ms_per_tick'])} | "
-                         f"{fmt_number(row['cumulative_ms_per_tick'])} | "
-                         f"{100 * row['share']:.0f}% |")
+    for name, label in names:
+        if name not in wall:
+            continue
+        lines.append(
+            f"| {label} | {fmt_spread(wall[name])} | "
+            f"{fmt_spread(ratio['wall_s'].get(name)) if name != 'plant_only' else '1'} | "
+            f"{fmt_spread(cpu[name])} | "
+            f"{fmt_spread(ratio['cpu_s'].get(name)) if name != 'plant_only' else '1'} | "
+            f"{'yes' if fell[name] else 'no'} |")
+    if headline["default_walk_real_time_factor"] is not None:
+        lines += ["", f"The whole default walk ({controlled['duration']:g} simulated s, "
+                      "fast blocks): real-time factor "
+                      f"{fmt_number(headline['default_walk_real_time_factor'])} by the "
+                      "wall clock, "
+                      f"{fmt_number(headline['default_walk_cpu_real_time_factor'])} by "
+                      "CPU time."]
+    period_us = 1e6 * scenario.control_period
+    plant_us = period_us / wall["plant_only"]["median"]
+    lines += [
+        "",
+        f"Per control tick ({period_us / 1e3:g} ms simulated) the plant alone takes "
+        f"{fmt_number(plant_us)} us of wall time; "
+        + "; ".join(f"the {label} {fmt_number(period_us / wall[name]['median'])} us"
+                    for name, label in names[1:] if name in wall)
+        + f". The ratio target allows {fmt_number(plant_us / RATIO_TARGET)} us, i.e. "
+          f"{fmt_number(plant_us * (1 / RATIO_TARGET - 1))} us on top of the plant.",
+    ]
+    for name, label in names[1:]:
+        if name not in profiles:
+            continue
+        profile = profiles[name]
+        lines += ["", f"### Per-system profile: {label}", "",
+                  f"{profile['simulated_s']:g} simulated s "
+                  f"({profile['control_ticks']:.0f} control ticks); "
+                  + _PROFILE_NOTE.format(bias=profile["event_bias_us"]), "",
+                  *_profile_table(profile)]
     return lines

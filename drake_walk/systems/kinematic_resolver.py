@@ -93,6 +93,9 @@ class KinematicResolver(LeafSystem):
         anchor = self._sole_frames[initial_base].CalcPoseInWorld(self._context)
         self._q_index = self.DeclareDiscreteState(np.asarray(initial_q, dtype=float))
         self._v_index = self.DeclareDiscreteState(nv)
+        # The actuated joints' share of v, held apart so that Drake's C++ serves the
+        # servo_velocity_desired port (read at every plant step) without calling Python.
+        self._servo_v_index = self.DeclareDiscreteState(len(self._actuated_v))
         self._base_index = self.DeclareDiscreteState([float(initial_base)])
         self._anchor_index = self.DeclareDiscreteState(_pose_to_vector(anchor))
         self._damping_index = self.DeclareDiscreteState(1)
@@ -114,16 +117,10 @@ class KinematicResolver(LeafSystem):
         self._support_port = self.DeclareVectorInputPort("support_phase", 1)
 
         state_only = {self.xd_ticket()}
-        self.DeclareVectorOutputPort(
-            "q_desired", nq,
-            lambda context, out: out.SetFromVector(
-                context.get_discrete_state(self._q_index).value()),
-            prerequisites_of_calc=state_only)
-        self.DeclareVectorOutputPort(
-            "servo_velocity_desired", len(self._actuated_v),
-            lambda context, out: out.SetFromVector(
-                context.get_discrete_state(self._v_index).value()[self._actuated_v]),
-            prerequisites_of_calc=state_only)
+        # Outputs that are a discrete state group as it is are state output ports: the
+        # C++ framework serves them, no Python call each time they are read.
+        self.DeclareStateOutputPort("q_desired", self._q_index)
+        self.DeclareStateOutputPort("servo_velocity_desired", self._servo_v_index)
         self.DeclareVectorOutputPort(
             "servo_state_desired", 2 * len(self._actuated_v), self._calc_servo_state,
             prerequisites_of_calc={self.xd_ticket(), self.time_ticket()})
@@ -134,16 +131,8 @@ class KinematicResolver(LeafSystem):
             lambda context, out: out.set_value(_vector_to_pose(
                 context.get_discrete_state(self._anchor_index).value())),
             prerequisites_of_calc=state_only)
-        self.DeclareVectorOutputPort(
-            "base_limb", 1,
-            lambda context, out: out.SetFromVector(
-                context.get_discrete_state(self._base_index).value()),
-            prerequisites_of_calc=state_only)
-        self.DeclareVectorOutputPort(
-            "damping", 1,
-            lambda context, out: out.SetFromVector(
-                context.get_discrete_state(self._damping_index).value()),
-            prerequisites_of_calc=state_only)
+        self.DeclareStateOutputPort("base_limb", self._base_index)
+        self.DeclareStateOutputPort("damping", self._damping_index)
 
     def _calc_servo_state(self, context, output: BasicVector):
         # Between ticks the joint commands move on at the resolved velocity (a first-
@@ -208,6 +197,8 @@ class KinematicResolver(LeafSystem):
 
         discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
         discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
+        discrete_state.get_mutable_vector(self._servo_v_index).SetFromVector(
+            v[self._actuated_v])
         discrete_state.get_mutable_vector(self._base_index).SetFromVector([float(base)])
         discrete_state.get_mutable_vector(self._anchor_index).SetFromVector(anchor_vector)
         discrete_state.get_mutable_vector(self._damping_index).SetFromVector(
