@@ -16,8 +16,12 @@ closed over; else its file). Time inside a span is split by what runs:
 A span nested in another (a controller's Eval of an input that runs an estimator) is
 the inner system's, and pauses the outer one. The tracer's own time is left out of
 every figure (the clock is read at its entry and exit); the interpreter's cost of
-calling it is not, so the profiled figures are upper bounds, and `run_tick_profile`
-also reports the unprofiled run's wall time for comparison.
+calling it is calibrated (`event_bias`) and taken out per event, on average. A
+system's cost per tick is the median of its spans times their number: a span during
+which the process was descheduled (a loaded machine) is far longer than the others
+and would dominate a sum. What the profile cannot see: Drake's own C++ between the
+spans (the plant's step, the framework) and how the Python slows it (the plant's step
+takes the same instructions in the walking diagram as alone, but more time).
 """
 
 import sys
@@ -112,7 +116,7 @@ def event_bias(repeats: int = 20000) -> float:
     interpreter's call into it): a loop of calls to a Python and a C function timed
     without and with the tracer, less the tracer's own measured time, per event."""
     values = []
-    for _ in range(3):
+    for _ in range(5):
         start = time.perf_counter()
         for _ in range(repeats):
             _noop()
@@ -127,7 +131,7 @@ def event_bias(repeats: int = 20000) -> float:
         traced = time.perf_counter() - start
         sys.setprofile(None)
         values.append((traced - tracer.inside - plain) / (4 * repeats))
-    return max(0.0, float(sorted(values)[1]))
+    return max(0.0, float(min(values)))  # the least disturbed trial
 
 
 def run_tick_profile(diagram, plant, initial_q, duration: float, scenario) -> dict:

@@ -47,4 +47,5 @@ class FastComEstimator(LeafSystem):
         base = int(round(self._base_port.Eval(context)[0]))
         X_WS = self._sole_frames[base].CalcPoseInWorld(model).GetAsMatrix34()
         com_in_sole = X_WS[:, :3].T @ (com - X_WS[:, 3])
-        output.SetFromVector(self._anchor_port.Eval(context).multiply(com_in_sole))
+        X_anchor = self._anchor_port.Eval(context).GetAsMatrix34()
+        output.SetFromVector(X_anchor[:, :3] @ com_in_sole + X_anchor[:, 3])

@@ -128,7 +128,7 @@ class KinematicResolver(LeafSystem):
             "com_commanded", 3, self._calc_com, prerequisites_of_calc=state_only)
         self.DeclareAbstractOutputPort(
             "base_sole_pose", lambda: AbstractValue.Make(RigidTransform()),
-            lambda context, out: out.set_value(_vector_to_pose(
+            lambda context, out: out.set_value(self._anchor_pose(  # rebuilt on change
                 context.get_discrete_state(self._anchor_index).value())),
             prerequisites_of_calc=state_only)
         self.DeclareStateOutputPort("base_limb", self._base_index)
