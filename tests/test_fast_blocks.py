@@ -223,3 +223,32 @@ def test_com_plan_between_ticks(yaw_per_step):
     assert error[:, 3:6].max() < 1e-8
     assert error[:, 6:].max() < 1e-7
     assert not math.isclose(error[:, :3].max(), 0.0)  # between knots: an interpolant
+
+
+def test_fast_planners_on_a_plan_off_the_control_grid():
+    """Boundaries off the 5 ms grid (0.373 s of standing, 0.93 s steps), evaluated at
+    random times and just either side of every boundary: the ZMP (jumps included) and
+    the support phase as the reference, the CoM within 1e-9 m."""
+    from drake_walk.systems.fast_planners import support_trajectory, zmp_trajectory
+    scenario = Scenario()
+    scenario.walk.steps = 3
+    scenario.walk.initial_standing_time = 0.373
+    scenario.walk.final_standing_time = 0.41
+    scenario.gait.step_period = 0.93
+    _, plan = make_gait_plan(scenario)
+    zmp, support = zmp_trajectory(plan), support_trajectory(plan)
+    com = com_trajectory(plan, scenario.control_period)
+    rng = np.random.default_rng(3)
+    boundaries = plan.boundary_times
+    times = np.sort(np.concatenate([
+        rng.uniform(0.0, plan.duration, 400), boundaries, boundaries - 1e-7,
+        boundaries + 1e-7, [0.0, plan.duration]]))
+    assert np.abs(np.array([zmp.value(t)[:, 0] for t in times])
+                  - plan.zmp(times)).max() < 1e-12
+    assert np.array_equal(np.array([support.value(t)[0, 0] for t in times]),
+                          plan.support_phase(times).astype(float))
+    error = np.abs(np.array([com.value(t)[:, 0] for t in times]) - np.hstack(
+        [plan.com(times), plan.com_velocity(times), plan.com_acceleration(times)]))
+    assert error[:, :3].max() < 1e-9
+    assert error[:, 3:6].max() < 1e-8
+    assert error[:, 6:].max() < 1e-8  # just before a jump of the acceleration too

@@ -21,7 +21,8 @@ GRAVITY = np.array([0.0, 0.0, 9.81])
 def load_share_left(zmp: np.ndarray, left: np.ndarray, right: np.ndarray,
                     support: int) -> float:
     """The left sole's share of the weight: 1 or 0 in single support; in double
-    support where the ZMP projects on the segment from the right to the left sole."""
+    support where the ZMP projects on the segment from the right to the left sole (the
+    sole positions are read in double support only)."""
     if support == SupportPhase.LEFT:
         return 1.0
     if support == SupportPhase.RIGHT:

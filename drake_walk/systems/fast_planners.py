@@ -66,11 +66,12 @@ def support_trajectory(plan) -> PiecewisePolynomial:
         breaks, np.append(phases, phases[-1])[None, :])
 
 
-def _knots(start: float, end: float, period: float) -> np.ndarray:
-    """start, the multiples of `period` strictly inside (start, end), end."""
+def _knots(start: float, end: float, period: float, margin: float) -> np.ndarray:
+    """start, the multiples of `period` inside (start + margin, end - margin), end (the
+    margin keeps a knot's finite differences inside its segment)."""
     first = np.floor(start / period) + 1
     inside = period * np.arange(first, np.ceil(end / period))
-    inside = inside[(inside > start + 1e-12) & (inside < end - 1e-12)]
+    inside = inside[(inside > start + margin) & (inside < end - margin)]
     return np.concatenate([[start], inside, [end]])
 
 
@@ -83,9 +84,9 @@ def com_trajectory(plan, knot_period: float) -> PiecewisePolynomial:
     """(c; cdot; cddot) (9 rows) as cubic Hermites per segment (module docstring)."""
     pieces = []
     for start, end in plan_segments(plan):
-        knots = _knots(start, end, knot_period)
-        values = _stacked(plan, knots)
         step = min(JERK_STEP, 0.25 * (end - start))
+        knots = _knots(start, end, knot_period, 2 * step)
+        values = _stacked(plan, knots)
         # Central differences inside the segment. At its start, a one-sided difference
         # forward; at its end the acceleration and jerk jump (the ZMP does), and the
         # plan at `end` is already the next segment's: its left limits are extrapolated
