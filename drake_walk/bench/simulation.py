@@ -347,7 +347,11 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
         profile = profiles[name]
         lines += ["", f"### Per-system profile: {label}", "",
                   f"{profile['simulated_s']:g} simulated s "
-                  f"({profile['control_ticks']:.0f} control ticks); "
+                  f"({profile['control_ticks']:.0f} control ticks). "
                   + _PROFILE_NOTE.format(bias=profile["event_bias_us"]), "",
-                  *_profile_table(profile)]
+                  *_profile_table(profile), "",
+                  f"Under the tracer the run took {fmt_number(profile['profiled_cpu_us_per_tick'])}"
+                  f" us of CPU time per tick; what the Python systems do not take of it "
+                  "is Drake's C++ between them (the plant's step, the framework) and the "
+                  "tracer's overhead."]
     return lines
