@@ -252,3 +252,28 @@ def test_fast_planners_on_a_plan_off_the_control_grid():
     assert error[:, :3].max() < 1e-9
     assert error[:, 3:6].max() < 1e-8
     assert error[:, 6:].max() < 1e-8  # just before a jump of the acceleration too
+
+
+@pytest.mark.parametrize("feedforward_only", [False, True])
+def test_fast_controller_matches_eq31_on_random_inputs(feedforward_only):
+    from drake_walk.systems.fast_linear import make_fast_walking_controller
+    gains = Scenario().controller
+    k_p = [0.0, 0.0] if feedforward_only else gains.k_p
+    k_c = [0.0, 0.0] if feedforward_only else gains.k_c
+    omega = natural_frequency(Scenario().gait.com_height)
+    reference = WalkingController(k_p, k_c, omega, feedforward_only=feedforward_only)
+    fast = make_fast_walking_controller(k_p, k_c, omega, feedforward_only=feedforward_only)
+    contexts = reference.CreateDefaultContext(), fast.CreateDefaultContext()
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        outputs = []
+        values = {reference.get_input_port(i).get_name():
+                  rng.normal(size=reference.get_input_port(i).size())
+                  for i in range(reference.num_input_ports())}
+        for system, context in zip((reference, fast), contexts):
+            for name, value in values.items():
+                system.GetInputPort(name).FixValue(context, value)
+            outputs.append(system.GetOutputPort("com_velocity_command").Eval(context))
+        np.testing.assert_allclose(outputs[1], outputs[0], atol=1e-12)
+    if feedforward_only:
+        np.testing.assert_array_equal(outputs[1], values["com_velocity_desired"][:2])
