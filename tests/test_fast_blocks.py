@@ -277,3 +277,24 @@ def test_fast_controller_matches_eq31_on_random_inputs(feedforward_only):
         np.testing.assert_allclose(outputs[1], outputs[0], atol=1e-12)
     if feedforward_only:
         np.testing.assert_array_equal(outputs[1], values["com_velocity_desired"][:2])
+
+
+def test_fast_zmp_estimator_without_contact_is_nan_like_the_reference():
+    from pydrake.multibody.plant import ContactResults
+
+    from drake_walk.systems.fast_zmp_estimator import FastZmpEstimator
+    walk = build_walk_diagram(Scenario(), steps=1)
+    feet = walk.robot.foot_body_names()
+    outputs = []
+    for system in (ZmpEstimator(walk.plant, feet), FastZmpEstimator(walk.plant, feet)):
+        context = system.CreateDefaultContext()
+        system.GetInputPort("contact_results").FixValue(
+            context, AbstractValue.Make(ContactResults()))
+        outputs.append({system.get_output_port(i).get_name():
+                        np.array(system.get_output_port(i).Eval(context))
+                        for i in range(system.num_output_ports())})
+    reference, fast = outputs
+    assert set(fast) == set(reference)
+    for name in reference:
+        np.testing.assert_array_equal(fast[name], reference[name], err_msg=name)
+    assert np.all(np.isnan(fast["zmp_measured"])) and fast["zmp_valid"][0] == 0.0
