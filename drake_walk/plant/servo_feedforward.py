@@ -21,7 +21,8 @@ GRAVITY = np.array([0.0, 0.0, 9.81])
 def load_share_left(zmp: np.ndarray, left: np.ndarray, right: np.ndarray,
                     support: int) -> float:
     """The left sole's share of the weight: 1 or 0 in single support; in double
-    support where the ZMP projects on the segment from the right to the left sole."""
+    support where the ZMP projects on the segment from the right to the left sole (the
+    sole positions are read in double support only)."""
     if support == SupportPhase.LEFT:
         return 1.0
     if support == SupportPhase.RIGHT:
@@ -76,9 +77,12 @@ class ServoFeedforward(LeafSystem):
         plant.SetPositions(self._context, self._q_port.Eval(context))
         generalized = plant.CalcGravityGeneralizedForces(self._context)
         soles = self._soles
-        centers = [sole.CalcPoseInWorld(self._context).translation() for sole in soles]
-        share = load_share_left(self._zmp_port.Eval(context), centers[0][:2],
-                                centers[1][:2], int(round(self._support_port.Eval(context)[0])))
+        support = int(round(self._support_port.Eval(context)[0]))
+        left = right = None  # single support puts the load on one sole, wherever it is
+        if support == SupportPhase.DOUBLE:
+            left, right = (sole.CalcPoseInWorld(self._context).translation()[:2]
+                           for sole in soles)
+        share = load_share_left(self._zmp_port.Eval(context), left, right, support)
         reaction = self._mass * (self._acceleration_port.Eval(context) + GRAVITY)
         for sole, fraction in zip(soles, (share, 1.0 - share)):
             if fraction == 0.0:
