@@ -15,6 +15,7 @@ from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.robots import Robot, RobotDescription, add_robot, make_robot
+from drake_walk.robots.robot import apply_contact_filters
 from drake_walk.scenario import Scenario
 
 GROUND_FRICTION = 1.0
@@ -85,6 +86,7 @@ def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
     model_instance, model_file = add_robot(plant, description)
     plant.Finalize()
     robot = make_robot(plant, model_instance, description, model_file)
+    apply_contact_filters(plant, scene_graph, robot)  # the soles' corner spheres
     leg_joints = {name for leg in robot.legs for name in leg.joint_names}
     arm_joints = {name for arm in robot.arms for name in arm.joint_names}
     servos = scenario.servo_gains()

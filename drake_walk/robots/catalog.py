@@ -2,7 +2,7 @@
 
 A bundled robot is a folder of the repository's models/ (the `drake_walk_models`
 package) holding a `robot.yaml`; a user's robot is any description file. Relative paths
-in a description (its model file, its packages) are relative to the file.
+in a description (its model file, its packages' folders) are relative to the file.
 """
 
 from pathlib import Path
@@ -44,7 +44,8 @@ def load_robot_description(robot: str = DEFAULT_ROBOT) -> RobotDescription:
     if description.model and "://" not in description.model:
         description.model = str(folder / description.model)
     for package in description.packages:
-        package.path = str(folder / package.path)
+        if package.folder:  # (a distribution's path is inside the distribution)
+            package.folder = str(folder / Path(package.folder).expanduser())
     description.validate()
     return description
 

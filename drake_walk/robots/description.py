@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from drake_walk.dance.arm_waves import ArmJointWave
 from drake_walk.errors import InputError
 from drake_walk.gait.parameters import GaitParameters
+from drake_walk.robots.model_loading import PackageSpec
 
 
 @dataclass
@@ -48,6 +49,12 @@ class SoleDescription(FrameDescription):
 
     length: float = 0.0  # [m], along the sole frame's x
     width: float = 0.0  # [m], along its y
+    # > 0: the sole touches the ground through 4 spheres of this radius [m] at the
+    # rectangle's corners (bottoms on the sole plane), and the foot's own collision
+    # geometry takes no part in contact. Point contact between a convex mesh and the
+    # ground is a single point: no ZMP inside the sole from it. 0: the model's own
+    # collision geometry is the sole (its URDF has corner spheres, as the humanoid's).
+    contact_sphere_radius: float = 0.0
 
     def validate(self, where: str) -> None:
         super().validate(where)
@@ -55,6 +62,10 @@ class SoleDescription(FrameDescription):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise InputError(f"{where}.{name} = {value!r}: must be > 0 m")
+        radius = self.contact_sphere_radius
+        if not (math.isfinite(radius) and 0 <= radius <= min(self.length, self.width) / 2):
+            raise InputError(f"{where}.contact_sphere_radius = {radius!r}: must be >= 0 "
+                             f"m and at most half the sole's width")
 
 
 @dataclass
@@ -102,12 +113,9 @@ class ServoGains:
                              f"carry the robot)")
 
 
-@dataclass
-class PackageDescription:
-    """A package the model's package:// URLs name, and the folder that holds it."""
-
-    name: str = ""
-    path: str = ""  # absolute, or relative to the description file
+# A package the model's package:// URLs name: an installed Python distribution and a
+# folder inside it, or a plain folder (drake_walk.robots.model_loading.PackageSpec).
+PackageDescription = PackageSpec
 
 
 @dataclass
@@ -117,12 +125,19 @@ class RobotDescription:
     name: str = ""
     # The model: a package:// URL, or a file path relative to the description file.
     model: str = ""
-    packages: list[PackageDescription] = field(default_factory=list)
+    # The packages the model's package:// URLs name, registered before it is parsed:
+    # {name, distribution, path} (a folder inside an installed Python distribution) or
+    # {name, folder} (a folder, absolute or relative to the description file).
+    packages: list[PackageSpec] = field(default_factory=list)
     body_center: str = ""  # the floating body (the paper's body center)
     legs: list[LegDescription] = field(default_factory=list)  # left, then right
     arms: list[ArmDescription] = field(default_factory=list)
     # Joints of no limb (waist, neck, fingers): held at these positions [rad].
     held_joints: dict[str, float] = field(default_factory=dict)
+    # False: the robot's links do not collide with each other (real models' collision
+    # meshes of neighbouring links overlap, and the arms brush the torso); they still
+    # collide with the ground, so a fall is seen.
+    self_collision: bool = True
     # Initial guess of the standing posture's inverse kinematics [rad], per joint
     # (joints not named start at zero), and of the body center's height above the CoM.
     initial_guess: dict[str, float] = field(default_factory=dict)

@@ -100,14 +100,24 @@ def _solve_nominal_posture(robot: Robot, com_height: float,
         q0[held] = q_held
         prog.AddBoundingBoxConstraint(q_held, q_held, q_var[held])
     prog.AddQuadraticErrorCost(1e-3 * np.eye(len(q0)), q0, q_var)
+    def errors(q):
+        plant.SetPositions(context, q)
+        com_error = np.abs(plant.CalcCenterOfMassPositionInWorld(context, [instance])
+                           - p_com)
+        sole_error = max(
+            np.abs(sole.CalcPoseInWorld(context).translation() - [0.0, y, 0.0]).max()
+            for sole, y in sole_targets)
+        return com_error, sole_error
+
     result = Solve(prog, q0)
     q = result.GetSolution(q_var)
-
-    plant.SetPositions(context, q)
-    com_error = np.abs(plant.CalcCenterOfMassPositionInWorld(context, [instance]) - p_com)
-    sole_error = max(
-        np.abs(sole.CalcPoseInWorld(context).translation() - [0.0, y, 0.0]).max()
-        for sole, y in sole_targets)
+    com_error, sole_error = errors(q)
+    if result.is_success() and max(com_error.max(), sole_error) > _NOMINAL_TOLERANCE:
+        # SNOPT stops at its own feasibility tolerance (Talos: 1.1e-6 m); started at
+        # its answer, a second solve lands well inside ours.
+        result = Solve(prog, q)
+        q = result.GetSolution(q_var)
+        com_error, sole_error = errors(q)
     if not result.is_success() or max(com_error.max(), sole_error) > _NOMINAL_TOLERANCE:
         raise RuntimeError(
             f"nominal_posture: no posture of robot '{description.name}' with the CoM "

@@ -13,13 +13,19 @@ from pathlib import Path
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import MultibodyPlant
+from pydrake.geometry import AddContactMaterial, ProximityProperties, Sphere
+from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import Body, FixedOffsetFrame, Frame, ModelInstanceIndex
 
 from drake_walk.dance.arm_waves import ArmLayout
 from drake_walk.errors import InputError
 from drake_walk.paths import MODELS_PACKAGE_NAME, models_dir
 from drake_walk.robots.description import FrameDescription, RobotDescription
+from drake_walk.robots.model_loading import (
+    load_model,
+    register_package,
+    resolve_package_folder,
+)
 
 
 @dataclass(frozen=True)
@@ -155,30 +161,41 @@ def resolve_model_file(description: RobotDescription, parser: Parser) -> str:
 
 
 def add_robot(plant: MultibodyPlant, description: RobotDescription,
-              parser: Parser | None = None) -> tuple[ModelInstanceIndex, str]:
+              parser: Parser | None = None, notes: list[str] | None = None
+              ) -> tuple[ModelInstanceIndex, str]:
     """Adds the described robot to `plant` (before Finalize).
 
     Registers drake-walk's own models/ as the package `drake_walk_models` and every
-    package of the description, then loads the model; frames given as a body plus an
-    offset are added to the plant. Returns the model instance and the model file's
-    label (see model_file_label).
+    package of the description, then loads the model through
+    drake_walk.robots.model_loading (meshes Drake refuses converted, mimic tags on
+    fixed joints dropped, massless movable bodies given a small inertia, actuators
+    added where the model declares none; a model that needs none of it loads as it
+    is). Frames given as a body plus an offset are added to the plant, and, if the
+    plant has a SceneGraph, the corner spheres of soles that ask for them (see
+    SoleDescription.contact_sphere_radius; call `apply_contact_filters` after
+    Finalize). What the loading patched is appended to `notes` if given. Returns the
+    model instance and the model file's label (see model_file_label).
     """
     parser = parser if parser is not None else Parser(plant)
     package_map = parser.package_map()
     if not package_map.Contains(MODELS_PACKAGE_NAME):
         package_map.AddPackageXml(str(models_dir() / "package.xml"))
-    for package in description.packages:
-        path = Path(package.path)
-        if not path.is_dir():
-            raise InputError(f"robot '{description.name}': packages: '{package.name}' "
-                             f"at '{path}' is not a folder")
-        if not package_map.Contains(package.name):
-            package_map.Add(package.name, str(path))
+    for i, package in enumerate(description.packages):
+        try:
+            register_package(package_map, package.name, resolve_package_folder(package))
+        except ValueError as e:
+            raise InputError(f"robot '{description.name}': packages[{i}]: {e}") from None
     model_file = resolve_model_file(description, parser)
     if not Path(model_file).is_file():
         raise InputError(f"robot '{description.name}': model = "
                          f"'{description.model}': no such file ({model_file})")
-    (model_instance,) = parser.AddModels(model_file)
+    try:
+        model_instance, load_notes = load_model(plant, model_file, parser=parser)
+    except (ValueError, OSError) as e:
+        raise InputError(f"robot '{description.name}': model = "
+                         f"'{description.model}': {e}") from None
+    if notes is not None:
+        notes.extend(load_notes)
     for limb_name, frame in _end_frames(description):
         if frame.frame:
             continue
@@ -189,7 +206,72 @@ def add_robot(plant: MultibodyPlant, description: RobotDescription,
             _end_frame_name(limb_name, frame),
             plant.GetBodyByName(frame.body, model_instance).body_frame(),
             RigidTransform(RollPitchYaw(frame.rpy), frame.position)))
+    if plant.geometry_source_is_registered():
+        _add_sole_contact_spheres(plant, model_instance, description)
     return model_instance, model_file_label(model_file)
+
+
+# The corner spheres' contact, as the humanoid's URDF gives its own (Drake's point
+# contact: stiffness [N/m], Hunt-Crossley dissipation [s/m], friction).
+SOLE_SPHERE_STIFFNESS = 3e5
+SOLE_SPHERE_DISSIPATION = 20.0
+SOLE_SPHERE_FRICTION = 1.0
+SOLE_SPHERE_PREFIX = "drake_walk_sole_corner"
+
+
+def sole_corner_positions(sole) -> np.ndarray:
+    """The 4 sphere centers (4 x 3) of a sole that asks for corner spheres, in the sole
+    frame: at the rectangle's corners, their bottoms on the sole plane."""
+    half_length, half_width, r = sole.length / 2, sole.width / 2, sole.contact_sphere_radius
+    return np.array([[x, y, r] for x in (half_length, -half_length)
+                     for y in (half_width, -half_width)])
+
+
+def _add_sole_contact_spheres(plant, model_instance, description) -> None:
+    for leg in description.legs:
+        sole = leg.sole
+        if sole.contact_sphere_radius <= 0:
+            continue
+        frame = plant.GetFrameByName(_end_frame_name(leg.name, sole), model_instance)
+        X_BS = frame.GetFixedPoseInBodyFrame()
+        properties = ProximityProperties()
+        AddContactMaterial(
+            dissipation=SOLE_SPHERE_DISSIPATION,
+            point_stiffness=SOLE_SPHERE_STIFFNESS,
+            friction=CoulombFriction(SOLE_SPHERE_FRICTION, SOLE_SPHERE_FRICTION),
+            properties=properties)
+        for k, p_SC in enumerate(sole_corner_positions(sole)):
+            plant.RegisterCollisionGeometry(
+                frame.body(), X_BS @ RigidTransform(p_SC),
+                Sphere(sole.contact_sphere_radius),
+                f"{SOLE_SPHERE_PREFIX}_{leg.name}_{k}", properties)
+
+
+def apply_contact_filters(plant: MultibodyPlant, scene_graph, robot: "Robot") -> None:
+    """After Finalize: a foot whose sole has corner spheres touches nothing with its
+    own collision geometry (the spheres are its contact), and a robot without
+    self_collision has none. Every other link still collides with the ground."""
+    from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+
+    inspector = scene_graph.model_inspector()
+    everything = GeometrySet(list(inspector.GetAllGeometryIds()))
+    manager = scene_graph.collision_filter_manager()
+    description = robot.description
+    for leg, frame in zip(description.legs, robot.sole_frames()):
+        if leg.sole.contact_sphere_radius <= 0:
+            continue
+        own = [g for g in plant.GetCollisionGeometriesForBody(frame.body())
+               if not inspector.GetName(g).endswith(
+                   tuple(f"{SOLE_SPHERE_PREFIX}_{leg.name}_{k}" for k in range(4)))]
+        if own:
+            manager.Apply(CollisionFilterDeclaration().ExcludeBetween(
+                GeometrySet(own), everything))
+    if not description.self_collision:
+        robot_geometries = [g for index in plant.GetBodyIndices(robot.model_instance)
+                            for g in plant.GetCollisionGeometriesForBody(
+                                plant.get_body(index))]
+        manager.Apply(CollisionFilterDeclaration().ExcludeWithin(
+            GeometrySet(robot_geometries)))
 
 
 def make_robot(plant: MultibodyPlant, model_instance: ModelInstanceIndex,
@@ -232,7 +314,8 @@ def make_robot(plant: MultibodyPlant, model_instance: ModelInstanceIndex,
             raise InputError(f"robot '{name}': {where}: frame '{frame_name}' is not in "
                              f"the model")
         end_body = plant.GetFrameByName(frame_name, model_instance).body()
-        _check_chain(plant, center, joints, end_body, f"robot '{name}': {where}")
+        _check_chain(plant, center, joints, end_body, f"robot '{name}': {where}",
+                     set(description.held_joints))
         limbs[limb.name] = Limb(
             name=limb.name,
             joint_names=tuple(j.name() for j in joints),
@@ -247,9 +330,11 @@ def make_robot(plant: MultibodyPlant, model_instance: ModelInstanceIndex,
                  limbs=limbs, model_file=model_file)
 
 
-def _check_chain(plant, center, joints, end_body, where: str) -> None:
+def _check_chain(plant, center, joints, end_body, where: str,
+                 held_joints: set[str] = frozenset()) -> None:
     """The joints must lead, in order, from the body center to the end frame's body
-    (welded links in between are allowed)."""
+    (welded links in between are allowed, and held joints before the chain: an arm on
+    a waist)."""
     body = end_body
     path = []  # the joints from the end body back to the body center
     while body.index() != center.index():
@@ -260,10 +345,13 @@ def _check_chain(plant, center, joints, end_body, where: str) -> None:
         if joint.num_velocities() > 0:
             path.append(joint.name())
         body = joint.parent_body()
-    if path[::-1] != [j.name() for j in joints]:
+    path = path[::-1]  # from the body center outward
+    while path and path[0] in held_joints and len(path) > len(joints):
+        path.pop(0)
+    if path != [j.name() for j in joints]:
         raise InputError(f"{where}.joints: {[j.name() for j in joints]} is not the chain "
                          f"from '{center.name()}' to '{end_body.name()}' "
-                         f"({path[::-1]})")
+                         f"({path})")
 
 
 def _inboard_joint(plant, body):
