@@ -5,7 +5,9 @@
   center's angular velocity and each embedded limb motion, `LimbVelocity` or
   `JointVelocity`), `com_jacobian_with_embedded_motion`, `com_velocity_whole_body`,
   and the damped least-squares solves near singularities (`damped_inverse`,
-  `damped_solve`).
+  `damped_solve`); a redundant limb (a 7-DOF arm) with an end-point motion is
+  resolved by the damped pseudo-inverse plus a null-space pull
+  (`redundant_limb_solve`, `LimbVelocity.null_space_velocity`).
 - `planted_leg`: `PlantedLegResolver`, the per-tick fast path for a planted base leg,
   held to `resolve` at 1e-12 by tests.
 - `rotations`: `rotation_error` (world-frame rotation vectors).
@@ -24,6 +26,7 @@ from drake_walk.kinematics.com_jacobian import (
     com_velocity_whole_body,
     damped_inverse,
     damped_solve,
+    redundant_limb_solve,
     resolve,
 )
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
@@ -33,6 +36,6 @@ from drake_walk.kinematics.rotations import rotation_error, rotation_error_fast
 __all__ = [
     "BodyKinematics", "JointVelocity", "LimbKinematics", "LimbVelocity", "Resolution",
     "body_kinematics", "com_jacobian_with_embedded_motion", "com_velocity_whole_body",
-    "damped_inverse", "damped_solve", "resolve", "PlantedLegResolver", "ResolverGains",
+    "damped_inverse", "damped_solve", "redundant_limb_solve", "resolve", "PlantedLegResolver", "ResolverGains",
     "rotation_error", "rotation_error_fast",
 ]

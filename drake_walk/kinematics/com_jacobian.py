@@ -48,9 +48,31 @@ class BodyKinematics:
 
 @dataclass
 class LimbVelocity:
-    """An embedded motion given as the end point's world velocity [v; omega] (6)."""
+    """An embedded motion given as the end point's world velocity [v; omega] (6).
+
+    A redundant limb (more than 6 joints: a 7-DOF arm) resolves it by the damped
+    pseudo-inverse of its Jacobian, plus `null_space_velocity` (joint rates, n_i)
+    projected into the Jacobian's null space: the pull to its nominal posture, which
+    leaves the end point's motion as it is."""
 
     end_velocity: np.ndarray
+    null_space_velocity: np.ndarray | None = None
+
+
+def redundant_limb_solve(jacobian: np.ndarray, rhs: np.ndarray,
+                         null_space_velocity: np.ndarray | None = None
+                         ) -> tuple[np.ndarray, np.ndarray, float]:
+    """(J^+ rhs, the null-space term (I - J^+ J) z, lambda) for a limb's J (6 x n).
+
+    J^+ is the damped pseudo-inverse (damped_inverse: exact away from singularity, for
+    a square J its inverse, and the null-space term is then zero). `rhs` may hold
+    several columns."""
+    inverse, damping = damped_inverse(jacobian)
+    null_term = np.zeros(jacobian.shape[1])
+    if null_space_velocity is not None and jacobian.shape[1] > jacobian.shape[0]:
+        z = np.asarray(null_space_velocity, dtype=float)
+        null_term = z - inverse @ (jacobian @ z)
+    return inverse @ rhs, null_term, damping
 
 
 @dataclass
@@ -206,7 +228,8 @@ def _embedded_terms(kin: BodyKinematics, base: str, motions: dict):
     limbs is `offset + gain @ (xdot_1 - J_1 qdot_1)`, i.e. for limb i with an end-point
     task, J_ci J_i^-1 xdot_i - J_ci J_i^-1 X_i1 (xdot_1 - J_1 qdot_1) (Eq. 19 under J_ci),
     and for a joint-space motion, J_ci qdot_i. `pieces` keeps J_i^-1 xdot_i and
-    J_i^-1 X_i1 per task limb for Eq. (19) afterwards.
+    J_i^-1 X_i1 per task limb for Eq. (19) afterwards. For a redundant limb J_i^-1 is
+    the damped pseudo-inverse and J_i^-1 xdot_i carries its null-space term.
     """
     r_1 = kin.limbs[base].end_position - kin.body_position
     offset = np.zeros(3)
@@ -224,8 +247,9 @@ def _embedded_terms(kin: BodyKinematics, base: str, motions: dict):
         X_i1 = limb_to_limb_transform(r_1, r_i)
         # One factorisation of J_i serves both of its right-hand sides.
         rhs = np.column_stack([motion.end_velocity, X_i1])
-        solved, damping = damped_solve(limb.jacobian, rhs)
-        task_part, coupling = solved[:, 0], solved[:, 1:]
+        solved, null_term, damping = redundant_limb_solve(
+            limb.jacobian, rhs, motion.null_space_velocity)
+        task_part, coupling = solved[:, 0] + null_term, solved[:, 1:]
         pieces[name] = (task_part, coupling, damping)
         offset += limb.com_jacobian @ task_part
         gain -= limb.com_jacobian @ coupling
