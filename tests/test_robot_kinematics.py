@@ -231,3 +231,42 @@ def test_the_fast_path_agrees_with_the_general_path(model, seed):
         v_fast = fast.resolve(base, *commands)
         assert_allclose(v_fast, v_general, rtol=0, atol=1e-12)
         assert_allclose(v_fast[robot.held_v_indices()], 0.0, atol=0)
+
+
+@pytest.mark.parametrize("arm_index", (0, 1))
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_fast_path_with_a_hand_task_agrees_with_the_general_path(model, arm_index,
+                                                                     seed):
+    """PlantedLegResolver with one arm's hand as an end-point motion (a dance's hand
+    task): resolve's v to 1e-12, its null-space pull included, and Drake sees the hand
+    move as commanded."""
+    plant, robot, q0 = model
+    rng = np.random.default_rng(400 + seed)
+    context = _random_context(plant, robot, q0, rng)
+    legs, arms = _limb_names(robot)
+    kin = body_kinematics(robot, context, legs + (arms[arm_index],))
+    fast = PlantedLegResolver(robot, hand_task_arm=arm_index)
+    fast.update(context)
+    sizes = [len(robot.limbs[a].v_indices) for a in arms]
+    com_velocity, body_angular_velocity = rng.normal(size=3) * 0.3, rng.normal(size=3)
+    other_velocity, arm_qdot = rng.normal(size=6), rng.normal(size=sum(sizes))
+    hand_velocity = rng.normal(size=6)
+    for base_index in (0, 1):
+        base, other = legs[base_index], legs[1 - base_index]
+        arm_rates = np.split(arm_qdot, np.cumsum(sizes)[:-1])
+        motions = {other: LimbVelocity(other_velocity)}
+        for k, (name, rates) in enumerate(zip(arms, arm_rates)):
+            motions[name] = (LimbVelocity(hand_velocity, rates) if k == arm_index
+                             else JointVelocity(rates))
+        result = resolve(kin, base, com_velocity, body_angular_velocity, motions)
+        v_general = _full_velocity(robot, result.body_velocity, result.qdot)
+        v_fast = fast.resolve(base, com_velocity, body_angular_velocity, other_velocity,
+                              arm_qdot, hand_velocity=hand_velocity)
+        assert_allclose(v_fast, v_general, rtol=0, atol=1e-12)
+        assert fast.damping == pytest.approx(result.damping, abs=1e-15)
+        assert_allclose(_drake_com_velocity(plant, context, v_fast), com_velocity,
+                        atol=1e-9)
+        if result.damping[arms[arm_index]] == 0.0:  # (a damped hand lags, by design)
+            assert_allclose(_drake_end_velocity(
+                plant, context, robot.end_frame(arms[arm_index]), v_fast),
+                hand_velocity, atol=1e-9)

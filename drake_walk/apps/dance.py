@@ -6,9 +6,16 @@ foot an embedded end-point motion at rest); a CoM regulator on the encoder estim
 commands the CoM velocity. The resolver's joint commands drive the plant's servos.
 Without compensation the same arm motion is played with the legs held at the nominal
 posture: the baseline that shows what the resolver buys.
+
+With `dance.hand_task`, one arm's hand follows a world pose trajectory instead of its
+waves (HandPoseSource): the resolver treats it as an end-point motion (Eq. 19 by the
+damped pseudo-inverse of the 7-DOF arm, its joint references, held nominal, as the
+null-space pull), and metrics.json gets the hand's errors measured on the true state.
+Without compensation that arm stays at its nominal angles.
 """
 
 import copy
+import json
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,6 +25,8 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_walk.analysis import save_log, true_com, write_report
+from drake_walk.dance import ArmLayout
+from drake_walk.errors import InputError
 from drake_walk.apps.simulation import (
     actuation_log,
     add_loggers,
@@ -35,6 +44,7 @@ from drake_walk.systems import (
     ComEstimator,
     ComRegulator,
     FixedLegsCommand,
+    HandPoseSource,
     KinematicResolver,
     ZmpEstimator,
 )
@@ -49,6 +59,10 @@ class DanceDiagram:
     initial_q: np.ndarray
     com_desired: np.ndarray
     loggers: dict
+    model: Robot | None = None  # the resolver's kinematic model
+    hand_arm: int | None = None  # the hand task's arm (index into robot.arms)
+    hand_source: object = None  # its HandPoseSource
+    hand_source_start: float = 0.0  # [s], when the task's errors start counting
 
 
 def build_dance_diagram(scenario: Scenario, compensate: bool = True,
@@ -62,16 +76,25 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     _, model = make_robot_plant(description)
     q0 = nominal_posture(model, scenario.gait.com_height, scenario.gait.half_step_width)
     arm_q_indices = model.arm_q_indices()
+    hand_arm, layout = _hand_task_arm(scenario, model)
     dance = builder.AddNamedSystem("arm_dance", ArmDanceSource(
         scenario.dance, scenario.dance.waves_for(description.dance),
-        model.arm_layout(), q0[arm_q_indices]))
+        layout, q0[arm_q_indices]))
+    hand_source = None
     com_desired = np.array([0.0, 0.0, scenario.gait.com_height])
 
     if compensate:
         resolver = builder.AddNamedSystem("kinematic_resolver", KinematicResolver(
             model, q0, scenario.control_period, scenario.gait.com_height,
             initial_base=1, gains=scenario.resolver,
-            actuated_v_indices=sim.actuated_v_indices()))
+            actuated_v_indices=sim.actuated_v_indices(), hand_task_arm=hand_arm))
+        if hand_arm is not None:
+            hand_source = builder.AddNamedSystem("hand_pose_source", HandPoseSource(
+                scenario.dance, scenario.dance.hand_task,
+                _hand_pose(model, q0, hand_arm)))
+            for port in ("hand_pose_desired", "hand_velocity_desired"):
+                builder.Connect(hand_source.GetOutputPort(port),
+                                resolver.GetInputPort(port))
         add_servo_command_hold(builder, sim, resolver, q0)
         for name, value in (("body_orientation_desired", np.zeros(3)),
                             ("left_sole_velocity_desired", np.zeros(6)),
@@ -127,7 +150,55 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     diagram = builder.Build()
     diagram.set_name("dance" if compensate else "dance_without_compensation")
     return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
-                        initial_q=q0, com_desired=com_desired, loggers=loggers)
+                        initial_q=q0, com_desired=com_desired, loggers=loggers,
+                        model=model, hand_arm=hand_arm, hand_source=hand_source)
+
+
+def _hand_task_arm(scenario: Scenario, model: Robot):
+    """(index of the hand task's arm or None, the arm layout of the waves): the task
+    arm takes no wave (its joint references stay nominal: its null-space pull)."""
+    layout = model.arm_layout()
+    task = scenario.dance.hand_task
+    if task is None:
+        return None, layout
+    names = [arm.name for arm in model.arms]
+    if task.arm not in names:
+        raise InputError(f"dance.hand_task.arm = {task.arm!r}: must be one of the "
+                         f"robot's arms ({', '.join(names)})")
+    k = names.index(task.arm)
+    signs = list(layout.mirror_signs)
+    signs[k] = tuple(0.0 for _ in signs[k])
+    return k, ArmLayout(labels=layout.labels, mirror_signs=tuple(signs))
+
+
+def _hand_pose(model: Robot, q: np.ndarray, arm: int):
+    context = model.plant.CreateDefaultContext()
+    model.plant.SetPositions(context, q)
+    return model.end_frame(model.arms[arm].name).CalcPoseInWorld(context)
+
+
+def hand_task_errors(built: DanceDiagram, times: np.ndarray, q: np.ndarray) -> dict:
+    """The hand task's position and orientation errors of the true state (the
+    simulated robot's hand against the task), from the dance's start on."""
+    desired, _ = built.hand_source.sample(times)
+    nominal = _hand_pose(built.model, built.initial_q, built.hand_arm).rotation()
+    context = built.model.plant.CreateDefaultContext()
+    frame = built.model.end_frame(built.model.arms[built.hand_arm].name)
+    measured, angle = np.zeros_like(desired), np.zeros(len(times))
+    for i, q_i in enumerate(q):
+        built.model.plant.SetPositions(context, q_i)
+        pose = frame.CalcPoseInWorld(context)
+        measured[i] = pose.translation()
+        angle[i] = nominal.inverse().multiply(pose.rotation()).ToAngleAxis().angle()
+    error = np.linalg.norm(measured - desired, axis=1)
+    dancing = times >= built.hand_source_start
+    return dict(hand_position_desired=desired, hand_position_measured=measured,
+                metrics=dict(hand_task_arm=built.model.arms[built.hand_arm].name,
+                             hand_position_error_max_m=float(error[dancing].max()),
+                             hand_position_error_rms_m=float(np.sqrt(np.mean(
+                                 error[dancing] ** 2))),
+                             hand_orientation_error_max_rad=float(angle[dancing].max()),
+                             hand_travel_m=float(np.ptp(desired, axis=0).max())))
 
 
 def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
@@ -165,9 +236,18 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
         robot_yaml=np.array(description_yaml(built.robot.description)),
         scenario_yaml=np.array(scenario_text(scenario)),
         sim_time_s=np.array(run.sim_time_s), wall_time_s=np.array(run.wall_time_s))
+    hand = None
+    if built.hand_source is not None:
+        built.hand_source_start = scenario.dance.start_time
+        hand = hand_task_errors(built, run.times, state[:, :nq])
+        log.update(hand_position_desired=hand["hand_position_desired"],
+                   hand_position_measured=hand["hand_position_measured"])
     with atomic_output_dir(out_dir) as staging:
         save_log(staging, log)
         metrics = write_report(log, staging)
+        if hand is not None:  # the hand task's figures join the report's
+            metrics.update(hand["metrics"])
+            (staging / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
         if meshcat is not None:
             write_replay(meshcat, staging / "replay.html")
     return metrics

@@ -16,4 +16,7 @@ from drake_walk.dance.arm_waves import (
     envelope,
 )
 
-__all__ = ["ArmJointWave", "ArmLayout", "DanceConfig", "arm_motion", "envelope"]
+from drake_walk.dance.hand_task import HandTask, hand_motion
+
+__all__ = ["ArmJointWave", "ArmLayout", "DanceConfig", "arm_motion", "envelope",
+           "HandTask", "hand_motion"]

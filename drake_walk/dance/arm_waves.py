@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drake_walk.dance.hand_task import HandTask
 from drake_walk.errors import InputError
 
 
@@ -39,6 +40,9 @@ class DanceConfig:
     # The arm motions; unset (null): the robot's own dance (its description's
     # `dance`); an empty list: no arm motion.
     waves: typing.Optional[list[ArmJointWave]] = None
+    # One arm's hand follows a pose trajectory instead of its waves (resolved as an
+    # end-point motion; a 7-DOF arm's null space pulls it to its nominal posture).
+    hand_task: typing.Optional[HandTask] = None
 
     def waves_for(self, robot_dance: list[ArmJointWave]) -> list[ArmJointWave]:
         """The waves to dance: these, or the robot's own dance when none are set."""
@@ -56,6 +60,8 @@ class DanceConfig:
                 f"(0, {self.duration / 2:g}] s")
         if not (math.isfinite(self.com_gain) and self.com_gain >= 0):
             raise InputError(f"dance.com_gain = {self.com_gain!r}: must be >= 0 1/s")
+        if self.hand_task is not None:
+            self.hand_task.validate()
         for i, wave in enumerate(self.waves or []):
             if not (math.isfinite(wave.period) and wave.period > 0):
                 raise InputError(

@@ -48,10 +48,12 @@ class PlantedLegResolver:
     (RigidTransform), `sole_position(k)` and `sole_rotation(k)`.
     """
 
-    def __init__(self, robot):
+    def __init__(self, robot, hand_task_arm: int | None = None):
         """`robot`: Robot handles (drake_walk.robots) on a plant of its own. Its legs
         must be 6-DOF (a square J_i of Eq. 19); its arms may have any number of joints
-        (they move in joint space)."""
+        (they move in joint space). `hand_task_arm` (an index into robot.arms): that
+        arm's hand carries an end-point motion instead (Eq. 19 by the damped pseudo-
+        inverse, a null-space pull for a redundant arm; see `resolve`)."""
         plant = robot.plant
         self._plant = plant
         self._world = plant.world_frame()
@@ -100,6 +102,17 @@ class PlantedLegResolver:
         self._b = np.zeros(6)
         self._b_com, self._b_body = self._b[:3], self._b[3:]
         self.damping = {}  # lambda of each solve of the last `resolve`, per limb
+        # The hand task: the arm's columns among the arms' (arm_qdot) and in v.
+        self._hand = None
+        if hand_task_arm is not None:
+            arm = robot.arms[hand_task_arm]
+            start = sum(len(a.v_indices) for a in robot.arms[:hand_task_arm])
+            self._hand = (arm.name, robot.end_frame(arm.name),
+                          np.arange(start, start + len(arm.v_indices)),
+                          contiguous_index(arm.v_indices))
+        self.hand_jacobian = None  # J of the hand task's arm, [v; omega] rows
+        self.hand_pose = None  # RigidTransform of its hand frame, in world
+        self._hand_term = None  # (J_ca G_a, X_a1) for the tick being resolved
 
     @property
     def body_position(self) -> np.ndarray:
@@ -128,16 +141,35 @@ class PlantedLegResolver:
             self.sole_pose[k], self._sole_matrix[k] = pose, pose.GetAsMatrix34()
         self._body_matrix = self._body_center.EvalPoseInWorld(context).GetAsMatrix34()
         self.com = plant.CalcCenterOfMassPositionInWorld(context)
+        if self._hand is not None:
+            _, frame, _, columns = self._hand
+            J = plant.CalcJacobianSpatialVelocity(context, kV, frame, self._origin,
+                                                  world, world)
+            self.hand_jacobian = J[DRAKE_TO_PAPER_ROWS][:, columns]
+            self.hand_pose = frame.CalcPoseInWorld(context)
 
     def resolve(self, base: str, com_velocity: np.ndarray,
                 body_angular_velocity: np.ndarray, other_leg_velocity: np.ndarray,
-                arm_qdot: np.ndarray, v: np.ndarray | None = None) -> np.ndarray:
+                arm_qdot: np.ndarray, v: np.ndarray | None = None,
+                hand_velocity: np.ndarray | None = None) -> np.ndarray:
         """Drake's generalized velocity v (nv) from the commands, as `resolve` gives it.
 
         `base` is the planted leg's name; `other_leg_velocity` the other sole's world
         [v; omega] (xdot_2); `arm_qdot` the arms' joint rates (arm after arm).
-        Written into `v` if given. The lambda of both solves lands in `damping`.
+        With a hand task, `hand_velocity` is its hand's world [v; omega] and the task
+        arm's entries of `arm_qdot` are its null-space pull (resolve's
+        LimbVelocity(hand_velocity, null_space_velocity)).
+        Written into `v` if given. The lambda of the solves lands in `damping`.
         """
+        if self._hand is not None:
+            return self._resolve_with_hand(base, com_velocity, body_angular_velocity,
+                                           other_leg_velocity, arm_qdot, v,
+                                           hand_velocity)
+        return self._resolve_joint_arms(base, com_velocity, body_angular_velocity,
+                                        other_leg_velocity, arm_qdot, v)
+
+    def _resolve_joint_arms(self, base, com_velocity, body_angular_velocity,
+                            other_leg_velocity, arm_qdot, v):
         b_1 = self._leg_names.index(base)
         J_1, J_2 = self.leg_jacobian[b_1], self.leg_jacobian[1 - b_1]
         J_c = self.com_jacobian
@@ -163,6 +195,10 @@ class PlantedLegResolver:
         # J_emc = -J_v1 + [r_c1 x] J_w1 + J_c1 - gain J_1 (Eq. 27) = J_c1 + Z J_1; with
         # -J_w1 stacked under it (NOTES.md), A = J_c1 (rows 0-2) + W[0:6] J_1.
         self._Z += M.dot(self._X_21)
+        if self._hand_term is not None:  # a hand task's coupling (_resolve_with_hand)
+            M_a, X_a1 = self._hand_term
+            self._Z += M_a.dot(X_a1)
+            self._hand_term = None
         np.dot(self._W, J_1, out=self._WJ)
         self._A_com += J_c[:, self._leg_v[b_1]]
         # cdot_emc = cdot - embedded (Eq. 24): the other leg's and the arms' shares;
@@ -184,4 +220,41 @@ class PlantedLegResolver:
         v[self._arm_v] = arm_qdot
         v[self._held_v] = 0.0
         self.damping = {base: damping_1, self._leg_names[1 - b_1]: damping_2}
+        return v
+
+    def _resolve_with_hand(self, base, com_velocity, body_angular_velocity,
+                           other_leg_velocity, arm_qdot, v, hand_velocity):
+        """`resolve` with one arm's hand as an end-point motion (Eq. 19, 26, 27 with a
+        third embedded task limb): its J_ci G_a X_a1 joins the other leg's in J_emc,
+        its J_ci (G_a xdot_a + N_a z) in the embedded term. Not the per-tick fast form
+        of the walk (a dance with a hand task runs it)."""
+        name, _, arm_columns, arm_v = self._hand
+        J_a = self.hand_jacobian
+        r_a = self.hand_pose.translation()
+        b_1 = self._leg_names.index(base)
+        r_1 = self.sole_position(b_1)
+        X_a1 = np.eye(6)
+        (x, y, z) = (r_1 - r_a).tolist()
+        X_a1[:3, 3:] = [[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]]
+        # G_a: the damped pseudo-inverse; N_a z: the null-space pull.
+        G_a, damping_a = damped_inverse(J_a)
+        pull = np.asarray(arm_qdot, dtype=float)[arm_columns]
+        null_term = pull - G_a.dot(J_a.dot(pull)) if J_a.shape[1] > 6 else 0.0 * pull
+        J_ca = self.com_jacobian[:, arm_v]
+        M_a = J_ca.dot(G_a)
+        joint_arms = np.array(arm_qdot, dtype=float)
+        joint_arms[arm_columns] = 0.0  # the task arm is not a joint-space motion
+        # The hand's share of cdot enters as the other leg's does: shift the CoM
+        # command by it and add its coupling to the base problem through Z (W's rows
+        # 0-2), which `resolve` rewrites each tick before using it.
+        self._hand_term = (M_a, X_a1)
+        shifted = np.asarray(com_velocity, dtype=float) - M_a.dot(hand_velocity) \
+            - J_ca.dot(null_term)
+        v = self._resolve_joint_arms(base, shifted, body_angular_velocity,
+                                     other_leg_velocity, joint_arms, v)
+        # Eq. (19) for the hand: qdot_a = G_a (xdot_a + X_a1 J_1 qdot_1) + N_a z.
+        qdot_1 = v[self._leg_v[b_1]]
+        v[arm_v] = G_a.dot(hand_velocity + X_a1.dot(self.leg_jacobian[b_1].dot(qdot_1))) \
+            + null_term
+        self.damping[name] = damping_a
         return v

@@ -15,7 +15,8 @@ What the robot measures:
   (com_measured from joint encoders), `GroundContactMonitor` (non-sole contacts).
 
 Sources and helpers of the runs:
-- `ArmDanceSource` (the dance's arm references), `ComRegulator` (the dance's CoM
+- `ArmDanceSource` (the dance's arm references), `HandPoseSource` (a dance's hand
+  pose task), `ComRegulator` (the dance's CoM
   feedback), `FixedLegsCommand` (the dance without compensation), `BodyPush`.
 - `SimplifiedBipedPlant`: the rolling-sphere plant of Sec. V (Eq. 30).
 
@@ -30,6 +31,7 @@ from drake_walk.systems.com_regulator import ComRegulator
 from drake_walk.systems.fixed_legs_command import FixedLegsCommand
 from drake_walk.systems.footstep_zmp_planner import FootstepZmpPlanner
 from drake_walk.systems.ground_contact_monitor import GroundContactMonitor
+from drake_walk.systems.hand_pose_source import HandPoseSource
 from drake_walk.systems.kinematic_resolver import KinematicResolver
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner
@@ -43,7 +45,7 @@ from drake_walk.systems.zmp_filter import ZmpFilter
 
 __all__ = [
     "ArmDanceSource", "BodyPush", "ComEstimator", "ComPlanner", "ComRegulator",
-    "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor",
+    "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor", "HandPoseSource",
     "KinematicResolver", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
     "ZmpFilter",

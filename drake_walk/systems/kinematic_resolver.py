@@ -42,6 +42,8 @@ class KinematicResolver(LeafSystem):
         - arm_positions_desired         # [rad], arm after arm (robot.arm_q_indices)
         - arm_velocities_desired        # [rad/s], the same joints
         - support_phase                 # 0 double, 1 left, 2 right
+        - hand_pose_desired             # (with a hand task) RigidTransform, world
+        - hand_velocity_desired         # (with a hand task) (omega; v), world
         output_ports:
         - q_desired                     # the commanded model's configuration (nq)
         - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
@@ -54,11 +56,17 @@ class KinematicResolver(LeafSystem):
 
     def __init__(self, robot, initial_q: np.ndarray, control_period: float,
                  com_height: float, initial_base: int = 1,
-                 gains: ResolverGains | None = None, actuated_v_indices=None):
+                 gains: ResolverGains | None = None, actuated_v_indices=None,
+                 hand_task_arm: int | None = None):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
-        actuator order (default: the limbs' joints)."""
+        actuator order (default: the limbs' joints). `hand_task_arm` (an index into
+        robot.arms): that arm's hand follows the input ports `hand_pose_desired`
+        (RigidTransform, world) and `hand_velocity_desired` ((omega; v), world) as an
+        end-point motion, and its arm_positions/velocities_desired become the
+        null-space pull of a redundant arm (the foot gains feed the hand's error
+        back)."""
         super().__init__()
         self._plant = robot.plant
         self._context = self._plant.CreateDefaultContext()
@@ -77,7 +85,8 @@ class KinematicResolver(LeafSystem):
         self._leg_names = tuple(leg.name for leg in robot.legs)
         # The per-tick fast path of body_kinematics + resolve (planted base leg, the
         # other leg's sole velocity, the arms in joint space), and its index views.
-        self._kinematics = PlantedLegResolver(robot)
+        self._kinematics = PlantedLegResolver(robot, hand_task_arm)
+        self._hand_task = hand_task_arm is not None
         self._sole_frames = robot.sole_frames()
         self._body_frame = robot.body_center_frame()
         arm_q = robot.arm_q_indices()
@@ -112,6 +121,12 @@ class KinematicResolver(LeafSystem):
         self._arm_v_port = self.DeclareVectorInputPort("arm_velocities_desired",
                                                        len(arm_q))
         self._support_port = self.DeclareVectorInputPort("support_phase", 1)
+        if self._hand_task:
+            self._hand_pose_port = self.DeclareAbstractInputPort(
+                "hand_pose_desired", AbstractValue.Make(RigidTransform()))
+            self._hand_velocity_port = self.DeclareVectorInputPort(
+                "hand_velocity_desired", 6)
+            self._hand_velocity = np.zeros(6)
 
         state_only = {self.xd_ticket()}
         self.DeclareVectorOutputPort(
@@ -201,8 +216,17 @@ class KinematicResolver(LeafSystem):
         arm_qdot = self._arm_v_port.Eval(context) + gains.arm_joints * (
             self._arm_q_port.Eval(context) - q[self._arm_q])
 
+        hand_velocity = None
+        if self._hand_task:  # the hand's pose error fed back, as the swing sole's
+            X_hand = self._hand_pose_port.Eval(context).GetAsMatrix34()
+            V_hand = self._hand_velocity_port.Eval(context)  # (omega; v)
+            hand_velocity = self._hand_velocity
+            hand_velocity[:3] = V_hand[3:] + gains.foot_position * (
+                X_hand[:, 3] - kin.hand_pose.translation())
+            hand_velocity[3:] = V_hand[:3] + gains.foot_orientation * rotation_error_fast(
+                X_hand[:, :3], kin.hand_pose.rotation().matrix())
         v = kin.resolve(self._leg_names[base], com_velocity, body_angular_velocity,
-                        swing_velocity, arm_qdot)
+                        swing_velocity, arm_qdot, hand_velocity=hand_velocity)
         q[self._limb_q] += self._dt * v[self._limb_v]  # the limb joints, forward Euler
         q = self._anchored(q, base, anchor)
 
