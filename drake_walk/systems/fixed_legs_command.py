@@ -12,7 +12,7 @@ class FixedLegsCommand(LeafSystem):
 
         name: FixedLegsCommand
         input_ports:
-        - arm_positions_desired   # [rad], left arm then right arm (12)
+        - arm_positions_desired   # [rad], arm after arm (len(arm_q_indices))
         - arm_velocities_desired  # [rad/s]
         output_ports:
         - servo_state_desired     # [rad, rad/s], (q; v) of the actuated joints
@@ -25,8 +25,8 @@ class FixedLegsCommand(LeafSystem):
         self._arm_q = np.asarray(arm_q_indices, dtype=int)
         self._actuated_v = np.asarray(actuated_v_indices, dtype=int)
         self._nv = num_velocities
-        self._positions = self.DeclareVectorInputPort("arm_positions_desired", 12)
-        self._velocities = self.DeclareVectorInputPort("arm_velocities_desired", 12)
+        self._positions = self.DeclareVectorInputPort("arm_positions_desired", len(self._arm_q))
+        self._velocities = self.DeclareVectorInputPort("arm_velocities_desired", len(self._arm_q))
         self.DeclareVectorOutputPort("servo_state_desired", 2 * len(self._actuated_v),
                                      self._calc)
 
