@@ -40,7 +40,10 @@ servos: {leg_kp: 20000.0, leg_kd: 300.0, arm_kp: 1000.0, arm_kd: 30.0,
          held_kp: 3000.0, held_kd: 60.0}
 # straight-leg CoM 0.881 m less 5 % of the 0.746 m leg
 nominal_com_height: 0.843
-gait: {half_step_width: 0.096, half_step_length: 0.10, step_period: 1.0,
+# half_step_width: the ankles' y under the hips. Steps of 0.16 m (half 0.08): at 0.2 m
+# the swing leg's momentum puts the ZMP RMS error in x at 2.03 cm, over 10 % of the
+# 0.198 m sole (1.67 cm at 0.16 m, 10 steps).
+gait: {half_step_width: 0.096, half_step_length: 0.08, step_period: 1.0,
        double_support_change_time: 0.1, com_height: 0.843}
 arm_joint_labels: [shoulder_pitch, shoulder_roll, shoulder_yaw, elbow, elbow_yaw,
                    wrist_roll, wrist_yaw]
