@@ -114,3 +114,30 @@ def test_robots_lists_every_bundled_robot():
     for name in bundled_robots():
         assert f"| {name} |" in result.stdout
     assert "67.68 kg" in result.stdout  # the humanoid's mass, measured on its model
+
+
+def test_the_readme_shows_the_g1_description_as_it_is():
+    """The README's example description is G1's bundled file, verbatim."""
+    from drake_walk.paths import models_dir
+
+    readme = (models_dir().parent / "README.md").read_text()
+    g1_file = (models_dir() / "g1" / "robot.yaml").read_text()
+    assert f"```yaml\n{g1_file}```" in readme
+
+
+@pytest.mark.parametrize("robot", ["g1", "talos", "jvrc1"])
+def test_the_new_robots_are_bundled_with_their_packages(robot):
+    description = load_robot_description(robot)
+    assert robot in bundled_robots()
+    assert description.packages and all(p.distribution for p in description.packages)
+    assert all(leg.sole.contact_sphere_radius > 0 for leg in description.legs)
+    assert all(len(arm.joints) == 7 for arm in description.arms)
+    assert not description.self_collision
+
+
+def test_a_package_that_is_not_installed_is_refused_naming_the_field(tmp_path):
+    robot = load_robot_description("jvrc1")
+    robot.packages[0].distribution = "jvrc-descripton"
+    with pytest.raises(InputError, match=r"packages\[0\].*'jvrc-descripton' is not "
+                                         r"installed"):
+        make_robot_plant(load_robot_description(_write(tmp_path, robot)))

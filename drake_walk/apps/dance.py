@@ -62,7 +62,6 @@ class DanceDiagram:
     model: Robot | None = None  # the resolver's kinematic model
     hand_arm: int | None = None  # the hand task's arm (index into robot.arms)
     hand_source: object = None  # its HandPoseSource
-    hand_source_start: float = 0.0  # [s], when the task's errors start counting
 
 
 def build_dance_diagram(scenario: Scenario, compensate: bool = True,
@@ -177,9 +176,10 @@ def _hand_pose(model: Robot, q: np.ndarray, arm: int):
     return model.end_frame(model.arms[arm].name).CalcPoseInWorld(context)
 
 
-def hand_task_errors(built: DanceDiagram, times: np.ndarray, q: np.ndarray) -> dict:
+def hand_task_errors(built: DanceDiagram, times: np.ndarray, q: np.ndarray,
+                     start_time: float) -> dict:
     """The hand task's position and orientation errors of the true state (the
-    simulated robot's hand against the task), from the dance's start on."""
+    simulated robot's hand against the task), from the dance's start_time on."""
     desired, _ = built.hand_source.sample(times)
     nominal = _hand_pose(built.model, built.initial_q, built.hand_arm).rotation()
     context = built.model.plant.CreateDefaultContext()
@@ -191,7 +191,7 @@ def hand_task_errors(built: DanceDiagram, times: np.ndarray, q: np.ndarray) -> d
         measured[i] = pose.translation()
         angle[i] = nominal.inverse().multiply(pose.rotation()).ToAngleAxis().angle()
     error = np.linalg.norm(measured - desired, axis=1)
-    dancing = times >= built.hand_source_start
+    dancing = times >= start_time
     return dict(hand_position_desired=desired, hand_position_measured=measured,
                 metrics=dict(hand_task_arm=built.model.arms[built.hand_arm].name,
                              hand_position_error_max_m=float(error[dancing].max()),
@@ -238,8 +238,7 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
         sim_time_s=np.array(run.sim_time_s), wall_time_s=np.array(run.wall_time_s))
     hand = None
     if built.hand_source is not None:
-        built.hand_source_start = scenario.dance.start_time
-        hand = hand_task_errors(built, run.times, state[:, :nq])
+        hand = hand_task_errors(built, run.times, state[:, :nq], scenario.dance.start_time)
         log.update(hand_position_desired=hand["hand_position_desired"],
                    hand_position_measured=hand["hand_position_measured"])
     with atomic_output_dir(out_dir) as staging:
