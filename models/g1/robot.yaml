@@ -62,9 +62,11 @@ servos: {leg_kp: 10000.0, leg_kd: 200.0, arm_kp: 300.0, arm_kd: 10.0,
 # 5 % of the leg (0.656 m), knees bent 0.63 rad.
 nominal_com_height: 0.670
 # The walk that suits the robot (drake_walk.gait.GaitParameters): half the lateral
-# distance of the feet (the ankles' y under the hips), half a step, the step period
-# [s], the CoM height.
-gait: {half_step_width: 0.1185, half_step_length: 0.08, step_period: 0.9,
+# distance of the feet, half a step, the step period [s], the CoM height. G1's sole is
+# 0.17 x 0.05 m: with the feet under the hips (0.1185) the ZMP RMS error in y was
+# 3.8 cm and the ankle pitch torque reached its limit; feet 0.16 m apart, 0.14 m steps
+# of 1.0 s keep both ZMP errors under 10 % of the sole (10 steps: 1.41, 1.66 cm).
+gait: {half_step_width: 0.08, half_step_length: 0.07, step_period: 1.0,
        double_support_change_time: 0.1, com_height: 0.670}
 # The name of each arm joint by its place in the chain, for the dance.
 arm_joint_labels: [shoulder_pitch, shoulder_roll, shoulder_yaw, elbow, wrist_roll,
