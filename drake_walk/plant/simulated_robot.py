@@ -14,8 +14,13 @@ from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, Multibod
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_walk.robots import Robot, RobotDescription, add_robot, make_robot
-from drake_walk.robots.robot import apply_contact_filters
+from drake_walk.robots import (
+    Robot,
+    RobotDescription,
+    add_robot,
+    apply_contact_filters,
+    make_robot,
+)
 from drake_walk.scenario import Scenario
 
 GROUND_FRICTION = 1.0

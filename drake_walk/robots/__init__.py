@@ -12,7 +12,10 @@ Public API:
   `description_yaml` / `description_from_yaml`: a description as a run log keeps it.
 - `Robot`, `Limb`, `SoleSize`: handles on a robot inside a finalized plant.
 - `add_robot(plant, description)`, `make_robot(plant, instance, description)`,
-  `make_robot_plant(description)`: loading.
+  `make_robot_plant(description)`: loading (through `model_loading`: real models'
+  meshes converted, mimic and inertia patched, actuators added);
+  `apply_contact_filters(plant, scene_graph, robot)` after Finalize (soles with corner
+  spheres, robots without self-collision).
 - `nominal_posture(robot, com_height, half_step_width)`, `nominal_arm_positions(robot)`:
   the standing posture the runs start from.
 """
@@ -40,6 +43,7 @@ from drake_walk.robots.robot import (
     Robot,
     SoleSize,
     add_robot,
+    apply_contact_filters,
     make_robot,
     make_robot_plant,
 )
@@ -49,5 +53,5 @@ __all__ = [
     "description_yaml", "load_robot_description",
     "ArmDescription", "FrameDescription", "LegDescription", "PackageDescription",
     "RobotDescription", "ServoGains", "SoleDescription", "nominal_arm_positions", "nominal_posture",
-    "Limb", "Robot", "SoleSize", "add_robot", "make_robot", "make_robot_plant",
+    "Limb", "Robot", "SoleSize", "add_robot", "apply_contact_filters", "make_robot", "make_robot_plant",
 ]
