@@ -166,7 +166,7 @@ def test_short_commanded_walk_starts_turns_and_stops(short_commanded_walk):
     assert max(metrics["com_rms_error_m"]) <= 0.01
     assert metrics["replans_refused"] == 0 and metrics["replan_max_com_jump"] <= 1e-9
     assert metrics["steps_after_stop"] <= 2
-    assert metrics["pelvis_path_max_distance_to_command_m"] <= 0.10
+    assert metrics["body_center_path_max_distance_to_command_m"] <= 0.10
     log = load_log(out)
     assert log["reference_pose"][-1, 2] > 0.2  # it turned
     on_disk = json.loads((out / "metrics.json").read_text())
@@ -182,7 +182,7 @@ def test_the_tour_meets_the_issue_targets(tmp_path):
     assert metrics["steps_completed"] == metrics["steps_planned"] >= 14
     assert metrics["zmp_inside_support_fraction"] >= 0.99
     assert max(metrics["com_rms_error_m"]) <= 0.01
-    assert metrics["pelvis_path_max_distance_to_command_m"] <= 0.10
+    assert metrics["body_center_path_max_distance_to_command_m"] <= 0.10
     assert metrics["replans_refused"] == 0 and metrics["replan_max_com_jump"] <= 1e-9
     assert metrics["command_clipped_fraction"] == 0.0
     assert metrics["steps_after_stop"] <= 2

@@ -1,4 +1,4 @@
-"""Figures of a walk steered by commands (issue 11), from its log: the pelvis path
+"""Figures of a walk steered by commands (issue 11), from its log: the body center path
 against the integrated command, the stop, clipping and replans."""
 
 import numpy as np
@@ -24,11 +24,11 @@ def _path_distance(points: np.ndarray, path: np.ndarray) -> np.ndarray:
 
 
 def command_metrics(log: dict, body_center_xy: np.ndarray) -> dict:
-    """body_center_xy: (N, 2) the true pelvis (body center) position per sample."""
+    """body_center_xy: (N, 2) the true body center position per sample."""
     t = log["t"]
     reference = log["reference_pose"]
     raw, applied = log["walk_command"], log["walk_command_applied"]
-    # The command path, carried to where the pelvis stands: the pelvis's initial offset
+    # The command path, carried to where the body center stands: its initial offset
     # from the reference pose, turned with the reference heading.
     offset0 = body_center_xy[0] - reference[0, :2]
     turn = reference[:, 2] - reference[0, 2]
@@ -36,16 +36,16 @@ def command_metrics(log: dict, body_center_xy: np.ndarray) -> dict:
     expected = reference[:, :2] + np.column_stack([c * offset0[0] - s * offset0[1],
                                                    s * offset0[0] + c * offset0[1]])
     to_command = _path_distance(body_center_xy, expected)
-    to_pelvis = _path_distance(expected, body_center_xy)
+    to_body_center = _path_distance(expected, body_center_xy)
     clipped = np.any(np.abs(raw - applied) > 1e-12, axis=1)
 
     # The stop: after the last change of the command to zero, how many landings were
     # decided (liftoffs), and whether the robot stays at rest once the plan is.
     moving = np.any(applied != 0.0, axis=1)
     result = {
-        "pelvis_path_max_distance_to_command_m": float(max(to_command.max(),
-                                                           to_pelvis.max())),
-        "pelvis_final_distance_to_command_m": float(np.hypot(
+        "body_center_path_max_distance_to_command_m": float(max(to_command.max(),
+                                                           to_body_center.max())),
+        "body_center_final_distance_to_command_m": float(np.hypot(
             *(body_center_xy[-1] - expected[-1]))),
         "command_clipped_fraction": float(clipped.mean()),
         "command_max_clipping": np.abs(raw - applied).max(axis=0).tolist(),

@@ -24,7 +24,8 @@ Faster forms behind the same names and ports (`WalkBlocks` picks the form):
 desired-ZMP filter as a LinearSystem), `FastZmpEstimator`.
 
 Sources and helpers of the runs:
-- `ArmDanceSource` (the dance's arm references), `ComRegulator` (the dance's CoM
+- `ArmDanceSource` (the dance's arm references), `HandPoseSource` (a dance's hand
+  pose task), `ComRegulator` (the dance's CoM
   feedback), `FixedLegsCommand` (the dance without compensation), `BodyPush`.
 - `SimplifiedBipedPlant`: the rolling-sphere plant of Sec. V (Eq. 30).
 
@@ -40,6 +41,7 @@ from drake_walk.systems.com_regulator import ComRegulator
 from drake_walk.systems.fixed_legs_command import FixedLegsCommand
 from drake_walk.systems.footstep_zmp_planner import FootstepZmpPlanner
 from drake_walk.systems.ground_contact_monitor import GroundContactMonitor
+from drake_walk.systems.hand_pose_source import HandPoseSource
 from drake_walk.systems.kinematic_resolver import KinematicResolver
 from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
@@ -56,7 +58,7 @@ from drake_walk.systems.zmp_filter import ZmpFilter
 
 __all__ = [
     "ArmDanceSource", "BodyPush", "ComEstimator", "ComPlanner", "ComRegulator",
-    "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor",
+    "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor", "HandPoseSource",
     "KinematicResolver", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
     "ZmpFilter", "CommandedFootstepPlanner", "MeshcatWalkCommand", "ScriptedWalkCommand",
