@@ -1,15 +1,20 @@
 """The `drake-walk` command line.
 
-Each subcommand parses its arguments here and hands plain values to a library function;
-bad input (an InputError or a usage error) prints one line and exits with status 2.
+Each subcommand parses its arguments here and hands plain values to a library function.
+Exit statuses: 0 done; 1 the run failed (the robot fell, or a figure is not finite);
+2 bad input (an InputError, a usage error, an output folder that cannot be written),
+one line and nothing written; 130 interrupted by Ctrl-C (143 by SIGTERM), one line,
+no staging folder left behind.
 """
 
 import argparse
 import math
+import signal
 import sys
 
 from drake_walk.errors import InputError
 
+EXIT_FAILED = 1
 EXIT_USAGE = 2
 
 
@@ -20,51 +25,64 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def _positive_float(text: str) -> float:
+def _number(text: str) -> float:
     try:
-        value = float(text)
+        return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
+def _positive_float(text: str) -> float:
+    value = _number(text)
     if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a number > 0")
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number > 0")
     return value
 
 
 def _non_negative_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _number(text)
     if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a number >= 0")
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number >= 0")
     return value
 
 
 def _finite_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _number(text)
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
     return value
 
 
 def _step_count(text: str) -> int:
+    from drake_walk.scenario import MAX_STEPS
+
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 0")
+    if not 0 <= value <= MAX_STEPS:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: must be a whole number in [0, {MAX_STEPS}]")
     return value
+
+
+def _load(args):
+    """The scenario of --scenario, with --steps applied, checked for what a run of
+    this command needs (drake_walk.apps.preflight) before any work."""
+    from drake_walk.apps.preflight import check_runnable
+    from drake_walk.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    check_runnable(scenario, args.command, steps=getattr(args, "steps", None),
+                   periodic=getattr(args, "periodic", False),
+                   duration=getattr(args, "duration", None))
+    return scenario
 
 
 def _run_plan(args) -> None:
     from drake_walk.apps.plan import write_plan
-    from drake_walk.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario)
+    scenario = _load(args)
     arrays = write_plan(scenario, out_dir=args.out, steps=args.steps,
                         periodic=args.periodic, dt=args.dt)
     omega_n = float(arrays["omega_n"])
@@ -77,27 +95,25 @@ def _run_plan(args) -> None:
 
 def _run_diagrams(args) -> None:
     from drake_walk.apps.diagrams import write_all_diagrams
-    from drake_walk.scenario import load_scenario
 
-    write_all_diagrams(load_scenario(args.scenario), args.out)
+    write_all_diagrams(_load(args), args.out)
 
 
 def _run_dance(args) -> None:
     from drake_walk.apps.dance import run_dance
-    from drake_walk.scenario import load_scenario
 
-    metrics = run_dance(load_scenario(args.scenario), args.out, duration=args.duration,
+    metrics = run_dance(_load(args), args.out, duration=args.duration,
                         compensate=not args.no_compensation, replay=not args.no_replay)
     print(f"dance: CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
           f"ZMP {1000 * metrics['zmp_max_deviation_m']:.1f} mm; "
           f"{metrics['real_time_factor']:.2f}x real time; wrote {args.out}")
+    return metrics
 
 
 def _run_walk(args) -> None:
     from drake_walk.apps.walk import run_walk
-    from drake_walk.scenario import load_scenario
 
-    metrics = run_walk(load_scenario(args.scenario), args.out, steps=args.steps,
+    metrics = run_walk(_load(args), args.out, steps=args.steps,
                        feedforward_only=args.feedforward_only,
                        replay=not args.no_replay)
     zmp = ", ".join(f"{100 * e:.2f}" for e in metrics["zmp_rms_error_m"])
@@ -106,6 +122,7 @@ def _run_walk(args) -> None:
           f"{'FELL' if metrics['fell'] else 'no fall'}; ZMP RMS error (x, y) [{zmp}] cm, "
           f"CoM [{com}] cm; {metrics['real_time_factor']:.2f}x real time; "
           f"wrote {args.out}")
+    return metrics
 
 
 def _run_iss(args) -> None:
@@ -139,6 +156,7 @@ def _run_report(args) -> None:
     metrics = report_folder(args.dir)
     print(f"report: recomputed metrics.json and plots of a {metrics['kind']} run in "
           f"{args.dir}")
+    return metrics
 
 
 def _make_parser() -> argparse.ArgumentParser:
@@ -218,17 +236,63 @@ def _make_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program stands so that it unwinds like Ctrl-C."""
+
+
+def _raise_terminated(signum, frame):
+    raise _Terminated()
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = _make_parser().parse_args(argv)
+    command = "?"
+    previous = None
     try:
-        if getattr(args, "out", None) is not None:
-            from drake_walk.output import check_output_dir
-            check_output_dir(args.out)
-        args.run(args)
-    except InputError as e:
-        print(f"drake-walk {args.command}: error: {e}", file=sys.stderr)
-        return EXIT_USAGE
-    return 0
+        previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    except ValueError:  # not the main thread: leave signals alone
+        pass
+    try:
+        args = _make_parser().parse_args(argv)
+        command = args.command
+        try:
+            if getattr(args, "out", None) == "":
+                raise InputError("--out '': the name is empty; name a folder "
+                                 "(e.g. --out results)")
+            if getattr(args, "out", None) is not None:
+                from drake_walk.output import check_output_dir
+                check_output_dir(args.out)
+            metrics = args.run(args)
+        except InputError as e:
+            print(f"drake-walk {command}: error: {_one_line(e)}", file=sys.stderr)
+            return EXIT_USAGE
+        except OSError as e:
+            where = f"'{e.filename}': " if e.filename is not None else ""
+            print(f"drake-walk {command}: error: {where}"
+                  f"{_one_line(e.strerror or e or type(e).__name__)}", file=sys.stderr)
+            return EXIT_USAGE
+        if isinstance(metrics, dict):
+            from drake_walk.analysis.verdict import run_failures
+            failures = run_failures(metrics)
+            if failures:
+                print(f"drake-walk {command}: the run failed: {'; '.join(failures)}",
+                      file=sys.stderr)
+                return EXIT_FAILED
+        return 0
+    except _Terminated:
+        print(f"drake-walk {command}: terminated (SIGTERM); nothing was left half "
+              f"written", file=sys.stderr)
+        return 128 + signal.SIGTERM
+    except KeyboardInterrupt:
+        print(f"drake-walk {command}: interrupted (Ctrl-C); nothing was left half "
+              f"written", file=sys.stderr)
+        return 128 + signal.SIGINT
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

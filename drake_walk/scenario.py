@@ -13,12 +13,28 @@ from pathlib import Path
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
+from drake_walk.config_checks import check_plant_config, check_simulator_config
+from drake_walk.control.gains import check_gains
 from drake_walk.dance.arm_waves import DanceConfig
 from drake_walk.errors import InputError
-from drake_walk.gait.parameters import GaitParameters
+from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE
+from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.robots import DEFAULT_ROBOT, RobotDescription, load_robot_description
-from drake_walk.yaml_schema import load_yaml_file
+from drake_walk.yaml_schema import load_yaml_file, show
+
+# The most steps (or listed footsteps) a walk may have: a bound checked before the
+# planners allocate anything (a 1000-step walk is some 17 simulated minutes).
+MAX_STEPS = 1000
+# A sideways step longer than this is a leap (the footstep generator's own bound).
+MAX_SIDEWAYS_STEP = 0.5  # [m]
+MAX_STEP_HEIGHT = 0.5  # [m], the swing-foot planner's bound
+# The loggers sample at most this far apart: the metrics (falls, steps landed, ZMP in
+# the support) need several samples per step.
+MAX_LOG_PERIOD = 0.05  # [s]
+# A loop updated every dt with a feedback gain k [1/s] shrinks its error by (1 - k dt)
+# per update (explicit Euler): it diverges for k dt >= 2.
+MAX_GAIN_TIMES_PERIOD = 2.0
 
 
 @dataclass
@@ -30,17 +46,30 @@ class ControllerConfig:
     # Low-pass time constant of the measured ZMP fed back (see estimators.ZmpFilter).
     zmp_filter_time_constant: float = 0.25  # [s]
 
-    def validate(self) -> None:
+    def validate(self, com_height: float | None = None) -> None:
+        """With `com_height` [m], the gains must also make the error dynamics stable
+        (0 < k_p < k_c per axis, drake_walk.control.gains.check_gains), as `walk`
+        requires: every command refuses them alike."""
         for name in ("k_p", "k_c"):
             value = getattr(self, name)
             if len(value) != 2 or not all(math.isfinite(k) for k in value):
                 raise InputError(
-                    f"controller.{name} = {value!r}: must be two finite numbers "
+                    f"controller.{name} = {show(value)}: must be two finite numbers "
                     f"[x, y] in 1/s")
         tau = self.zmp_filter_time_constant
         if not (math.isfinite(tau) and tau >= 0):
             raise InputError(f"controller.zmp_filter_time_constant = {tau!r}: must be "
                              f">= 0 s")
+        if com_height is None:
+            return
+        omega_n = natural_frequency(com_height)
+        for i, axis in enumerate(("x", "y")):
+            try:
+                check_gains(self.k_p[i], self.k_c[i], omega_n, axis)
+            except InputError as e:
+                raise InputError(
+                    f"controller.k_p[{i}] = {self.k_p[i]!r}, controller.k_c[{i}] = "
+                    f"{self.k_c[i]!r}: {e}") from None
 
 
 @dataclass
@@ -90,14 +119,42 @@ class WalkConfig:
     push: PushConfig = field(default_factory=PushConfig)
 
     def validate(self) -> None:
-        if self.steps < 0:
-            raise InputError(f"walk.steps = {self.steps!r}: must be an integer >= 0")
+        if not 0 <= self.steps <= MAX_STEPS:
+            raise InputError(f"walk.steps = {show(self.steps)}: must be a whole number "
+                             f"in [0, {MAX_STEPS}]")
         if self.first_swing not in ("left", "right"):
             raise InputError(
-                f"walk.first_swing = {self.first_swing!r}: must be 'left' or 'right'")
-        if not (math.isfinite(self.step_height) and self.step_height > 0):
+                f"walk.first_swing = {show(self.first_swing)}: must be 'left' or "
+                f"'right'")
+        if not (math.isfinite(self.step_height)
+                and 0 < self.step_height <= MAX_STEP_HEIGHT):
             raise InputError(
-                f"walk.step_height = {self.step_height!r}: must be > 0 m")
+                f"walk.step_height = {self.step_height!r}: must be in (0, "
+                f"{MAX_STEP_HEIGHT}] m")
+        max_yaw = MAX_FOOT_YAW_CHANGE / 2
+        if not (math.isfinite(self.yaw_per_step) and abs(self.yaw_per_step) <= max_yaw):
+            raise InputError(
+                f"walk.yaw_per_step = {self.yaw_per_step!r}: must be a finite angle in "
+                f"[-{max_yaw:.4g}, {max_yaw:.4g}] rad (each foot then turns by at most "
+                f"{MAX_FOOT_YAW_CHANGE:.4g} rad per step)")
+        if not (math.isfinite(self.sideways_step)
+                and abs(self.sideways_step) <= MAX_SIDEWAYS_STEP):
+            raise InputError(
+                f"walk.sideways_step = {self.sideways_step!r}: must be a finite length "
+                f"in [-{MAX_SIDEWAYS_STEP}, {MAX_SIDEWAYS_STEP}] m")
+        if self.yaw_per_step != 0 and self.sideways_step != 0:
+            raise InputError(
+                f"walk.yaw_per_step = {self.yaw_per_step!r} and walk.sideways_step = "
+                f"{self.sideways_step!r}: a walk either turns or steps sideways; set "
+                f"one of them to 0")
+        if self.footsteps and (self.yaw_per_step != 0 or self.sideways_step != 0):
+            raise InputError(
+                "walk.footsteps is set, so walk.yaw_per_step and walk.sideways_step "
+                "would not be used: leave them out (the listed footsteps say where "
+                "the feet go)")
+        if len(self.footsteps) > MAX_STEPS:
+            raise InputError(f"walk.footsteps: {len(self.footsteps)} footsteps; at most "
+                             f"{MAX_STEPS}")
         self.push.validate()
         for name in ("initial_standing_time", "final_standing_time"):
             value = getattr(self, name)
@@ -106,13 +163,26 @@ class WalkConfig:
         for i, row in enumerate(self.footsteps):
             if row.side not in ("left", "right"):
                 raise InputError(
-                    f"walk.footsteps[{i}].side = {row.side!r}: must be 'left' or "
+                    f"walk.footsteps[{i}].side = {show(row.side)}: must be 'left' or "
                     f"'right'")
             for name in ("x", "y", "yaw"):
                 if not math.isfinite(getattr(row, name)):
                     raise InputError(
                         f"walk.footsteps[{i}].{name} = {getattr(row, name)!r}: must "
                         f"be a finite number")
+            if i > 0 and row.side == self.footsteps[i - 1].side:
+                raise InputError(
+                    f"walk.footsteps[{i}].side = {row.side!r}: sides must alternate "
+                    f"(walk.footsteps[{i - 1}].side is also {row.side!r})")
+        last_yaw = {"left": 0.0, "right": 0.0}  # the feet start facing +x
+        for i, row in enumerate(self.footsteps):
+            if abs(row.yaw - last_yaw[row.side]) > MAX_FOOT_YAW_CHANGE:
+                raise InputError(
+                    f"walk.footsteps[{i}].yaw = {row.yaw!r}: the {row.side} foot would "
+                    f"turn by {row.yaw - last_yaw[row.side]:.4g} rad in one step; at "
+                    f"most {MAX_FOOT_YAW_CHANGE:.4g} rad from its previous yaw "
+                    f"{last_yaw[row.side]:.4g}")
+            last_yaw[row.side] = row.yaw
 
 
 @dataclass
@@ -171,7 +241,6 @@ class Scenario:
     log_period: float = 0.01  # logger sampling period [s]
     plant: MultibodyPlantConfig = field(default_factory=_default_plant_config)
     simulator: SimulatorConfig = field(default_factory=_default_simulator_config)
-    random_seed: int = 0
 
     def robot_description(self) -> RobotDescription:
         """The description of the scenario's robot (robot.description), loaded."""
@@ -184,7 +253,7 @@ class Scenario:
     def validate(self) -> None:
         """Raises InputError naming the first field out of its valid range."""
         self.gait.validate()
-        self.controller.validate()
+        self.controller.validate(self.gait.com_height)
         self.walk.validate()
         self.robot.servos.validate()
         robot = self.robot_description()
@@ -208,6 +277,24 @@ class Scenario:
             raise InputError(
                 f"control_period = {self.control_period!r}: must be >= plant.time_step "
                 f"= {self.plant.time_step!r} s")
+        if self.log_period > MAX_LOG_PERIOD:
+            raise InputError(
+                f"log_period = {self.log_period!r}: must be in (0, {MAX_LOG_PERIOD}] s "
+                f"(the metrics need several samples per step)")
+        check_plant_config(self.plant)
+        check_simulator_config(self.simulator)
+        loops = [(f"resolver.{f.name}", getattr(self.resolver, f.name))
+                 for f in dataclasses.fields(self.resolver)]
+        loops += [(f"controller.k_c[{i}]", k) for i, k in enumerate(self.controller.k_c)]
+        loops += [("dance.com_gain", self.dance.com_gain)]
+        for name, gain in loops:
+            if gain * self.control_period >= MAX_GAIN_TIMES_PERIOD:
+                raise InputError(
+                    f"{name} = {gain!r} with control_period = {self.control_period!r}: "
+                    f"the loop updated every control period diverges (gain x period = "
+                    f"{gain * self.control_period:.3g} >= {MAX_GAIN_TIMES_PERIOD:g}); "
+                    f"lower the gain below {MAX_GAIN_TIMES_PERIOD / self.control_period:.4g}"
+                    f" 1/s or the period below {MAX_GAIN_TIMES_PERIOD / gain:.4g} s")
 
 
 def load_scenario(filename: str | Path | None = None) -> Scenario:

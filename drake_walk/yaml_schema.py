@@ -4,9 +4,17 @@ Every key and every value's kind is checked against the schema before
 `pydrake.common.yaml.yaml_load_typed` reads the text, so a misspelled field or a number
 given as text is reported by its dotted path (`gait.step_period`, `legs[0].sole.body`).
 Scenarios and robot descriptions both load through here.
+
+Drake reads YAML 1.1, where a float needs a dot (`1.0e-3`) and `1e-3` is text, but its
+typed loader converts such text to the float field it fills; the check here accepts in
+a float field what YAML 1.2 calls a float (`1e-3`, `1e6`, `.5`), and refuses other text.
+A key given twice is refused (YAML keeps the last silently); bytes that are not UTF-8,
+and files larger than MAX_FILE_BYTES, are refused in one line; a file of comments only
+is an empty file (all defaults).
 """
 
 import dataclasses
+import re
 import typing
 from pathlib import Path
 
@@ -25,18 +33,32 @@ def check_keys(data, schema, where: str, what: str = "scenario") -> None:
         return
     if not isinstance(data, dict):
         raise InputError(
-            f"{where or what}: expected a mapping of fields, got {data!r}")
+            f"{where or what}: expected a mapping of fields, got {show(data)}")
     for key, value in data.items():
-        name = f"{where}.{key}" if where else key
+        name = f"{where}.{key}" if where else str(key)
         if key not in fields:
             raise InputError(
-                f"unknown {what} field '{name}': valid fields here are "
+                f"unknown {what} field '{show(name, 80)[1:-1]}': valid fields here are "
                 f"{', '.join(sorted(fields))}")
         check_value(value, fields[key].type, name, what)
 
 
 _SCALAR_KINDS = {float: "a number", int: "a whole number", bool: "true or false",
                  str: "a string"}
+# A float in the YAML 1.2 core schema (what `1e-3` is; Drake's loader reads it too).
+_YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
+MAX_FILE_BYTES = 1_000_000
+
+
+def show(value, limit: int = 60) -> str:
+    """repr(value), cut to `limit` characters (a message stays one readable line)."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def is_number_text(value) -> bool:
+    """Whether `value` is text that YAML 1.2 reads as a float (`1e-3`, `-2E+6`)."""
+    return isinstance(value, str) and _YAML12_FLOAT.fullmatch(value.strip()) is not None
 
 
 def check_value(value, field_type, name: str, what: str = "scenario") -> None:
@@ -50,22 +72,24 @@ def check_value(value, field_type, name: str, what: str = "scenario") -> None:
         origin = getattr(field_type, "__origin__", None)
     if field_type in _SCALAR_KINDS:
         fits = {
-            float: isinstance(value, (int, float)) and not isinstance(value, bool),
+            float: (isinstance(value, (int, float)) and not isinstance(value, bool)
+                    or is_number_text(value)),
             int: isinstance(value, int) and not isinstance(value, bool),
             bool: isinstance(value, bool),
             str: isinstance(value, str),
         }[field_type]
         if not fits:
-            raise InputError(f"{name} = {value!r}: must be {_SCALAR_KINDS[field_type]}")
+            raise InputError(f"{name} = {show(value)}: must be "
+                             f"{_SCALAR_KINDS[field_type]}")
     elif origin is list:
         if not isinstance(value, list):
-            raise InputError(f"{name} = {value!r}: must be a list")
+            raise InputError(f"{name} = {show(value)}: must be a list")
         (item_type,) = field_type.__args__
         for i, item in enumerate(value):
             check_value(item, item_type, f"{name}[{i}]", what)
     elif origin is dict:
         if not isinstance(value, dict):
-            raise InputError(f"{name} = {value!r}: must be a mapping")
+            raise InputError(f"{name} = {show(value)}: must be a mapping")
         _, item_type = field_type.__args__
         for key, item in value.items():
             check_value(item, item_type, f"{name}.{key}", what)
@@ -73,24 +97,94 @@ def check_value(value, field_type, name: str, what: str = "scenario") -> None:
         check_keys(value, field_type, name, what)
 
 
+def duplicate_key(text: str) -> str | None:
+    """'gait.step_period (lines 2 and 5)' for the first key given twice in one mapping
+    of the YAML `text`, or None. (PyYAML composes the node tree; a file it cannot
+    read but Drake can is not judged here.)"""
+    try:
+        import yaml
+        nodes = list(yaml.compose_all(text, Loader=yaml.SafeLoader))
+    except Exception:
+        return None
+
+    def walk(node, where):
+        if isinstance(node, yaml.MappingNode):
+            seen = {}
+            for key, value in node.value:
+                label = key.value if isinstance(key, yaml.ScalarNode) else None
+                name = f"{where}.{label}" if where else str(label)
+                if label is not None and label != "<<":
+                    if label in seen:
+                        return (f"{name} (lines {seen[label] + 1} and "
+                                f"{key.start_mark.line + 1})")
+                    seen[label] = key.start_mark.line
+                found = walk(value, name)
+                if found:
+                    return found
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                found = walk(item, f"{where}[{i}]")
+                if found:
+                    return found
+        return None
+
+    for node in nodes:
+        found = walk(node, "")
+        if found:
+            return found
+    return None
+
+
+def read_text_file(path: Path, what: str) -> str:
+    """The UTF-8 text of the file at `path`; InputError for a missing, oversized or
+    non-UTF-8 file."""
+    if not path.is_file():
+        raise InputError(f"{what} file '{path}' does not exist or is not a file")
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(f"{what} file '{path}' is {size} bytes; a {what} file is at "
+                             f"most {MAX_FILE_BYTES} bytes")
+        data = path.read_bytes()
+    except OSError as e:
+        raise InputError(f"{what} file '{path}': cannot read it: {e.strerror or e}"
+                         ) from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data[:e.start].count(b"\n") + 1
+        raise InputError(f"{what} file '{path}' is not UTF-8 text: byte "
+                         f"0x{data[e.start]:02x} on line {line}") from None
+
+
 def load_yaml_file(path: str | Path, schema, what: str):
     """The dataclass `schema` loaded from the YAML file at `path` over its defaults.
 
     InputError (naming the file and the field) for a missing file, invalid YAML, an
-    unknown field or a value of the wrong kind."""
+    unknown field, a key given twice or a value of the wrong kind."""
     path = Path(path)
-    if not path.is_file():
-        raise InputError(f"{what} file '{path}' does not exist or is not a file")
-    text = path.read_text()
+    text = read_text_file(path, what)
+    if "\0" in text:
+        raise InputError(f"{what} file '{path}' holds a NUL character: not YAML text")
     try:
-        raw = yaml_load(data=text) if text.strip() else {}
+        raw = yaml_load(data=text) if text.strip() else None
     except Exception as e:
         raise InputError(f"{what} file '{path}' is not valid YAML: "
-                         f"{str(e).splitlines()[0]}") from None
-    check_keys(raw if raw is not None else {}, schema, "", what)
+                         f"{' '.join(str(e).split())[:200]}") from None
+    if raw is None:  # empty, or comments only: all defaults
+        raw, text = {}, "{}"
+    if not isinstance(raw, dict):
+        raise InputError(f"{what} file '{path}': must be a mapping of fields "
+                         f"(name: value), got {show(raw)}")
+    duplicate = duplicate_key(text)
+    if duplicate:
+        raise InputError(f"{what} file '{path}': the key {duplicate} is given twice")
     try:
-        return yaml_load_typed(schema=schema, data=text or "{}")
+        check_keys(raw, schema, "", what)
+    except InputError as e:
+        raise InputError(f"{what} file '{path}': {e}") from None
+    try:
+        return yaml_load_typed(schema=schema, data=text)
     except Exception as e:
         raise InputError(f"{what} file '{path}': {type(e).__name__}: "
-                         f"{str(e).splitlines()[0] if str(e) else 'bad value'}"
-                         ) from None
+                         f"{' '.join(str(e).split())[:200] or 'bad value'}") from None

@@ -161,16 +161,16 @@ def test_unknown_field_error_lists_the_valid_ones(tmp_path):
     assert "half_step_length" in str(error.value)
 
 
-def test_non_alternating_footsteps_fail_when_the_plan_is_made(tmp_path):
-    scenario = load_scenario(_write(tmp_path, """\
+def test_non_alternating_footsteps_fail_when_the_scenario_loads(tmp_path):
+    # Refused at load (every command alike), named as the user wrote it.
+    with pytest.raises(InputError, match="alternate") as error:
+        load_scenario(_write(tmp_path, """\
 walk:
   footsteps:
     - {side: left, x: 0.1, y: 0.09}
     - {side: left, x: 0.3, y: 0.09}
 """))
-    with pytest.raises(InputError, match="alternate") as error:
-        make_footstep_plan(scenario)
-    assert "side" in str(error.value) and "[1]" in str(error.value)
+    assert "walk.footsteps[1].side = 'left'" in str(error.value)
 
 
 def test_missing_file(tmp_path):

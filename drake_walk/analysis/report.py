@@ -4,8 +4,8 @@ One module computes them for the runs (`dance`, `walk`) and for saved runs alike
 figure in metrics.json always follows from log.npz by the same code.
 """
 
-import json
 import shutil
+import zipfile
 from pathlib import Path
 
 import matplotlib
@@ -15,8 +15,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from pydrake.common.yaml import yaml_load  # noqa: E402
 
+from drake_walk.analysis.log_schema import check_log  # noqa: E402
 from drake_walk.analysis.plots import plot_zmp_com_against_time  # noqa: E402
-from drake_walk.analysis.walk_metrics import walk_metrics, write_walk_plots  # noqa: E402
+from drake_walk.analysis.strict_json import dumps, non_finite_paths  # noqa: E402
+from drake_walk.analysis.walk_metrics import (  # noqa: E402
+    BODY_CENTER_HEIGHT_TOLERANCE,
+    walk_metrics,
+    write_walk_plots,
+)
 from drake_walk.errors import InputError  # noqa: E402
 from drake_walk.output import atomic_output_dir  # noqa: E402
 from drake_walk.robots import (  # noqa: E402
@@ -42,17 +48,47 @@ def true_com(q: np.ndarray, description: RobotDescription) -> np.ndarray:
     return com
 
 
+# What reading a damaged log.npz raises: numpy's and zipfile's errors for a truncated,
+# flipped or foreign file, ValueError for an object array (allow_pickle=False).
+_READ_ERRORS = (OSError, EOFError, ValueError, zipfile.BadZipFile, zipfile.LargeZipFile,
+                KeyError, TypeError, RuntimeError, NotImplementedError, MemoryError)
+# What computing figures from a log that reads but does not hold together raises.
+_COMPUTE_ERRORS = (ValueError, IndexError, KeyError, TypeError, RuntimeError,
+                   ArithmeticError)
+
+
+def _reason(error: BaseException) -> str:
+    text = " ".join(str(error).split()) or type(error).__name__
+    return text[:200]
+
+
 def load_log(folder: str | Path) -> dict:
-    """log.npz of a run folder, as a dict of arrays; InputError if missing or foreign."""
+    """log.npz of a run folder, as a dict of arrays; InputError (one line naming the
+    file and what is wrong) if missing, foreign, damaged or inconsistent."""
     path = Path(folder) / LOG_NAME
     if not path.is_file():
         raise InputError(f"'{path}' does not exist: expected a folder written by "
                          f"'drake-walk dance' or 'drake-walk walk'")
-    with np.load(path, allow_pickle=False) as data:
-        log = {key: data[key] for key in data.files}
-    if "kind" not in log or str(log["kind"]) not in ("dance", "walk"):
+    if path.stat().st_size == 0:
+        raise InputError(f"'{path}' is empty (0 bytes): the run that wrote it was cut "
+                         f"short; run it again")
+    try:
+        data = np.load(path, allow_pickle=False)
+        if not isinstance(data, np.lib.npyio.NpzFile):
+            raise InputError(f"'{path}' holds a single array, not a drake-walk run log "
+                             f"(an .npz archive of named arrays)")
+        with data:
+            log = {key: data[key] for key in data.files}
+    except InputError:
+        raise
+    except _READ_ERRORS as e:
+        raise InputError(f"'{path}' is damaged or not a NumPy .npz archive: "
+                         f"{_reason(e)}") from None
+    if "kind" not in log or log["kind"].shape != () or str(log["kind"]) not in (
+            "dance", "walk"):
         raise InputError(f"'{path}' is not a drake-walk run log (no kind 'dance' or "
                          f"'walk')")
+    check_log(log, path)
     return log
 
 
@@ -65,20 +101,33 @@ def _first_finite(rows: np.ndarray) -> np.ndarray:
 
 def dance_metrics(log: dict) -> dict:
     """How still the CoM and ZMP stayed while the arms danced (from the true state),
-    measured from the dance's start (after the robot settled onto its servos)."""
+    measured from the dance's start (after the robot settled onto its servos), and
+    whether the robot fell (its body center left its height, or the run stopped
+    early)."""
     dancing = log["t"] >= float(log["dance_start_time"]) - 1e-9
+    if not dancing.any():
+        dancing = np.ones(len(log["t"]), dtype=bool)  # stopped before the dance began
     com = log["com_measured"][dancing]
     zmp = log["zmp_measured"][dancing]
     com_deviation = np.linalg.norm(com[:, :2] - com[0, :2], axis=1)
     zmp_deviation = np.abs(zmp - _first_finite(zmp))
+    _, robot = make_robot_plant(log_robot(log))
+    height = log["q"][:, robot.body_center_height_index()]
+    height_deviation = float(np.max(np.abs(height - height[0])))
+    stopped_early = ("planned_duration_s" in log and float(log["sim_time_s"])
+                     < float(log["planned_duration_s"]) - 1e-6)
     return {
         "com_initial_m": com[0].tolist(),
         "com_max_horizontal_deviation_m": float(com_deviation.max()),
         "com_max_deviation_x_m": float(np.abs(com[:, 0] - com[0, 0]).max()),
         "com_max_deviation_y_m": float(np.abs(com[:, 1] - com[0, 1]).max()),
         "zmp_initial_m": _first_finite(zmp).tolist(),
-        "zmp_max_deviation_m": float(np.nanmax(zmp_deviation)),
+        "zmp_max_deviation_m": (float(np.nanmax(zmp_deviation))
+                                if np.isfinite(zmp_deviation).any() else float("nan")),
         "zmp_unloaded_fraction": float(np.mean(~np.all(np.isfinite(zmp), axis=1))),
+        "body_center_max_height_deviation_m": height_deviation,
+        "fell": bool(stopped_early or not height_deviation
+                     <= BODY_CENTER_HEIGHT_TOLERANCE),
     }
 
 
@@ -104,6 +153,8 @@ def log_robot(log: dict) -> RobotDescription:
 
 
 def compute_metrics(log: dict) -> dict:
+    """The figures of metrics.json; `non_finite_figures` lists any that are not finite
+    (they are written as null, and the run counts as failed)."""
     kind = str(log["kind"])
     metrics = {"kind": kind, **common_metrics(log)}
     if kind == "dance":
@@ -111,6 +162,9 @@ def compute_metrics(log: dict) -> dict:
         metrics.update(dance_metrics(log))
     else:
         metrics.update(walk_metrics(log, log_robot(log)))
+    figures = {key: value for key, value in metrics.items()
+               if key not in ("scenario", "real_time_factor")}
+    metrics["non_finite_figures"] = non_finite_paths(figures)
     return metrics
 
 
@@ -159,7 +213,7 @@ def write_plots(log: dict, folder: Path) -> None:
 def write_report(log: dict, folder: Path) -> dict:
     """Writes metrics.json and the plots of `log` into `folder`; returns the metrics."""
     metrics = compute_metrics(log)
-    (folder / METRICS_NAME).write_text(json.dumps(metrics, indent=2) + "\n")
+    (folder / METRICS_NAME).write_text(dumps(metrics))
     write_plots(log, folder)
     return metrics
 
@@ -172,6 +226,13 @@ def report_folder(folder: str | Path) -> dict:
     """Redraws the plots and recomputes metrics.json of a saved run, in place."""
     folder = Path(folder)
     log = load_log(folder)
+    try:
+        compute_metrics(log)  # a log that reads but does not add up fails here, cleanly
+    except InputError as e:
+        raise InputError(f"'{folder / LOG_NAME}': {e}") from None
+    except _COMPUTE_ERRORS as e:
+        raise InputError(f"'{folder / LOG_NAME}' is inconsistent: {_reason(e)}"
+                         ) from None
     with atomic_output_dir(folder) as staging:
         for item in folder.iterdir():
             if item.name.startswith(".") or item.suffix == ".png" or (

@@ -25,6 +25,7 @@ from drake_walk.apps.simulation import (
     simulate,
     write_replay,
 )
+from drake_walk.apps.walk import fall_monitor
 from drake_walk.output import atomic_output_dir
 from drake_walk.plant import add_servo_command_hold, add_simulated_robot
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
@@ -143,7 +144,7 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
     built = build_dance_diagram(scenario, compensate=compensate, meshcat=meshcat)
     end_time = scenario.dance.start_time + scenario.dance.duration
     run = simulate(built.diagram, built.plant, built.initial_q, end_time, scenario,
-                   built.loggers, meshcat=meshcat)
+                   built.loggers, meshcat=meshcat, monitor=fall_monitor(built))
     nq = built.plant.num_positions()
     state = run.signals["plant_state"]
     arm_q_indices = built.robot.arm_q_indices()
@@ -151,6 +152,7 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
     log = dict(
         kind=np.array("dance"), compensation=np.array(compensate),
         dance_start_time=np.array(scenario.dance.start_time),
+        planned_duration_s=np.array(end_time),
         t=run.times, q=state[:, :nq], v=state[:, nq:], position_names=position_names,
         com_desired=np.tile(built.com_desired, (len(run.times), 1)),
         com_measured=true_com(state[:, :nq], built.robot.description),

@@ -9,7 +9,6 @@ proof (Eq. 38), of Remark 1 and of the exact error dynamics in the (k_p, k_c) pl
 simulated outcomes on a grid of gains.
 """
 
-import json
 import math
 import time
 from dataclasses import dataclass
@@ -31,6 +30,7 @@ from drake_walk.control.gains import (
 from drake_walk.errors import InputError
 from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference
+from drake_walk.analysis import strict_json
 from drake_walk.output import atomic_output_dir
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.walking_controller import WalkingController
@@ -502,7 +502,7 @@ def run_iss(k_p, k_c, axis="x", disturbance=0.01, out_dir="iss", duration=10.0,
         _plot_errors(staging / "errors.png", run, baseline, title)
         _plot_lyapunov(staging / "lyapunov.png", run.t, V, k_c > omega_n, title)
         metrics["runtime_s"] = time.perf_counter() - started
-        (staging / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
+        (staging / "metrics.json").write_text(strict_json.dumps(metrics))
     return metrics
 
 
@@ -616,7 +616,7 @@ def run_iss_map(out_dir="iss_map", omega_n=None, k_p_range=(-1.5, 7.5),
     with atomic_output_dir(out_dir) as staging:
         _plot_map(staging / "map.png", summary, k_p_range, k_c_range)
         summary["runtime_s"] = time.perf_counter() - started
-        (staging / "map.json").write_text(json.dumps(summary, indent=2) + "\n")
+        (staging / "map.json").write_text(strict_json.dumps(summary))
     return summary
 
 

@@ -1,0 +1,319 @@
+"""What a run needs, checked when the scenario loads, before any work or any file.
+
+`load_scenario` checks each field on its own; `check_runnable` checks what a command
+will do with the whole scenario and the scenario's robot, the same way for `plan`,
+`walk`, `dance` and `diagrams`:
+
+* counts and lengths bounded before anything is allocated: the run's simulated time,
+  the plant steps and log samples it takes;
+* the nominal standing posture exists (the CoM height is within the legs' reach, with
+  the joints inside their limits): every command starts from it;
+* the footprints: the two soles (rectangles of the robot description) never overlap,
+  standing or landing, nor along the straight line from lift-off to landing; the swing
+  foot's planned speed (the quintic blend's peak, relative to the planned CoM) needs no
+  leg joint faster than its velocity limit, by the legs' Jacobian at the nominal
+  posture (a linearisation: a first-order check, not a proof that the walk succeeds);
+* the dance: every arm joint stays inside its position limits and, by a bound on the
+  wave's rate, its velocity limits.
+
+What cannot be judged before simulating (a walk that tips over for dynamic reasons) is
+judged after it: drake_walk.analysis.verdict.
+"""
+
+import math
+
+import numpy as np
+from pydrake.multibody.tree import JacobianWrtVariable
+
+from drake_walk.apps.planning import make_gait_plan
+from drake_walk.errors import InputError
+from drake_walk.gait.footsteps import Side
+from drake_walk.robots import make_robot_plant, nominal_posture
+from drake_walk.scenario import Scenario
+
+# The longest run, in simulated time: a bound on the time a command can take (a walk
+# of the most steps, 1000 at T = 1 s, fits).
+MAX_RUN_DURATION = 1200.0  # [s]
+MAX_PLANT_STEPS = 10_000_000  # run duration / plant.time_step
+MAX_LOG_SAMPLES = 1_000_000  # run duration / log_period
+# The soles must stay at least this far apart (their rectangles grown by half of it).
+MIN_FEET_CLEARANCE = 0.01  # [m]
+# The peak of the quintic blend's rate ds/dtau (at tau = 1/2), and samples of a swing.
+_SWING_SAMPLES = np.linspace(0.0, 1.0, 41)
+
+
+def check_runnable(scenario: Scenario, command: str, steps: int | None = None,
+                   periodic: bool = False, duration: float | None = None) -> None:
+    """InputError (one line naming the field as the user wrote it) for anything the
+    `command` ('plan', 'walk', 'dance', 'diagrams') cannot do with `scenario`; `steps`,
+    `periodic` and `duration` are the command's --steps, --periodic, --duration."""
+    walk = scenario.walk
+    steps_name = "--steps" if steps is not None else "walk.steps"
+    count = walk.steps if steps is None else steps
+    if steps is not None and walk.footsteps:
+        raise InputError(
+            f"--steps {steps}: the scenario lists walk.footsteps ({len(walk.footsteps)}),"
+            f" which say how many steps there are; leave --steps out")
+    if periodic:
+        if count < 1:
+            raise InputError(f"{steps_name} = {count}: --periodic needs at least 1 "
+                             f"period")
+        for name, unused in (("walk.footsteps", bool(walk.footsteps)),
+                             ("walk.yaw_per_step", walk.yaw_per_step != 0),
+                             ("walk.sideways_step", walk.sideways_step != 0)):
+            if unused:
+                raise InputError(f"--periodic plans the paper's straight periodic walk: "
+                                 f"{name} would not be used; leave it out or drop "
+                                 f"--periodic")
+    description = scenario.robot_description()
+    plant, robot = make_robot_plant(description)
+    gait = scenario.gait
+    try:
+        q0 = nominal_posture(robot, gait.com_height, gait.half_step_width)
+    except RuntimeError:
+        raise InputError(
+            f"gait.com_height = {gait.com_height!r} with gait.half_step_width = "
+            f"{gait.half_step_width!r}: robot '{description.name}' cannot stand so (no "
+            f"posture with its joints inside their limits puts its CoM there with the "
+            f"soles flat; its nominal CoM height is {description.nominal_com_height} m)"
+        ) from None
+    if command == "dance":
+        run_time = _check_dance(scenario, robot, q0, duration)
+    elif periodic:
+        run_time = count * gait.step_period
+        _check_duration(run_time, f"{steps_name} = {count} periods of "
+                                  f"gait.step_period = {gait.step_period!r} s")
+    else:
+        run_time = _check_walk(scenario, robot, q0, count, steps_name)
+    if command in ("walk", "dance"):
+        _check_samples(scenario, run_time)
+
+
+def _check_duration(run_time: float, what: str) -> None:
+    if not (math.isfinite(run_time) and run_time <= MAX_RUN_DURATION):
+        raise InputError(f"{what}: a run of {run_time:.4g} s; at most "
+                         f"{MAX_RUN_DURATION:g} s")
+
+
+def _check_samples(scenario: Scenario, run_time: float) -> None:
+    for name, period, limit in (("plant.time_step", scenario.plant.time_step,
+                                 MAX_PLANT_STEPS),
+                                ("log_period", scenario.log_period, MAX_LOG_SAMPLES)):
+        if run_time / period > limit:
+            raise InputError(
+                f"{name} = {period!r}: a run of {run_time:.4g} s would take "
+                f"{run_time / period:.3g} of them; at most {limit:.3g} (choose "
+                f"{name} >= {run_time / limit:.3g} s)")
+
+
+def _walk_duration(scenario: Scenario, count: int) -> float:
+    """The walk's length [s] by the timeline of drake_walk.gait.footsteps, before the
+    plan is built (so that an absurd length allocates nothing)."""
+    walk, T = scenario.walk, scenario.gait.step_period
+    n = len(walk.footsteps) if walk.footsteps else count
+    return walk.initial_standing_time + T + n * T + walk.final_standing_time
+
+
+def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
+                steps_name: str) -> float:
+    walk = scenario.walk
+    estimate = _walk_duration(scenario, count)
+    _check_duration(estimate, f"{steps_name} = {count} steps of gait.step_period = "
+                              f"{scenario.gait.step_period!r} s with "
+                              f"walk.initial_standing_time = "
+                              f"{walk.initial_standing_time!r} s and "
+                              f"walk.final_standing_time = {walk.final_standing_time!r} s")
+    footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
+    _check_feet_apart(scenario, robot, footsteps)
+    _check_swing_speed(scenario, robot, q0, footsteps, plan)
+    if scenario.walk.push.force != 0 and scenario.walk.push.start_time >= plan.duration:
+        raise InputError(
+            f"walk.push.start_time = {scenario.walk.push.start_time!r}: the walk ends at "
+            f"{plan.duration:.4g} s, so the push would never happen; push earlier")
+    return plan.duration
+
+
+def _step_label(scenario: Scenario, j: int) -> str:
+    if scenario.walk.footsteps:
+        return f"walk.footsteps[{j}]"
+    return f"step {j + 1}"
+
+
+def _corners(pose, size, grow: float) -> np.ndarray:
+    x, y, yaw = pose
+    half_l, half_w = size.length / 2 + grow, size.width / 2 + grow
+    local = np.array([[half_l, half_w], [-half_l, half_w], [-half_l, -half_w],
+                      [half_l, -half_w]])
+    c, s = math.cos(yaw), math.sin(yaw)
+    return local @ np.array([[c, s], [-s, c]]) + (x, y)
+
+
+def rectangles_overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Whether two convex quadrilaterals (4 x 2 corners, in order) overlap (the
+    separating axis theorem: disjoint iff some edge normal separates them)."""
+    for poly in (a, b):
+        edges = np.roll(poly, -1, axis=0) - poly
+        for edge in edges:
+            normal = np.array([-edge[1], edge[0]])
+            pa, pb = a @ normal, b @ normal
+            if pa.max() <= pb.min() or pb.max() <= pa.min():
+                return False
+    return True
+
+
+def _check_feet_apart(scenario: Scenario, robot, footsteps) -> None:
+    sizes = robot.sole_sizes
+    grow = MIN_FEET_CLEARANCE / 2
+    where = {Side.LEFT: footsteps.initial_left, Side.RIGHT: footsteps.initial_right}
+    if rectangles_overlap(_corners(where[Side.LEFT], sizes[0], grow),
+                          _corners(where[Side.RIGHT], sizes[1], grow)):
+        raise InputError(
+            f"gait.half_step_width = {scenario.gait.half_step_width!r}: the feet start "
+            f"{2 * scenario.gait.half_step_width:.4g} m apart (center to center) and "
+            f"would overlap: the soles are {sizes[0].width:g} m wide and need "
+            f"{MIN_FEET_CLEARANCE:g} m between them (half_step_width >= "
+            f"{(sizes[0].width + sizes[1].width) / 4 + MIN_FEET_CLEARANCE / 2:.4g} m)")
+    for j, step in enumerate(footsteps.steps):
+        side = Side(int(step.side))
+        stance = where[side.other()]
+        start = np.array(where[side])
+        end = np.array(step.pose)
+        for tau in np.linspace(0.0, 1.0, 11):
+            pose = start + tau * (end - start)
+            if rectangles_overlap(_corners(pose, sizes[int(side)], grow),
+                                  _corners(stance, sizes[int(side.other())], grow)):
+                what = "lands on" if tau == 1.0 else "passes through"
+                raise InputError(
+                    f"{_step_label(scenario, j)}: the {side.name.lower()} foot {what} "
+                    f"the {side.other().name.lower()} foot (the soles would come closer "
+                    f"than {MIN_FEET_CLEARANCE:g} m){_width_hint(scenario)}")
+        where[side] = step.pose
+
+
+def _width_hint(scenario: Scenario) -> str:
+    walk = scenario.walk
+    if walk.footsteps:
+        return ""
+    if walk.sideways_step != 0:
+        return (f"; walk.sideways_step = {walk.sideways_step!r} with "
+                f"gait.half_step_width = {scenario.gait.half_step_width!r}")
+    return f"; gait.half_step_width = {scenario.gait.half_step_width!r}"
+
+
+def _leg_jacobians(robot, q0: np.ndarray):
+    """Per leg, its sole's spatial velocity (in the body center frame) per unit of its
+    joint velocities, at q0; and the joints' velocity limits."""
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q0)
+    body = robot.body_center_frame()
+    limits = plant.GetVelocityUpperLimits()
+    out = []
+    for leg, sole in zip(robot.legs, robot.sole_frames()):
+        J = plant.CalcJacobianSpatialVelocity(
+            context, JacobianWrtVariable.kV, sole, np.zeros(3), body, body)
+        out.append((J[:, leg.v_indices], limits[leg.v_indices], leg.joint_names))
+    return out
+
+
+def _check_swing_speed(scenario: Scenario, robot, q0: np.ndarray, footsteps,
+                       plan) -> None:
+    if not footsteps.steps:
+        return
+    from drake_walk.gait.swing import height_profile, quintic_blend
+
+    legs = _leg_jacobians(robot, q0)
+    s_rate = quintic_blend(_SWING_SAMPLES)[1]
+    h_rate = height_profile(_SWING_SAMPLES)[1]
+    where = {Side.LEFT: footsteps.initial_left, Side.RIGHT: footsteps.initial_right}
+    worst = (0.0, None)
+    for j, step in enumerate(footsteps.steps):
+        side = Side(int(step.side))
+        delta = np.array(step.pose) - np.array(where[side])
+        where[side] = step.pose
+        swing = step.touchdown_time - step.liftoff_time
+        t = step.liftoff_time + _SWING_SAMPLES * swing
+        com_velocity = plan.com_velocity(t)[:, :2]
+        yaw = delta[2]
+        # The sole's velocity relative to the body center (world axes, the body upright
+        # and facing the stance foot's heading, as the nominal posture's linearisation).
+        linear = np.column_stack([s_rate[:, None] * delta[:2] / swing - com_velocity,
+                                  scenario.walk.step_height * h_rate / swing])
+        angular = np.column_stack([np.zeros((len(t), 2)), s_rate * yaw / swing])
+        heading = where[side.other()][2]
+        c, s = math.cos(heading), math.sin(heading)
+        to_body = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        V = np.hstack([angular @ to_body.T, linear @ to_body.T])  # (samples, 6)
+        J, limits, names = legs[int(side)]
+        qdot = np.linalg.lstsq(J, V.T, rcond=None)[0]  # (joints, samples)
+        ratio = np.abs(qdot).max(axis=1) / limits
+        k = int(np.argmax(ratio))
+        if ratio[k] > worst[0]:
+            worst = (float(ratio[k]), (j, names[k], float(np.abs(qdot[k]).max()),
+                                       float(limits[k]), swing))
+    if worst[0] > 1.0:
+        j, joint, speed, limit, swing = worst[1]
+        gait = scenario.gait
+        raise InputError(
+            f"gait.step_period = {gait.step_period!r} with "
+            f"gait.double_support_change_time = {gait.double_support_change_time!r}: "
+            f"{_step_label(scenario, j)} swings in {swing:.3g} s, which needs joint "
+            f"'{joint}' at {speed:.3g} rad/s, beyond its limit of {limit:g} rad/s "
+            f"(a longer step period, a shorter step, or a lower walk.step_height)")
+
+
+def _check_dance(scenario: Scenario, robot, q0: np.ndarray,
+                 duration: float | None) -> float:
+    dance = scenario.dance
+    length = dance.duration if duration is None else duration
+    ramp = dance.ramp_time if duration is None else min(dance.ramp_time, length / 2)
+    run_time = dance.start_time + length
+    _check_duration(run_time, f"dance.start_time = {dance.start_time!r} s + "
+                              f"{'--duration' if duration is not None else 'dance.duration'}"
+                              f" = {length!r} s")
+    waves = dance.waves_for(robot.description.dance)
+    layout = robot.arm_layout()
+    layout.check_waves(waves)
+    plant = robot.plant
+    lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    speed_limits = plant.GetVelocityUpperLimits()
+    arm_q = robot.arm_q_indices()
+    arm_v = robot.arm_v_indices()
+    n = len(arm_q)
+    low_delta, high_delta, rate_bound = np.zeros(n), np.zeros(n), np.zeros(n)
+    starts = np.cumsum([0] + [len(signs) for signs in layout.mirror_signs])
+    # The envelope's rate peaks at 1.875 / ramp (its quintic blend), the wave's at
+    # amplitude * 2 pi / period: their sum bounds the joint's speed.
+    for wave in waves:
+        j = layout.labels.index(wave.joint)
+        amplitude = abs(wave.amplitude)
+        shape_low, shape_high = wave.offset - amplitude, wave.offset + amplitude
+        for arm, signs in enumerate(layout.mirror_signs):
+            column = starts[arm] + j
+            ends = sorted((signs[j] * shape_low, signs[j] * shape_high))
+            low_delta[column] += min(0.0, ends[0])
+            high_delta[column] += max(0.0, ends[1])
+            rate_bound[column] += (1.875 / ramp * max(abs(shape_low), abs(shape_high))
+                                   + amplitude * 2 * math.pi / wave.period)
+    names = [robot.plant.get_joint(index).name() for index in
+             _arm_joint_indices(robot)]
+    for column in range(n):
+        q_nominal = q0[arm_q[column]]
+        lo, hi = q_nominal + low_delta[column], q_nominal + high_delta[column]
+        if lo < lower[arm_q[column]] - 1e-9 or hi > upper[arm_q[column]] + 1e-9:
+            raise InputError(
+                f"dance.waves: joint '{names[column]}' would reach [{lo:.3g}, {hi:.3g}] "
+                f"rad, outside its limits [{lower[arm_q[column]]:.3g}, "
+                f"{upper[arm_q[column]]:.3g}] rad (smaller offset or amplitude)")
+        if rate_bound[column] > speed_limits[arm_v[column]]:
+            raise InputError(
+                f"dance.waves: joint '{names[column]}' would move at up to "
+                f"{rate_bound[column]:.3g} rad/s, beyond its limit of "
+                f"{speed_limits[arm_v[column]]:g} rad/s (a smaller amplitude, a longer "
+                f"period or a longer dance.ramp_time)")
+    return run_time
+
+
+def _arm_joint_indices(robot):
+    return [robot.plant.GetJointByName(name, robot.model_instance).index()
+            for arm in robot.arms for name in arm.joint_names]
