@@ -12,7 +12,7 @@ import math
 import signal
 import sys
 
-from drake_walk.errors import InputError
+from drake_walk.errors import InputError, SimulationFailed
 
 EXIT_FAILED = 1
 EXIT_USAGE = 2
@@ -50,6 +50,28 @@ def _finite_float(text: str) -> float:
     value = _number(text)
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
+    return value
+
+
+# The ISS command's gains and disturbance: far beyond these the rolling-sphere model's
+# integration only measures its own stiffness (omega_n is about 3.8 rad/s).
+MAX_ISS_GAIN = 1000.0  # [1/s]
+MAX_DISTURBANCE = 10.0  # [m/s]
+
+
+def _iss_gain(text: str) -> float:
+    value = _finite_float(text)
+    if abs(value) > MAX_ISS_GAIN:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: must be within +-{MAX_ISS_GAIN:g} 1/s")
+    return value
+
+
+def _disturbance(text: str) -> float:
+    value = _non_negative_float(text)
+    if value > MAX_DISTURBANCE:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be at most {MAX_DISTURBANCE:g} "
+                                         f"m/s")
     return value
 
 
@@ -104,7 +126,8 @@ def _run_dance(args) -> None:
 
     metrics = run_dance(_load(args), args.out, duration=args.duration,
                         compensate=not args.no_compensation, replay=not args.no_replay)
-    print(f"dance: CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
+    print(f"dance: {'FELL; ' if metrics.get('fell') else ''}"
+          f"CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
           f"ZMP {1000 * metrics['zmp_max_deviation_m']:.1f} mm; "
           f"{metrics['real_time_factor']:.2f}x real time; wrote {args.out}")
     return metrics
@@ -206,11 +229,11 @@ def _make_parser() -> argparse.ArgumentParser:
 
     iss = commands.add_parser(
         "iss", help="the walking controller around the rolling-sphere model (Sec. V)")
-    iss.add_argument("--kp", type=_finite_float, help="ZMP gain k_p [1/s]")
-    iss.add_argument("--kc", type=_finite_float, help="CoM gain k_c [1/s]")
+    iss.add_argument("--kp", type=_iss_gain, help="ZMP gain k_p [1/s]")
+    iss.add_argument("--kc", type=_iss_gain, help="CoM gain k_c [1/s]")
     iss.add_argument("--axis", choices=("x", "y"), default="x",
                      help="which axis's reference to track (default x)")
-    iss.add_argument("--disturbance", type=_non_negative_float, default=0.01,
+    iss.add_argument("--disturbance", type=_disturbance, default=0.01,
                      help="amplitude of the velocity disturbance eps [m/s] (default 0.01)")
     iss.add_argument("--map", action="store_true",
                      help="map the (k_p, k_c) plane: theorem, Remark 1, exact, simulated")
@@ -269,6 +292,10 @@ def main(argv: list[str] | None = None) -> int:
         except InputError as e:
             print(f"drake-walk {command}: error: {_one_line(e)}", file=sys.stderr)
             return EXIT_USAGE
+        except SimulationFailed as e:
+            print(f"drake-walk {command}: the run failed: {_one_line(e)}",
+                  file=sys.stderr)
+            return EXIT_FAILED
         except OSError as e:
             where = f"'{e.filename}': " if e.filename is not None else ""
             print(f"drake-walk {command}: error: {where}"

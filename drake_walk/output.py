@@ -33,11 +33,18 @@ _RANDOM_LENGTH = 8
 _STAGING_EXTRA = 1 + 1 + 7 + 1 + _RANDOM_LENGTH
 
 
+def short(path, limit: int = 100) -> str:
+    """A path for a message: whole, or its head and tail around '...'."""
+    text = os.fspath(path)
+    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-limit // 2:]}"
+
+
 def output_error(out_dir, error: OSError) -> InputError:
     """An OSError met while writing `out_dir`, as one line that names the path."""
     where = error.filename if error.filename is not None else out_dir
     reason = error.strerror or str(error) or type(error).__name__
-    return InputError(f"output folder '{out_dir}': cannot write '{where}': {reason}")
+    return InputError(f"output folder '{short(out_dir)}': cannot write "
+                      f"'{short(where)}': {reason}")
 
 
 def _name_max(folder: Path) -> int:
@@ -80,9 +87,17 @@ def check_output_dir(out_dir: str | os.PathLike) -> Path:
                          "(e.g. --out results)")
     if "\0" in text:
         raise InputError(f"output folder {text!r}: a name cannot hold a NUL character")
+    name_max = _name_max(Path("/"))
+    for part in Path(os.path.abspath(text)).parts:
+        if len(os.fsencode(part)) > name_max:
+            raise InputError(
+                f"output folder '{short(text)}': the name '{short(part, 40)}' is "
+                f"{len(os.fsencode(part))} bytes long; the file system allows {name_max}")
     try:
         target = Path(text).resolve()
-        return _check_resolved(text, target)
+        return _check_resolved(short(text), target)
+    except RuntimeError as e:  # pathlib's symlink loop
+        raise InputError(f"output folder '{short(text)}': {e}") from None
     except OSError as e:
         raise output_error(text, e) from None
 
@@ -113,7 +128,7 @@ def _check_resolved(text: str, target: Path) -> Path:
     for name in missing:
         if len(name.encode()) > name_max:
             raise InputError(
-                f"output folder '{text}': the name '{name[:40]}...' is "
+                f"output folder '{text}': the name '{short(name, 40)}' is "
                 f"{len(name.encode())} bytes long; the file system allows {name_max}")
     if len(os.fsencode(str(target))) + _STAGING_EXTRA + 1 > os.pathconf(
             existing, "PC_PATH_MAX"):

@@ -135,6 +135,27 @@ def duplicate_key(text: str) -> str | None:
     return None
 
 
+def _non_text_key(text: str):
+    """The first mapping key of `text` that YAML reads as other than text (1, true,
+    null), or None."""
+    try:
+        import yaml
+        data = yaml.safe_load(text)
+    except Exception:
+        return None
+    stack = [data]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, dict):
+            for key, value in item.items():
+                if not isinstance(key, str):
+                    return key
+                stack.append(value)
+        elif isinstance(item, list):
+            stack.extend(item)
+    return None
+
+
 def read_text_file(path: Path, what: str) -> str:
     """The UTF-8 text of the file at `path`; InputError for a missing, oversized or
     non-UTF-8 file."""
@@ -169,6 +190,10 @@ def load_yaml_file(path: str | Path, schema, what: str):
     try:
         raw = yaml_load(data=text) if text.strip() else None
     except Exception as e:
+        key = _non_text_key(text)
+        if key is not None:
+            raise InputError(f"{what} file '{path}': the key {key!r} is not a field "
+                             f"name (field names are text)") from None
         raise InputError(f"{what} file '{path}' is not valid YAML: "
                          f"{' '.join(str(e).split())[:200]}") from None
     if raw is None:  # empty, or comments only: all defaults

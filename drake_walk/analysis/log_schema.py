@@ -95,6 +95,10 @@ def check_log(log: dict, path) -> None:
                 raise InputError(
                     f"'{path}': '{name}' has shape {array.shape}, which disagrees with "
                     f"the other arrays (axis {axis} should be {want_size} = {want})")
+    for name in ("t", "q", "v", "com_measured"):
+        if not np.all(np.isfinite(log[name].astype(float))):
+            raise InputError(f"'{path}': '{name}' holds values that are not finite (a "
+                             f"run that diverged, or a damaged log): nothing to report")
     t = log["t"].astype(float)
     if len(t) < 2:
         raise InputError(f"'{path}': {len(t)} sample(s); a run log holds at least 2")

@@ -6,6 +6,7 @@ figure in metrics.json always follows from log.npz by the same code.
 
 import shutil
 import zipfile
+import zlib
 from pathlib import Path
 
 import matplotlib
@@ -13,6 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import yaml  # noqa: E402
 from pydrake.common.yaml import yaml_load  # noqa: E402
 
 from drake_walk.analysis.log_schema import check_log  # noqa: E402
@@ -51,10 +53,12 @@ def true_com(q: np.ndarray, description: RobotDescription) -> np.ndarray:
 # What reading a damaged log.npz raises: numpy's and zipfile's errors for a truncated,
 # flipped or foreign file, ValueError for an object array (allow_pickle=False).
 _READ_ERRORS = (OSError, EOFError, ValueError, zipfile.BadZipFile, zipfile.LargeZipFile,
-                KeyError, TypeError, RuntimeError, NotImplementedError, MemoryError)
+                zlib.error, KeyError, TypeError, RuntimeError, NotImplementedError,
+                MemoryError)
 # What computing figures from a log that reads but does not hold together raises.
+# (PyYAML's errors: Drake's YAML reader is PyYAML, for the recorded robot and scenario.)
 _COMPUTE_ERRORS = (ValueError, IndexError, KeyError, TypeError, RuntimeError,
-                   ArithmeticError)
+                   ArithmeticError, yaml.YAMLError)
 
 
 def _reason(error: BaseException) -> str:

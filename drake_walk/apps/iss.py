@@ -27,7 +27,7 @@ from drake_walk.control.gains import (
     remark1_conditions_hold,
     theorem_conditions_hold,
 )
-from drake_walk.errors import InputError
+from drake_walk.errors import InputError, SimulationFailed
 from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference
 from drake_walk.analysis import strict_json
@@ -256,7 +256,10 @@ def simulate_iss(k_p, k_c, axis="x", disturbance=0.01, duration=10.0, gait=None,
     # Advance phase by phase: the integrator never steps across a ZMP-reference jump.
     diverged = False
     for stop in [b for b in phase_change_times(gait, duration) if b > 0] + [duration]:
-        status = simulator.AdvanceTo(min(stop, duration))
+        try:
+            status = simulator.AdvanceTo(min(stop, duration))
+        except RuntimeError as e:  # the integrator gave up (gains far too stiff)
+            raise SimulationFailed(simulator.get_context().get_time(), e) from e
         if status.reason() == status.ReturnReason.kReachedTerminationCondition:
             diverged = True
             break

@@ -13,19 +13,21 @@ will do with the whole scenario and the scenario's robot, the same way for `plan
   foot's planned speed (the quintic blend's peak, relative to the planned CoM) needs no
   leg joint faster than its velocity limit, by the legs' Jacobian at the nominal
   posture (a linearisation: a first-order check, not a proof that the walk succeeds);
-* the dance: every arm joint stays inside its position limits and, by a bound on the
-  wave's rate, its velocity limits.
+* the dance: every arm joint stays inside its position and velocity limits (the arm
+  motion sampled every 2 ms).
 
 What cannot be judged before simulating (a walk that tips over for dynamic reasons) is
 judged after it: drake_walk.analysis.verdict.
 """
 
+import copy
 import math
 
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.apps.planning import make_gait_plan
+from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.errors import InputError
 from drake_walk.gait.footsteps import Side
 from drake_walk.robots import make_robot_plant, nominal_posture
@@ -87,6 +89,30 @@ def check_runnable(scenario: Scenario, command: str, steps: int | None = None,
         run_time = _check_walk(scenario, robot, q0, count, steps_name)
     if command in ("walk", "dance"):
         _check_samples(scenario, run_time)
+        _check_contact_model(scenario, description)
+
+
+def _check_contact_model(scenario: Scenario, description) -> None:
+    """Strict hydroelastic contact needs every collision geometry (the robot's and the
+    ground's) to have hydroelastic properties; Drake finds out only at the first
+    contact, mid-simulation."""
+    if scenario.plant.contact_model != "hydroelastic":
+        return
+    from pydrake.geometry import Role
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_walk.plant import add_simulated_robot
+
+    sim = add_simulated_robot(DiagramBuilder(), scenario, description)
+    inspector = sim.scene_graph.model_inspector()
+    for geometry in inspector.GetAllGeometryIds(Role.kProximity):
+        properties = inspector.GetProximityProperties(geometry)
+        if properties is None or not properties.HasGroup("hydroelastic"):
+            raise InputError(
+                f"plant.contact_model = 'hydroelastic': geometry "
+                f"'{inspector.GetName(geometry)}' has no hydroelastic properties, so "
+                f"the first contact would stop the run; use 'point' or "
+                f"'hydroelastic_with_fallback'")
 
 
 def _check_duration(run_time: float, what: str) -> None:
@@ -274,43 +300,32 @@ def _check_dance(scenario: Scenario, robot, q0: np.ndarray,
     waves = dance.waves_for(robot.description.dance)
     layout = robot.arm_layout()
     layout.check_waves(waves)
-    plant = robot.plant
-    lower, upper = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-    speed_limits = plant.GetVelocityUpperLimits()
+    config = copy.copy(dance)
+    config.duration, config.ramp_time = length, ramp
+    # The arm motion itself, sampled finely (every 2 ms, at most 200000 samples).
+    count = int(min(200_000, max(2_000, length / 0.002)))
+    t = np.linspace(dance.start_time, run_time, count)
     arm_q = robot.arm_q_indices()
-    arm_v = robot.arm_v_indices()
-    n = len(arm_q)
-    low_delta, high_delta, rate_bound = np.zeros(n), np.zeros(n), np.zeros(n)
-    starts = np.cumsum([0] + [len(signs) for signs in layout.mirror_signs])
-    # The envelope's rate peaks at 1.875 / ramp (its quintic blend), the wave's at
-    # amplitude * 2 pi / period: their sum bounds the joint's speed.
-    for wave in waves:
-        j = layout.labels.index(wave.joint)
-        amplitude = abs(wave.amplitude)
-        shape_low, shape_high = wave.offset - amplitude, wave.offset + amplitude
-        for arm, signs in enumerate(layout.mirror_signs):
-            column = starts[arm] + j
-            ends = sorted((signs[j] * shape_low, signs[j] * shape_high))
-            low_delta[column] += min(0.0, ends[0])
-            high_delta[column] += max(0.0, ends[1])
-            rate_bound[column] += (1.875 / ramp * max(abs(shape_low), abs(shape_high))
-                                   + amplitude * 2 * math.pi / wave.period)
-    names = [robot.plant.get_joint(index).name() for index in
-             _arm_joint_indices(robot)]
-    for column in range(n):
-        q_nominal = q0[arm_q[column]]
-        lo, hi = q_nominal + low_delta[column], q_nominal + high_delta[column]
-        if lo < lower[arm_q[column]] - 1e-9 or hi > upper[arm_q[column]] + 1e-9:
+    positions, velocities = arm_motion(config, waves, layout, q0[arm_q], t)
+    plant = robot.plant
+    lower = plant.GetPositionLowerLimits()[arm_q]
+    upper = plant.GetPositionUpperLimits()[arm_q]
+    speed_limits = plant.GetVelocityUpperLimits()[robot.arm_v_indices()]
+    names = [plant.get_joint(index).name() for index in _arm_joint_indices(robot)]
+    low, high = positions.min(axis=0), positions.max(axis=0)
+    speed = np.abs(velocities).max(axis=0)
+    for column in range(len(arm_q)):
+        if low[column] < lower[column] - 1e-9 or high[column] > upper[column] + 1e-9:
             raise InputError(
-                f"dance.waves: joint '{names[column]}' would reach [{lo:.3g}, {hi:.3g}] "
-                f"rad, outside its limits [{lower[arm_q[column]]:.3g}, "
-                f"{upper[arm_q[column]]:.3g}] rad (smaller offset or amplitude)")
-        if rate_bound[column] > speed_limits[arm_v[column]]:
+                f"dance.waves: joint '{names[column]}' would reach [{low[column]:.3g}, "
+                f"{high[column]:.3g}] rad, outside its limits [{lower[column]:.3g}, "
+                f"{upper[column]:.3g}] rad (a smaller offset or amplitude)")
+        if speed[column] > speed_limits[column]:
             raise InputError(
                 f"dance.waves: joint '{names[column]}' would move at up to "
-                f"{rate_bound[column]:.3g} rad/s, beyond its limit of "
-                f"{speed_limits[arm_v[column]]:g} rad/s (a smaller amplitude, a longer "
-                f"period or a longer dance.ramp_time)")
+                f"{speed[column]:.3g} rad/s, beyond its limit of "
+                f"{speed_limits[column]:g} rad/s (a smaller amplitude, a longer period, "
+                f"or a longer dance: its ramps last {ramp:.3g} s)")
     return run_time
 
 

@@ -10,6 +10,7 @@ from pydrake.common.yaml import yaml_dump_typed
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.primitives import LogVectorOutput
 
+from drake_walk.errors import SimulationFailed
 from drake_walk.scenario import Scenario
 
 
@@ -54,7 +55,10 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
         meshcat.StartRecording()
     simulator.Initialize()
     start = time.perf_counter()
-    simulator.AdvanceTo(duration)
+    try:
+        simulator.AdvanceTo(duration)
+    except RuntimeError as e:  # a solver that met NaN, a contact it cannot resolve...
+        raise SimulationFailed(root.get_time(), e) from e
     wall = time.perf_counter() - start
     if meshcat is not None:
         meshcat.StopRecording()
