@@ -26,6 +26,21 @@ from drake_walk.errors import InputError
 # Every output folder holds this file, so that only our own folders are ever replaced.
 MARKER_NAME = ".drake-walk-output"
 _MARKER_TEXT = "written by drake-walk; replaced whole on the next run into this folder\n"
+# After this line the marker lists what the run wrote, so that a file the user added to
+# an output folder later (a scenario, notes) stops the next run from deleting it.
+_MARKER_LIST_HEADER = "files:\n"
+
+
+def _written_names(folder: Path) -> set[str] | None:
+    """The names the marker of output folder `folder` lists (None: an older marker
+    that lists nothing)."""
+    try:
+        text = (folder / MARKER_NAME).read_text()
+    except (OSError, UnicodeDecodeError):
+        return None
+    if _MARKER_LIST_HEADER not in text:
+        return None
+    return set(text.split(_MARKER_LIST_HEADER, 1)[1].splitlines()) | {MARKER_NAME}
 # The random part of a staging folder's name (tempfile's own: 8 characters).
 _RANDOM_LENGTH = 8
 # Room a staging name needs beyond the output name: '.' NAME '.' PID '-' random, with
@@ -73,11 +88,16 @@ def _is_current_folder_or_above(target: Path) -> bool:
     return here == target or target in here.parents
 
 
-def check_output_dir(out_dir: str | os.PathLike) -> Path:
+def check_output_dir(out_dir: str | os.PathLike, keeps_added_files: bool = False
+                     ) -> Path:
     """The resolved `out_dir`, or InputError (one line naming the path) if it cannot be
     written: an empty name, a file, a foreign non-empty folder, a missing parent that
     cannot be made (a file on the way, no permission, a read-only or virtual file
     system such as /proc), or a name too long for the file system.
+
+    An earlier output folder that holds files its run did not write (the marker lists
+    what it wrote) is refused too, unless the caller copies them over
+    (`keeps_added_files`, as `drake-walk report` does).
 
     Commands call it before any work, so a bad location fails at once and nothing is
     written (the writability probe is a folder made and removed at once)."""
@@ -95,14 +115,14 @@ def check_output_dir(out_dir: str | os.PathLike) -> Path:
                 f"{len(os.fsencode(part))} bytes long; the file system allows {name_max}")
     try:
         target = Path(text).resolve()
-        return _check_resolved(short(text), target)
+        return _check_resolved(short(text), target, keeps_added_files)
     except RuntimeError as e:  # pathlib's symlink loop
         raise InputError(f"output folder '{short(text)}': {e}") from None
     except OSError as e:
         raise output_error(text, e) from None
 
 
-def _check_resolved(text: str, target: Path) -> Path:
+def _check_resolved(text: str, target: Path, keeps_added_files: bool) -> Path:
     if target.exists():
         if not target.is_dir():
             raise InputError(f"output folder '{text}' is an existing file: name a "
@@ -111,6 +131,15 @@ def _check_resolved(text: str, target: Path) -> Path:
             raise InputError(
                 f"output folder '{text}' exists and was not written by drake-walk: "
                 f"name a new or empty folder (its contents would be replaced)")
+        written = None if keeps_added_files else _written_names(target)
+        if written is not None:
+            added = sorted(p.name for p in target.iterdir() if p.name not in written)
+            if added:
+                raise InputError(
+                    f"output folder '{text}' holds '{short(added[0], 60)}'"
+                    f"{f' and {len(added) - 1} more' if len(added) > 1 else ''}, which "
+                    f"drake-walk did not write and the run would delete: move it out or "
+                    f"name another folder")
         here = Path.cwd().resolve()
         if target in here.parents:
             raise InputError(
@@ -209,7 +238,7 @@ def _signals_held():
 
 
 @contextlib.contextmanager
-def atomic_output_dir(out_dir: str | os.PathLike):
+def atomic_output_dir(out_dir: str | os.PathLike, keeps_added_files: bool = False):
     """Yields a fresh staging folder; on success it replaces `out_dir` whole.
 
     Refuses (InputError) an `out_dir` that is a file, or a non-empty folder that holds
@@ -222,7 +251,7 @@ def atomic_output_dir(out_dir: str | os.PathLike):
     is untouched; if it returns, an existing `out_dir` is replaced by the new one. The
     folder the process stands in is not replaced: the new files are moved into it.
     """
-    target = check_output_dir(out_dir)
+    target = check_output_dir(out_dir, keeps_added_files)
     in_place = _is_current_folder_or_above(target)
     try:
         remove_stale_staging(target)
@@ -240,6 +269,9 @@ def atomic_output_dir(out_dir: str | os.PathLike):
         shutil.rmtree(staging, ignore_errors=True)
         raise
     try:
+        names = sorted(p.name for p in staging.iterdir() if p.name != MARKER_NAME)
+        (staging / MARKER_NAME).write_text(
+            _MARKER_TEXT + _MARKER_LIST_HEADER + "".join(f"{n}\n" for n in names))
         with _signals_held():
             if in_place:
                 _move_into(staging, target)

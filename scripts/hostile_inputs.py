@@ -6,7 +6,8 @@ Each input runs in a subprocess of its own, in a fresh folder, as a user would t
 it; the table (input, expected and actual exit status, the last line of stderr or
 'TRACEBACK', seconds) goes to stdout and to DIR/hostile_inputs.md. An input is clean
 when the exit status is the expected one (2: refused; 1: the run failed, e.g. a fall;
-0: odd but valid; 130/143: interrupted), stderr holds no traceback and at most one line,
+0: odd but valid; 130/143: interrupted), stderr holds no traceback and at most one line
+(Drake's own 'WARNING:drake:' lines, e.g. for a deprecated solver, aside),
 and its extra check (nothing written, the folder still there, ...) holds. Otherwise it
 counts as a traceback, a hang (over its time limit), a silent success (exit 0 where
 a refusal or a failure was due) or wrong (any other mismatch).
@@ -21,7 +22,7 @@ import sys
 import tempfile
 import time
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
@@ -50,7 +51,7 @@ class Case:
     # (a flipped byte in a zip field the reader does not use changes nothing).
     or_same_figures: str | None = None
     quick: bool = False  # in the --quick subset
-    tags: list = field(default_factory=list)
+    cwd: str = ""  # run in this subfolder of the case's folder
 
 
 def plan(*extra, scenario=None, **kw):
@@ -102,15 +103,31 @@ def stale_cleaned(folder: Path) -> str:
 def read_only_run(folder: Path) -> None:
     import shutil
     (folder / "ro").mkdir()
+    if not BASE:
+        make_bases(folder.parent)
     shutil.copytree(BASE["dance"], folder / "ro" / "out")
     os.chmod(folder / "ro" / "out", 0o555)
     os.chmod(folder / "ro", 0o555)
+
+
+def user_file_in_output(folder: Path) -> None:
+    """out/ is an earlier plan's output, and the user has put s.yaml in it since."""
+    subprocess.run([PYTHON, "-m", "drake_walk.cli", "plan", "--steps", "1", "--out",
+                    str(folder / "out")], env=_env(), check=True, capture_output=True)
+    (folder / "out" / "s.yaml").write_text("gait: {}\n")
+
+
+def plan_folder(folder: Path) -> None:
+    subprocess.run([PYTHON, "-m", "drake_walk.cli", "plan", "--steps", "1", "--out",
+                    str(folder / "out")], env=_env(), check=True, capture_output=True)
 
 
 def earlier_log(kind: str):
     """setup: copy the base run folder of `kind` to out/ (a run's folder)."""
     def setup(folder: Path):
         import shutil
+        if not BASE:
+            make_bases(folder.parent)
         shutil.copytree(BASE[kind], folder / "out")
     return setup
 
@@ -410,7 +427,12 @@ def cases() -> list[Case]:
             ("walk: {steps: 2.5}\n", 2, "walk.steps"),
             ("walk: {steps: '2'}\n", 2, "walk.steps"),
             ("walk: {steps: 1e6}\n", 2, "walk.steps"),
-            ("1: 2\n", 2, "'1'"),
+            ("1: 2\n", 2, "key 1"),
+            ("gait: " + "[" * 5000 + "]" * 5000 + "\n", 2, "s.yaml"),
+            ("a: &a [x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a]\n"
+             "c: &c [*b, *b, *b, *b, *b, *b, *b, *b]\nd: &d [*c, *c, *c, *c, *c, *c, *c]\n"
+             "walk: {footsteps: [*d, *d, *d, *d, *d, *d, *d, *d, *d]}\n", 2, "s.yaml"),
+            ("dance: {waves: []}\n", 0, ""),
             ("gait: {step_period: !!python/object:os.system echo}\n", 2, "s.yaml"),
             ("gait: &g {step_period: 1.0}\nwalk: *g\n", 2, "walk.step_period"),
             ("gait:\n\tstep_period: 1.0\n", 2, "not valid YAML"),
@@ -530,6 +552,48 @@ def cases() -> list[Case]:
         "duration: 0.2}}\n"), timeout=120,
         argv=["walk", "--steps", "1", "--no-replay", "--scenario", "s.yaml",
               "--out", "out"])
+    add("walk: a 1e300 N push (the solver meets NaN)", 7, expect=1, says="failed",
+        scenario="walk: {initial_standing_time: 0.2, final_standing_time: 0.2, push: "
+                 "{force: 1e300, start_time: 0.1}}\n", timeout=120,
+        argv=["walk", "--steps", "0", "--no-replay", "--scenario", "s.yaml",
+              "--out", "out"])
+    add("walk: plant.contact_model hydroelastic (no hydroelastic geometry)", 4,
+        says="plant.contact_model", scenario="plant: {contact_model: hydroelastic}\n",
+        argv=["walk", "--steps", "0", "--no-replay", "--scenario", "s.yaml",
+              "--out", "out"])
+    add("walk: TAMSI contact (the robot falls: an honest exit 1)", 7, expect=1,
+        says="fell", timeout=120, scenario=(
+            "plant: {discrete_contact_approximation: tamsi}\nwalk: "
+            "{initial_standing_time: 0.5, final_standing_time: 0.2}\n"),
+        argv=["walk", "--steps", "0", "--no-replay", "--scenario", "s.yaml",
+              "--out", "out"])
+    add("walk --feedforward-only with unstable gains", 4, says="controller.k_p[0]",
+        scenario="controller: {k_p: [7.0, 1.8]}\n",
+        argv=["walk", "--steps", "1", "--feedforward-only", "--no-replay",
+              "--scenario", "s.yaml", "--out", "out"])
+    add("walk.footsteps a kilometre away", 7, says="rad/s", scenario=(
+        "walk:\n  footsteps:\n    - {side: left, x: 1000.0, y: 0.09}\n"),
+        argv=["plan", "--scenario", "s.yaml", "--out", "out"])
+    add("a user's file inside an earlier output folder", 1, says="did not write",
+        setup=user_file_in_output, argv=["plan", "--steps", "1", "--scenario",
+                                         "out/s.yaml", "--out", "out"])
+    add("report . inside the run folder", 1, expect=0, setup=earlier_log("dance"),
+        argv=["report", "."], cwd="out")
+    add("report on a plan folder", 3, says="log.npz", setup=plan_folder,
+        argv=["report", "out"])
+    add("robot.description: a damaged robot file", 4, says="robot.description",
+        setup=lambda d: (d / "robot.yaml").write_text("legs: [1, 2\n"),
+        scenario="robot: {description: robot.yaml}\n",
+        argv=["plan", "--scenario", "s.yaml", "--out", "out"])
+    add("--scenario is a robot description", 5, says="unknown scenario field",
+        argv=["plan", "--scenario", str(REPO / "models" / "humanoid" / "robot.yaml"),
+              "--out", "out"])
+    add("iss --kp 1e300 --kc 1e301", 8, says="--kp",
+        argv=["iss", "--kp", "1e300", "--kc", "1e301", "--out", "out"])
+    add("iss --disturbance 1e300", 8, says="--disturbance",
+        argv=["iss", "--kp", "3", "--kc", "6", "--disturbance", "1e300", "--out", "out"])
+    add("bench --out /proc/x", 1, says="/proc", argv=["bench", "--quick", "--out",
+                                                      "/proc/x"])
     add("walk --steps 0 (stands, valid)", 7, expect=0, timeout=120, scenario=(
         "walk: {initial_standing_time: 0.2, final_standing_time: 0.2}\n"),
         argv=["walk", "--steps", "0", "--no-replay", "--scenario", "s.yaml",
@@ -599,7 +663,7 @@ def run_case(case: Case, root: Path) -> dict:
     argv = prefix + [PYTHON, "-m", "drake_walk.cli", *case.argv]
     before = snapshot(folder)
     start = time.perf_counter()
-    process = subprocess.Popen(argv, cwd=folder, env=_env(), stdout=subprocess.PIPE,
+    process = subprocess.Popen(argv, cwd=folder / case.cwd, env=_env(), stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     hang = False
     try:
@@ -617,7 +681,9 @@ def run_case(case: Case, root: Path) -> dict:
         hang = True
     seconds = time.perf_counter() - start
     code = process.returncode
-    lines = [line for line in err.splitlines() if line.strip()]
+    # Drake's own warnings (a deprecated option the user chose) are not our lines.
+    lines = [line for line in err.splitlines()
+             if line.strip() and not line.startswith("WARNING:drake:")]
     problem = ""
     if hang:
         verdict = "hang"
@@ -694,8 +760,6 @@ def main():
     with tempfile.TemporaryDirectory(prefix="hostile-") as tmp:
         root = Path(tmp)
         os.chmod(root, 0o755)
-        if any(c.group == 3 for c in chosen):
-            make_bases(root)
         results = []
         for case in chosen:
             results.append(run_case(case, root))

@@ -364,6 +364,11 @@ def test_plan_replaces_its_earlier_output(tmp_path, capfd):
     out = tmp_path / "p"
     assert run_main(["plan", "--steps", "1", "--dt", "0.1", "--out", out], capfd)[0] == 0
     (out / "plan.npz").rename(out / "stale.npz")
+    # As if the earlier run had written stale.npz (its marker lists what it wrote; a
+    # file it did not write is the user's, and the next run refuses to delete it).
+    from drake_walk.output import MARKER_NAME
+    with open(out / MARKER_NAME, "a") as marker:
+        marker.write("stale.npz\n")
     assert run_main(["plan", "--steps", "1", "--dt", "0.05", "--out", out], capfd)[0] == 0
     assert not (out / "stale.npz").exists()
     assert_allclose(np.diff(_load(out)["t"]), 0.05, rtol=1e-9)

@@ -133,6 +133,20 @@ def test_out_dot_writes_into_the_folder_the_user_stands_in(tmp_path, capfd,
     assert sorted(p.name for p in tmp_path.iterdir()) == ["here"]  # no staging left
 
 
+def test_a_file_the_user_added_to_an_earlier_output_is_not_deleted(tmp_path, capfd):
+    out = tmp_path / "out"
+    assert run_main(["plan", "--steps", "1", "--dt", "0.1", "--out", out], capfd)[0] == 0
+    scenario = write(out, "gait: {half_step_length: 0.12}\n")  # the user's, since
+    code, _, err = run_main(["plan", "--steps", "1", "--scenario", scenario, "--out",
+                             out], capfd)
+    one_line_error(code, err, "s.yaml", "did not write")
+    assert scenario.is_file()
+    # report keeps such files (it copies the folder over), so it may run there.
+    with atomic_output_dir(out, keeps_added_files=True) as staging:
+        shutil.copy2(scenario, staging / scenario.name)
+    assert scenario.is_file()
+
+
 @pytest.mark.skipif(os.getuid() != 0 or shutil.which("setpriv") is None,
                     reason="runs the command as 'nobody' (needs root and setpriv)")
 def test_an_unwritable_parent_as_an_ordinary_user(tmp_path):

@@ -237,7 +237,7 @@ def report_folder(folder: str | Path) -> dict:
     except _COMPUTE_ERRORS as e:
         raise InputError(f"'{folder / LOG_NAME}' is inconsistent: {_reason(e)}"
                          ) from None
-    with atomic_output_dir(folder) as staging:
+    with atomic_output_dir(folder, keeps_added_files=True) as staging:  # copied below
         for item in folder.iterdir():
             if item.name.startswith(".") or item.suffix == ".png" or (
                     item.name == METRICS_NAME):

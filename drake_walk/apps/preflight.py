@@ -155,7 +155,8 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
     if scenario.walk.push.force != 0 and scenario.walk.push.start_time >= plan.duration:
         raise InputError(
             f"walk.push.start_time = {scenario.walk.push.start_time!r}: the walk ends at "
-            f"{plan.duration:.4g} s, so the push would never happen; push earlier")
+            f"{plan.duration:.4g} s, so the push (walk.push.force = "
+            f"{scenario.walk.push.force!r} N) would never happen; push earlier")
     return plan.duration
 
 
