@@ -7,7 +7,7 @@ it; the table (input, expected and actual exit status, the last line of stderr o
 'TRACEBACK', seconds) goes to stdout and to DIR/hostile_inputs.md. An input is clean
 when the exit status is the expected one (2: refused; 1: the run failed, e.g. a fall;
 0: odd but valid; 130/143: interrupted), stderr holds no traceback and at most one line
-(Drake's own 'WARNING:drake:' lines, e.g. for a deprecated solver, aside),
+(Drake's own log lines, 'INFO:drake:' and 'WARNING:drake:', aside),
 and its extra check (nothing written, the folder still there, ...) holds. Otherwise it
 counts as a traceback, a hang (over its time limit), a silent success (exit 0 where
 a refusal or a failure was due) or wrong (any other mismatch).
@@ -284,13 +284,17 @@ def cases() -> list[Case]:
         says="ro/out", setup=read_only_run, argv=["report", "ro/out"])
 
     # 2. Interruptions.
-    add("walk, Ctrl-C after 6 s", 2, expect=130, signal_after=6.0, says="interrupted",
-        argv=["walk", "--steps", "2", "--no-replay", "--out", "out"], check=no_staging_left,
-        timeout=60)
-    add("walk, SIGTERM after 6 s", 2, expect=143, signal_after=6.0,
+    # (--steps 6: some 25 s of simulation, well past the signal)
+    add("walk, Ctrl-C after 5 s (simulating)", 2, expect=130, signal_after=5.0,
+        says="interrupted", argv=["walk", "--steps", "6", "--no-replay", "--out", "out"],
+        check=no_staging_left, timeout=60)
+    add("walk, SIGTERM after 5 s (simulating)", 2, expect=143, signal_after=5.0,
         signal_number=signal.SIGTERM, says="terminated",
-        argv=["walk", "--steps", "2", "--no-replay", "--out", "out"], check=no_staging_left,
+        argv=["walk", "--steps", "6", "--no-replay", "--out", "out"], check=no_staging_left,
         timeout=60)
+    add("dance with replay, Ctrl-C after 5 s", 2, expect=130, signal_after=5.0,
+        says="interrupted", argv=["dance", "--duration", "12", "--out", "out"],
+        check=no_staging_left, timeout=60)
     add("plan, Ctrl-C during start-up", 2, expect=130, signal_after=0.8,
         says="interrupted", argv=["plan", "--out", "out"], check=no_staging_left)
     add("stale staging folders of a killed run", 2, expect=0, setup=stale_staging,
@@ -681,9 +685,10 @@ def run_case(case: Case, root: Path) -> dict:
         hang = True
     seconds = time.perf_counter() - start
     code = process.returncode
-    # Drake's own warnings (a deprecated option the user chose) are not our lines.
+    # Drake's own log lines (Meshcat's address, a deprecated option the user chose)
+    # are not our messages.
     lines = [line for line in err.splitlines()
-             if line.strip() and not line.startswith("WARNING:drake:")]
+             if line.strip() and not line.startswith(("INFO:drake:", "WARNING:drake:"))]
     problem = ""
     if hang:
         verdict = "hang"
