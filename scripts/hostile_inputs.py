@@ -180,6 +180,12 @@ def _object_array(path):
                 np.lib.format.write_array(f, np.asanyarray(value), allow_pickle=True)
 
 
+def _npy(path):
+    import numpy as np
+    with open(path, "wb") as f:  # np.save would add .npy to the name
+        np.save(f, [1.0, 2.0])
+
+
 def _set(key, value):
     def change(log):
         import numpy as np
@@ -325,15 +331,14 @@ def cases() -> list[Case]:
                               ("'kind' = 'fly'", _rewrite(_set("kind", "fly"))),
                               ("'robot_yaml' garbage", _rewrite(_set(
                                   "robot_yaml", "legs: [1, 2"))),
-                              ("a .npy, not an .npz", lambda p: __import__(
-                                  "numpy").save(open(p, "wb"), [1.0, 2.0]))):
+                              ("a .npy, not an .npz", _npy)):
             if kind == "walk" and label in ("truncated to 100 bytes", "no 'q'",
                                             "'t' as text", "a flipped byte at 1/4"):
                 continue
             add(f"report: {kind} log, {label}", 3, says="log.npz",
                 setup=damaged_log(kind, damage), argv=["report", "out"],
                 or_same_figures=kind if "flipped" in label else None,
-                quick=(kind, label) == ("dance", "truncated to half"))
+                quick=False)
     add("report: walk log, no 'footsteps'", 3, says="footsteps",
         setup=damaged_log("walk", _rewrite(_drop("footsteps"))), argv=["report", "out"])
     for label, where in (("the zip's first local header", 20),

@@ -45,7 +45,9 @@ from drake_walk.scenario import MAX_STEPS, Scenario, load_scenario
 from drake_walk.yaml_schema import load_yaml_file
 
 REPO = Path(__file__).resolve().parent.parent
-FAST = settings(max_examples=40, deadline=None,
+# Derandomized (the same examples on every CI run) and without an example database (no
+# .hypothesis folder in the repository).
+FAST = settings(max_examples=40, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture])
 # The legs go limp: the robot falls within half a second (a run of a few seconds).
 LIMP = "robot: {servos: {leg_kp: 0.0, leg_kd: 0.0}}\n"
@@ -440,8 +442,7 @@ def test_every_field_is_listed():
     assert len(names) >= 40
 
 
-@settings(max_examples=150, deadline=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(FAST, max_examples=150)
 @given(field=st.sampled_from(SCALAR_FIELDS), value=st.sampled_from(HOSTILE),
        command=st.sampled_from(["plan", "walk", "dance"]))
 def test_a_hostile_value_is_accepted_or_named(tmp_path, field, value, command):
@@ -485,6 +486,7 @@ _RELATED = {
     "gait.step_period": ("walk.push.start_time", "gait.double_support_change_time"),
     "gait.double_support_change_time": ("gait.step_period",),
     "walk.push.duration": ("walk.push",),
+    "walk.push.force": ("walk.push.start_time",),
     "walk.push.start_time": ("walk.push",),
 }
 

@@ -19,6 +19,7 @@ from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import LogVectorOutput, Sine, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from drake_walk.analysis import strict_json
 from drake_walk.control.gains import (
     error_dynamics_eigenvalues,
     exactly_stable,
@@ -30,7 +31,6 @@ from drake_walk.control.gains import (
 from drake_walk.errors import InputError, SimulationFailed
 from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference
-from drake_walk.analysis import strict_json
 from drake_walk.output import atomic_output_dir
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.walking_controller import WalkingController

@@ -68,7 +68,7 @@ def check_runnable(scenario: Scenario, command: str, steps: int | None = None,
                                  f"{name} would not be used; leave it out or drop "
                                  f"--periodic")
     description = scenario.robot_description()
-    plant, robot = make_robot_plant(description)
+    _, robot = make_robot_plant(description)
     gait = scenario.gait
     try:
         q0 = nominal_posture(robot, gait.com_height, gait.half_step_width)
