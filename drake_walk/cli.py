@@ -76,7 +76,7 @@ def _disturbance(text: str) -> float:
 
 
 def _step_count(text: str) -> int:
-    from drake_walk.scenario import MAX_STEPS
+    from drake_walk.limits import MAX_STEPS
 
     try:
         value = int(text)
@@ -263,8 +263,17 @@ class _Terminated(KeyboardInterrupt):
     """SIGTERM, raised where the program stands so that it unwinds like Ctrl-C."""
 
 
-def _raise_terminated(signum, frame):
-    raise _Terminated()
+_SIGNAL_NAMES = {signal.SIGINT: "interrupted (Ctrl-C)",
+                 signal.SIGTERM: "terminated (SIGTERM)"}
+# The signal received while a command ran, if any: whatever exception then unwinds the
+# command (a KeyboardInterrupt, or the ImportError a C extension makes of it while it
+# initializes) is the interruption.
+_received = []
+
+
+def _on_signal(signum, frame):
+    _received.append(signum)
+    raise _Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
 def _one_line(text: str) -> str:
@@ -272,15 +281,20 @@ def _one_line(text: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    command = "?"
-    previous = None
-    try:
-        previous = signal.signal(signal.SIGTERM, _raise_terminated)
-    except ValueError:  # not the main thread: leave signals alone
-        pass
+    command = ""
+    previous = {}
+    _received.clear()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        try:
+            previous[signum] = signal.signal(signum, _on_signal)
+        except ValueError:  # not the main thread: leave signals alone
+            pass
     try:
         args = _make_parser().parse_args(argv)
         command = args.command
+        from drake_walk.output import signals_held
+        with signals_held():  # a signal now would only reach pydrake's own init, which
+            import pydrake.common  # noqa: F401  logs it as a CRITICAL error: it waits
         try:
             if getattr(args, "out", None) == "":
                 raise InputError("--out '': the name is empty; name a folder "
@@ -309,17 +323,21 @@ def main(argv: list[str] | None = None) -> int:
                       file=sys.stderr)
                 return EXIT_FAILED
         return 0
-    except _Terminated:
-        print(f"drake-walk {command}: terminated (SIGTERM); nothing was left half "
-              f"written", file=sys.stderr)
-        return 128 + signal.SIGTERM
-    except KeyboardInterrupt:
-        print(f"drake-walk {command}: interrupted (Ctrl-C); nothing was left half "
-              f"written", file=sys.stderr)
-        return 128 + signal.SIGINT
+    except (KeyboardInterrupt, Exception):
+        if isinstance(sys.exc_info()[1], KeyboardInterrupt) and not _received:
+            _received.append(signal.SIGINT)  # raised by Python's own handler
+        if not _received:
+            raise
+        signum = _received[0]
+        print(f"drake-walk{' ' + command if command else ''}: {_SIGNAL_NAMES[signum]}; "
+              f"nothing was left half written", file=sys.stderr)
+        return 128 + signum
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        # Run as the program (argv from sys.argv), the work is done once main returns:
+        # a late signal could only kill Python while it exits (status -2, a traceback),
+        # so it is ignored. Called in-process, the caller's handlers come back.
+        for signum, handler in previous.items():
+            signal.signal(signum, signal.SIG_IGN if argv is None else handler)
 
 
 if __name__ == "__main__":

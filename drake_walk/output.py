@@ -223,7 +223,7 @@ def remove_stale_staging(target: Path) -> list[Path]:
 
 
 @contextlib.contextmanager
-def _signals_held():
+def signals_held():
     """Ctrl-C and SIGTERM wait until the block is done (the swap of two folders)."""
     held = {signal.SIGINT, signal.SIGTERM}
     try:
@@ -272,7 +272,7 @@ def atomic_output_dir(out_dir: str | os.PathLike, keeps_added_files: bool = Fals
         names = sorted(p.name for p in staging.iterdir() if p.name != MARKER_NAME)
         (staging / MARKER_NAME).write_text(
             _MARKER_TEXT + _MARKER_LIST_HEADER + "".join(f"{n}\n" for n in names))
-        with _signals_held():
+        with signals_held():
             if in_place:
                 _move_into(staging, target)
             else:

@@ -20,12 +20,10 @@ from drake_walk.errors import InputError
 from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.limits import MAX_STEPS
 from drake_walk.robots import DEFAULT_ROBOT, RobotDescription, load_robot_description
 from drake_walk.yaml_schema import load_yaml_file, show
 
-# The most steps (or listed footsteps) a walk may have: a bound checked before the
-# planners allocate anything (a 1000-step walk is some 17 simulated minutes).
-MAX_STEPS = 1000
 # A sideways step longer than this is a leap (the footstep generator's own bound).
 MAX_SIDEWAYS_STEP = 0.5  # [m]
 MAX_STEP_HEIGHT = 0.5  # [m], the swing-foot planner's bound

@@ -301,8 +301,11 @@ def cases() -> list[Case]:
     add("dance with replay, Ctrl-C after 5 s", 2, expect=130, signal_after=5.0,
         says="interrupted", argv=["dance", "--duration", "12", "--out", "out"],
         check=no_staging_left, timeout=60)
-    add("plan, Ctrl-C during start-up", 2, expect=130, signal_after=0.8,
-        says="interrupted", argv=["plan", "--out", "out"], check=no_staging_left)
+    for after in (0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 2.0):  # imports, pydrake's init, planning
+        add(f"plan, Ctrl-C after {after} s (start-up)", 2, expect=130,
+            signal_after=after, says="interrupted", argv=["plan", "--steps", "300",
+                                                          "--out", "out"],
+            check=no_staging_left)
     add("stale staging folders of a killed run", 2, expect=0, setup=stale_staging,
         check=stale_cleaned, argv=["plan", "--steps", "1", "--out", "out"])
 

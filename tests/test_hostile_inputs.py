@@ -203,7 +203,7 @@ def test_interrupts_are_one_line_and_leave_no_staging(tmp_path, capfd, monkeypat
     code, _, err = run_main(["plan", "--out", tmp_path / "out"], capfd)
     one_line_error(code, err, says, status=status)
     assert list(tmp_path.iterdir()) == []
-    assert signal.getsignal(signal.SIGTERM) is not cli._raise_terminated  # restored
+    assert signal.getsignal(signal.SIGTERM) is not cli._on_signal  # restored
 
 
 def test_sigterm_to_a_running_simulation(tmp_path):
