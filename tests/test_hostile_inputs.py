@@ -208,10 +208,13 @@ def test_interrupts_are_one_line_and_leave_no_staging(tmp_path, capfd, monkeypat
 
 def test_sigterm_to_a_running_simulation(tmp_path):
     process = subprocess.Popen(
-        [sys.executable, "-m", "drake_walk.cli", "dance", "--duration", "4",
+        [sys.executable, "-m", "drake_walk.cli", "dance", "--duration", "40",
          "--no-replay", "--out", "out"], cwd=tmp_path, env=subprocess_env(),
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(4.0)  # imports, the nominal posture, then simulating
+    # Imports and the nominal posture take 1-3 s, then 41 simulated seconds (over 15 s
+    # of wall time on this machine): the signal comes while it simulates (or, on a
+    # slow machine, while it starts up, which must end the same way).
+    time.sleep(4.0)
     process.send_signal(signal.SIGTERM)
     _, err = process.communicate(timeout=60)
     one_line_error(process.returncode, err, "terminated", status=143)
