@@ -1,15 +1,20 @@
 """The `drake-walk` command line.
 
-Each subcommand parses its arguments here and hands plain values to a library function;
-bad input (an InputError or a usage error) prints one line and exits with status 2.
+Each subcommand parses its arguments here and hands plain values to a library function.
+Exit statuses: 0 done; 1 the run failed (the robot fell, or a figure is not finite);
+2 bad input (an InputError, a usage error, an output folder that cannot be written),
+one line and nothing written; 130 interrupted by Ctrl-C (143 by SIGTERM), one line,
+no staging folder left behind.
 """
 
 import argparse
 import math
+import signal
 import sys
 
-from drake_walk.errors import InputError
+from drake_walk.errors import InputError, SimulationFailed
 
+EXIT_FAILED = 1
 EXIT_USAGE = 2
 
 
@@ -20,51 +25,86 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def _positive_float(text: str) -> float:
+def _number(text: str) -> float:
     try:
-        value = float(text)
+        return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
+def _positive_float(text: str) -> float:
+    value = _number(text)
     if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a number > 0")
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number > 0")
     return value
 
 
 def _non_negative_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _number(text)
     if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a number >= 0")
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number >= 0")
     return value
 
 
 def _finite_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    value = _number(text)
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{text!r}: must be a finite number")
     return value
 
 
+# The ISS command's gains and disturbance: far beyond these the rolling-sphere model's
+# integration only measures its own stiffness (omega_n is about 3.8 rad/s).
+MAX_ISS_GAIN = 1000.0  # [1/s]
+MAX_DISTURBANCE = 10.0  # [m/s]
+
+
+def _iss_gain(text: str) -> float:
+    value = _finite_float(text)
+    if abs(value) > MAX_ISS_GAIN:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: must be within +-{MAX_ISS_GAIN:g} 1/s")
+    return value
+
+
+def _disturbance(text: str) -> float:
+    value = _non_negative_float(text)
+    if value > MAX_DISTURBANCE:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be at most {MAX_DISTURBANCE:g} "
+                                         f"m/s")
+    return value
+
+
 def _step_count(text: str) -> int:
+    from drake_walk.limits import MAX_STEPS
+
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 0")
+    if not 0 <= value <= MAX_STEPS:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: must be a whole number in [0, {MAX_STEPS}]")
     return value
+
+
+def _load(args):
+    """The scenario of --scenario, with --steps applied, checked for what a run of
+    this command needs (drake_walk.apps.preflight) before any work."""
+    from drake_walk.apps.preflight import check_runnable
+    from drake_walk.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, getattr(args, "robot", None))
+    check_runnable(scenario, args.command, steps=getattr(args, "steps", None),
+                   periodic=getattr(args, "periodic", False),
+                   duration=getattr(args, "duration", None))
+    return scenario
 
 
 def _run_plan(args) -> None:
     from drake_walk.apps.plan import write_plan
-    from drake_walk.scenario import load_scenario
 
-    scenario = load_scenario(args.scenario, args.robot)
+    scenario = _load(args)
     arrays = write_plan(scenario, out_dir=args.out, steps=args.steps,
                         periodic=args.periodic, dt=args.dt, multibody=args.multibody_zmp)
     omega_n = float(arrays["omega_n"])
@@ -90,27 +130,26 @@ def _run_plan(args) -> None:
 
 def _run_diagrams(args) -> None:
     from drake_walk.apps.diagrams import write_all_diagrams
-    from drake_walk.scenario import load_scenario
 
-    write_all_diagrams(load_scenario(args.scenario, args.robot), args.out)
+    write_all_diagrams(_load(args), args.out)
 
 
 def _run_dance(args) -> None:
     from drake_walk.apps.dance import run_dance
-    from drake_walk.scenario import load_scenario
 
-    metrics = run_dance(load_scenario(args.scenario, args.robot), args.out, duration=args.duration,
+    metrics = run_dance(_load(args), args.out, duration=args.duration,
                         compensate=not args.no_compensation, replay=not args.no_replay)
-    print(f"dance: CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
+    print(f"dance: {'FELL; ' if metrics.get('fell') else ''}"
+          f"CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
           f"ZMP {1000 * metrics['zmp_max_deviation_m']:.1f} mm; "
           f"{metrics['real_time_factor']:.2f}x real time; wrote {args.out}")
+    return metrics
 
 
 def _run_walk(args) -> None:
     from drake_walk.apps.walk import run_walk
-    from drake_walk.scenario import load_scenario
 
-    metrics = run_walk(load_scenario(args.scenario, args.robot), args.out, steps=args.steps,
+    metrics = run_walk(_load(args), args.out, steps=args.steps,
                        feedforward_only=args.feedforward_only,
                        replay=not args.no_replay)
     zmp = ", ".join(f"{100 * e:.2f}" for e in metrics["zmp_rms_error_m"])
@@ -119,6 +158,7 @@ def _run_walk(args) -> None:
           f"{'FELL' if metrics['fell'] else 'no fall'}; ZMP RMS error (x, y) [{zmp}] cm, "
           f"CoM [{com}] cm; {metrics['real_time_factor']:.2f}x real time; "
           f"wrote {args.out}")
+    return metrics
 
 
 def _run_steer(args) -> None:
@@ -164,6 +204,7 @@ def _run_report(args) -> None:
     metrics = report_folder(args.dir)
     print(f"report: recomputed metrics.json and plots of a {metrics['kind']} run in "
           f"{args.dir}")
+    return metrics
 
 
 def _run_robots(args) -> None:
@@ -241,11 +282,11 @@ def _make_parser() -> argparse.ArgumentParser:
 
     iss = commands.add_parser(
         "iss", help="the walking controller around the rolling-sphere model (Sec. V)")
-    iss.add_argument("--kp", type=_finite_float, help="ZMP gain k_p [1/s]")
-    iss.add_argument("--kc", type=_finite_float, help="CoM gain k_c [1/s]")
+    iss.add_argument("--kp", type=_iss_gain, help="ZMP gain k_p [1/s]")
+    iss.add_argument("--kc", type=_iss_gain, help="CoM gain k_c [1/s]")
     iss.add_argument("--axis", choices=("x", "y"), default="x",
                      help="which axis's reference to track (default x)")
-    iss.add_argument("--disturbance", type=_non_negative_float, default=0.01,
+    iss.add_argument("--disturbance", type=_disturbance, default=0.01,
                      help="amplitude of the velocity disturbance eps [m/s] (default 0.01)")
     iss.add_argument("--map", action="store_true",
                      help="map the (k_p, k_c) plane: theorem, Remark 1, exact, simulated")
@@ -277,17 +318,85 @@ def _make_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program stands so that it unwinds like Ctrl-C."""
+
+
+_SIGNAL_NAMES = {signal.SIGINT: "interrupted (Ctrl-C)",
+                 signal.SIGTERM: "terminated (SIGTERM)"}
+# The signal received while a command ran, if any: whatever exception then unwinds the
+# command (a KeyboardInterrupt, or the ImportError a C extension makes of it while it
+# initializes) is the interruption.
+_received = []
+
+
+def _on_signal(signum, frame):
+    _received.append(signum)
+    raise _Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = _make_parser().parse_args(argv)
+    command = ""
+    previous = {}
+    _received.clear()
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        try:
+            previous[signum] = signal.signal(signum, _on_signal)
+        except ValueError:  # not the main thread: leave signals alone
+            pass
     try:
-        if getattr(args, "out", None) is not None:
-            from drake_walk.output import check_output_dir
-            check_output_dir(args.out)
-        args.run(args)
-    except InputError as e:
-        print(f"drake-walk {args.command}: error: {e}", file=sys.stderr)
-        return EXIT_USAGE
-    return 0
+        args = _make_parser().parse_args(argv)
+        command = args.command
+        from drake_walk.output import signals_held
+        with signals_held():  # a signal now would only reach pydrake's own init, which
+            import pydrake.common  # noqa: F401  logs it as a CRITICAL error: it waits
+        try:
+            if getattr(args, "out", None) == "":
+                raise InputError("--out '': the name is empty; name a folder "
+                                 "(e.g. --out results)")
+            if getattr(args, "out", None) is not None:
+                from drake_walk.output import check_output_dir
+                check_output_dir(args.out)
+            metrics = args.run(args)
+        except InputError as e:
+            print(f"drake-walk {command}: error: {_one_line(e)}", file=sys.stderr)
+            return EXIT_USAGE
+        except SimulationFailed as e:
+            print(f"drake-walk {command}: the run failed: {_one_line(e)}",
+                  file=sys.stderr)
+            return EXIT_FAILED
+        except OSError as e:
+            where = f"'{e.filename}': " if e.filename is not None else ""
+            print(f"drake-walk {command}: error: {where}"
+                  f"{_one_line(e.strerror or e or type(e).__name__)}", file=sys.stderr)
+            return EXIT_USAGE
+        if isinstance(metrics, dict):
+            from drake_walk.analysis.verdict import run_failures
+            failures = run_failures(metrics)
+            if failures:
+                print(f"drake-walk {command}: the run failed: {'; '.join(failures)}",
+                      file=sys.stderr)
+                return EXIT_FAILED
+        return 0
+    except (KeyboardInterrupt, Exception):
+        if isinstance(sys.exc_info()[1], KeyboardInterrupt) and not _received:
+            _received.append(signal.SIGINT)  # raised by Python's own handler
+        if not _received:
+            raise
+        signum = _received[0]
+        print(f"drake-walk{' ' + command if command else ''}: {_SIGNAL_NAMES[signum]}; "
+              f"nothing was left half written", file=sys.stderr)
+        return 128 + signum
+    finally:
+        # Run as the program (argv from sys.argv), the work is done once main returns:
+        # a late signal could only kill Python while it exits (status -2, a traceback),
+        # so it is ignored. Called in-process, the caller's handlers come back.
+        for signum, handler in previous.items():
+            signal.signal(signum, signal.SIG_IGN if argv is None else handler)
 
 
 if __name__ == "__main__":

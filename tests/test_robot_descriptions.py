@@ -52,6 +52,10 @@ def test_a_scenario_takes_the_gait_and_servos_of_its_robot(tmp_path):
     assert scenario.gait.half_step_length == 0.05  # the scenario's own
     assert scenario.servo_gains().leg_kp == 12345.0
     assert default_scenario(path).gait.step_period == 1.2
+    # One servo gain set in the scenario: the robot's others stay.
+    scenario_file.write_text(f"robot: {{description: {path}, servos: {{arm_kp: 5.0}}}}\n")
+    servos = load_scenario(scenario_file).servo_gains()
+    assert (servos.arm_kp, servos.leg_kp, servos.leg_kd) == (5.0, 12345.0, robot.servos.leg_kd)
     # The CLI's --robot replaces the file's robot.
     assert load_scenario(scenario_file, robot="humanoid").gait.step_period == 1.0
 

@@ -103,12 +103,15 @@ class ServoGains:
     held_kp: float = 0.0  # [N m / rad], joints of no limb (waist, neck, fingers)
     held_kd: float = 0.0  # [N m s / rad]
 
-    def validate(self, where: str) -> None:
+    def validate(self, where: str, legs_must_hold: bool = True) -> None:
+        """InputError naming the first gain out of range; with legs_must_hold, also a
+        leg gain of zero (a robot description must stand; a scenario may make the
+        legs limp on purpose, to see a fall)."""
         for name in ("leg_kp", "leg_kd", "arm_kp", "arm_kd", "held_kp", "held_kd"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise InputError(f"{where}.{name} = {value!r}: must be >= 0")
-        if self.leg_kp <= 0:
+        if legs_must_hold and self.leg_kp <= 0:
             raise InputError(f"{where}.leg_kp = {self.leg_kp!r}: must be > 0 (the legs "
                              f"carry the robot)")
 

@@ -62,8 +62,10 @@ URDF models get every patch; SDF models get the mesh conversion, absolute paths 
 actuators (SDF mimic and inertia patches, and SDF <include>s, are not handled).
 """
 
+import contextlib
 import hashlib
 import importlib.metadata
+import logging
 import math
 import os
 import tempfile
@@ -668,6 +670,33 @@ def read_model(model: str, package_map) -> tuple[str, str, Path]:
     return path.read_text(), path.suffix.lstrip(".").lower(), path.parent
 
 
+class _OncePerProcess(logging.Filter):
+    """Lets each distinct Drake message through once: a run loads its robot several
+    times (the simulated plant, the controller's kinematic model, the metrics), and a
+    model's parser warnings (Talos: 24 about joint friction and transmissions Drake
+    ignores) would otherwise repeat with every load."""
+
+    seen: set = set()
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        message = record.getMessage()
+        if message in self.seen:
+            return False
+        self.seen.add(message)
+        return True
+
+
+@contextlib.contextmanager
+def _each_parser_warning_once():
+    drake_logger = logging.getLogger("drake")
+    once = _OncePerProcess()
+    drake_logger.addFilter(once)
+    try:
+        yield
+    finally:
+        drake_logger.removeFilter(once)
+
+
 def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
                hull: bool = True):
     """Adds the robot model `model` (a package://, file:// URL or a path) to `plant`.
@@ -682,7 +711,8 @@ def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
     text, file_type, base_dir = read_model(model, parser.package_map())
     prepared = prepare_model(text, file_type, parser.package_map(), base_dir=base_dir,
                              cache_dir=cache_dir, hull=hull)
-    instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
+    with _each_parser_warning_once():
+        instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
     if len(instances) != 1:
         raise ValueError(f"{model}: expected one model, found {len(instances)}")
     notes = prepared.notes + add_missing_actuators(plant, instances[0], prepared)
