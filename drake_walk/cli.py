@@ -141,6 +141,23 @@ def _run_report(args) -> None:
           f"{args.dir}")
 
 
+def _run_sweep(args) -> None:
+    from drake_walk.sweep import run_sweep
+
+    stats = run_sweep(args.campaign, args.out, workers=args.workers,
+                      scheduler=args.scheduler)
+    print(f"sweep: {stats.trials_total} trials ({stats.trials_run} run, "
+          f"{stats.trials_reused} reused), {stats.trials_failed} failed, "
+          f"{stats.trials_errored} errors, {stats.wall_time_s:.0f} s; wrote {args.out}")
+
+
+def _worker_count(text: str) -> int:
+    value = _step_count(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be a whole number >= 1")
+    return value
+
+
 def _make_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="drake-walk",
@@ -215,6 +232,20 @@ def _make_parser() -> argparse.ArgumentParser:
     diagrams.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
     diagrams.add_argument("--out", required=True, help="output folder")
     diagrams.set_defaults(run=_run_diagrams)
+
+    sweep = commands.add_parser(
+        "sweep", help="run a campaign of walks over scenario fields on Dask (a local "
+                      "cluster or --scheduler); resumable")
+    sweep.add_argument("campaign", help="campaign YAML file (see drake_walk/campaigns/)")
+    sweep.add_argument("--out", required=True,
+                       help="sweep folder: finished trials are kept there and a rerun "
+                            "runs only the missing ones")
+    sweep.add_argument("--workers", type=_worker_count,
+                       help="local worker processes (default: one per core)")
+    sweep.add_argument("--scheduler",
+                       help="tcp://HOST:PORT of a running Dask scheduler to use "
+                            "instead of a local cluster")
+    sweep.set_defaults(run=_run_sweep)
     return parser
 
 

@@ -1,0 +1,16 @@
+"""Campaigns: many walks over axes of scenario fields, run on Dask distributed."""
+
+from drake_walk.sweep.campaign import (
+    Axis,
+    Bisection,
+    Campaign,
+    Trial,
+    expand_trials,
+    load_campaign,
+    trial_id,
+)
+from drake_walk.sweep.run import run_sweep
+from drake_walk.sweep.trial import OUTCOMES, run_trial
+
+__all__ = ["Axis", "Bisection", "Campaign", "OUTCOMES", "Trial", "expand_trials",
+           "load_campaign", "run_sweep", "run_trial", "trial_id"]
