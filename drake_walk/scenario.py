@@ -9,6 +9,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Optional
 
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
@@ -17,6 +18,7 @@ from drake_walk.dance.arm_waves import DanceConfig
 from drake_walk.errors import InputError
 from drake_walk.gait.parameters import GaitParameters
 from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.robots import DEFAULT_ROBOT, RobotDescription, load_robot_description
 from drake_walk.yaml_schema import load_yaml_file
 
@@ -55,14 +57,22 @@ class FootstepRow:
 
 @dataclass
 class PushConfig:
-    """A lateral push on the body center during the walk (force 0: no push)."""
+    """A horizontal push on a body during the walk (force 0: no push)."""
 
-    force: float = 0.0  # [N], along world +y (negative pushes to the right)
+    force: float = 0.0  # [N], along `direction_degrees` (negative: the opposite way)
+    # The push's direction in the ground plane, from world +x (forward) towards +y
+    # (left) [degrees]; the default 90 pushes along +y.
+    direction_degrees: float = 90.0
     start_time: float = 5.0  # [s]
+    # When set, the push starts at this phase [0, 1) of step `phase_step` (0 at its
+    # swing foot's liftoff, one step period T per phase unit) instead of start_time.
+    start_phase: Optional[float] = None
+    phase_step: int = 4  # which step (0 = the first) start_phase counts from
     duration: float = 0.1  # [s]
+    body: str = ""  # the pushed body's name; empty: the robot's body center
 
     def validate(self) -> None:
-        for name in ("force", "start_time", "duration"):
+        for name in ("force", "direction_degrees", "start_time", "duration"):
             if not math.isfinite(getattr(self, name)):
                 raise InputError(f"walk.push.{name} = {getattr(self, name)!r}: must be "
                                  f"a finite number")
@@ -70,6 +80,9 @@ class PushConfig:
             raise InputError(
                 f"walk.push: start_time = {self.start_time!r} must be >= 0 s and "
                 f"duration = {self.duration!r} > 0 s")
+        if self.start_phase is not None and not 0 <= self.start_phase < 1:
+            raise InputError(f"walk.push.start_phase = {self.start_phase!r}: must be "
+                             f"in [0, 1) (a fraction of the step period)")
 
 
 @dataclass
@@ -99,6 +112,11 @@ class WalkConfig:
             raise InputError(
                 f"walk.step_height = {self.step_height!r}: must be > 0 m")
         self.push.validate()
+        if self.push.start_phase is not None and not (
+                0 <= self.push.phase_step < max(self.steps, len(self.footsteps))):
+            raise InputError(
+                f"walk.push.phase_step = {self.push.phase_step!r}: must name one of the "
+                f"walk's steps, 0 to {max(self.steps, len(self.footsteps)) - 1}")
         for name in ("initial_standing_time", "final_standing_time"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
@@ -172,6 +190,10 @@ class Scenario:
     plant: MultibodyPlantConfig = field(default_factory=_default_plant_config)
     simulator: SimulatorConfig = field(default_factory=_default_simulator_config)
     random_seed: int = 0
+    # Perturbations of the simulated world (drake_walk.perturbations); none by default.
+    model_error: ModelErrorConfig = field(default_factory=ModelErrorConfig)
+    sensors: SensorConfig = field(default_factory=SensorConfig)
+    ground: GroundConfig = field(default_factory=GroundConfig)
 
     def robot_description(self) -> RobotDescription:
         """The description of the scenario's robot (robot.description), loaded."""
@@ -190,6 +212,9 @@ class Scenario:
         robot = self.robot_description()
         self.resolver.validate()
         self.dance.validate()
+        self.model_error.validate()
+        self.sensors.validate()
+        self.ground.validate()
         for i, wave in enumerate(self.dance.waves or []):
             if wave.joint not in robot.arm_joint_labels:
                 raise InputError(

@@ -38,16 +38,20 @@ class SimulationRun:
 
 
 def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: Scenario,
-             loggers: dict, meshcat=None, monitor=None) -> SimulationRun:
+             loggers: dict, meshcat=None, monitor=None, setup=None) -> SimulationRun:
     """Simulates `diagram` from the plant at `initial_q` (at rest) for `duration` [s].
 
     With `meshcat`, the run is recorded for a replay. `monitor(root_context)` may return
-    an EventStatus to stop early (e.g. on a fall). The wall time counts AdvanceTo only.
+    an EventStatus to stop early (e.g. on a fall). `setup(root_context)`, if given,
+    runs before the simulation starts (e.g. to perturb the plant's parameters). The
+    wall time counts AdvanceTo only.
     """
     simulator = Simulator(diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
     root = simulator.get_mutable_context()
     plant.SetPositions(plant.GetMyMutableContextFromRoot(root), initial_q)
+    if setup is not None:
+        setup(root)
     if monitor is not None:
         simulator.set_monitor(monitor)
     if meshcat is not None:

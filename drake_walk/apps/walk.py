@@ -33,6 +33,7 @@ from drake_walk.gait import (
     natural_frequency,
 )
 from drake_walk.output import atomic_output_dir
+from drake_walk.plant import perturbations
 from drake_walk.plant import (
     ServoFeedforward,
     add_servo_command_hold,
@@ -41,7 +42,6 @@ from drake_walk.plant import (
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
 from drake_walk.systems import (
-    BodyPush,
     ComEstimator,
     ComPlanner,
     FootstepZmpPlanner,
@@ -68,6 +68,8 @@ class WalkDiagram:
     initial_q: np.ndarray
     loggers: dict
     duration: float
+    # Run on the root context before the simulation starts (the model error), or None.
+    setup: object = None
 
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
@@ -77,7 +79,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     gait = scenario.gait
     builder = DiagramBuilder()
     description = scenario.robot_description()
-    sim = add_simulated_robot(builder, scenario, description)
+    sim = add_simulated_robot(builder, scenario, description, footsteps)
     plant = sim.plant
     plant.set_name("plant")
     _, model = make_robot_plant(description)
@@ -100,7 +102,11 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     com_estimator = builder.AddNamedSystem("com_estimator", ComEstimator(
         model, plant.num_positions(), plant.num_velocities()))
     feet = sim.robot.foot_body_names()
-    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant, feet))
+    sensors = scenario.sensors
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(plant, feet)
+                                           if sensors.contact_force_noise == 0 else
+                                           perturbations.noisy_zmp_estimator(
+        plant, feet, sensors.contact_force_noise, scenario.control_period, sensors.seed))
     # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
     # through the same filter so the controller compares like with like: its ZMP term
     # acts on the filtered error and perfect tracking leaves no lag-induced error.
@@ -155,20 +161,19 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                 feedforward.GetInputPort("support_phase"))
         connect(feedforward.get_output_port(),
                 plant.get_actuation_input_port(sim.robot.model_instance))
-    connect(plant.get_state_output_port(), com_estimator.GetInputPort("plant_state"))
+    # What the estimators read: the plant's state and contacts, or through the
+    # scenario's sensor noise and delay.
+    measured_state, measured_contacts, sensors_setup = perturbations.add_sensors(
+        builder, sensors, plant, sim.robot, scenario.control_period)
+    connect(measured_state, com_estimator.GetInputPort("plant_state"))
     for port in ("base_sole_pose", "base_limb"):
         connect(resolver.GetOutputPort(port), com_estimator.GetInputPort(port))
-    connect(plant.get_contact_results_output_port(),
-            zmp_estimator.GetInputPort("contact_results"))
+    connect(measured_contacts, zmp_estimator.GetInputPort("contact_results"))
     connect(plant.get_contact_results_output_port(),
             contact_monitor.GetInputPort("contact_results"))
 
-    push = scenario.walk.push
-    if push.force != 0.0:
-        pusher = builder.AddNamedSystem("body_push", BodyPush(
-            sim.robot.body_center().index(),
-            np.array([0.0, push.force, 0.0]), push.start_time, push.duration))
-        connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
+    perturbations.check_pushed_body(scenario.walk.push, plant, sim.robot.model_instance)
+    perturbations.add_push(builder, scenario.walk.push, sim, footsteps)
 
     loggers = add_loggers(builder, scenario.log_period, {
         "plant_state": plant.get_state_output_port(),
@@ -186,7 +191,10 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     diagram.set_name("walk_feedforward_only" if feedforward_only else "walk")
     return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
-                       duration=plan.duration)
+                       duration=plan.duration,
+                       setup=perturbations.combine_setups(
+                           perturbations.model_error_setup(
+                               plant, sim.robot, scenario.model_error), sensors_setup))
 
 
 def fall_monitor(walk: WalkDiagram):
@@ -245,7 +253,8 @@ def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only,
                               meshcat=meshcat)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
-                   walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk))
+                   walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk),
+                   setup=walk.setup)
     log = walk_log(walk, run, scenario, feedforward_only)
     with atomic_output_dir(out_dir) as staging:
         save_log(staging, log)

@@ -8,9 +8,7 @@ model), fed through the plant's desired-state input port.
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.geometry import Box
-from pydrake.math import RigidTransform
-from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
 from pydrake.systems.framework import DiagramBuilder
 
@@ -40,29 +38,28 @@ class SimulatedRobot:
         return self.plant.get_desired_state_input_port(self.robot.model_instance)
 
 
-def add_ground(plant: MultibodyPlant) -> None:
-    """A flat, rigid ground with its top at z = 0 and friction, and a slab to see.
+def add_ground(plant: MultibodyPlant, ground=None, footsteps=None,
+               sole_sizes=None) -> None:
+    """The ground (flat, friction GROUND_FRICTION, unless `ground`, a
+    drake_walk.perturbations.GroundConfig, says otherwise: see
+    drake_walk.plant.perturbations.add_ground)."""
+    from drake_walk.plant.perturbations import add_ground as add_perturbed_ground
+    from drake_walk.perturbations import GroundConfig
 
-    A large box rather than a HalfSpace: the same contact for the soles' spheres,
-    without Drake's warning that half spaces take no part in deformable contact."""
-    friction = CoulombFriction(GROUND_FRICTION, GROUND_FRICTION)
-    world = plant.world_body()
-    depth = 1.0
-    plant.RegisterCollisionGeometry(world, RigidTransform([0.0, 0.0, -depth / 2]),
-                                    Box(200.0, 200.0, depth), "ground", friction)
-    plant.RegisterVisualGeometry(world, RigidTransform([0.0, 0.0, -0.01]),
-                                 Box(8.0, 4.0, 0.02), "ground_visual",
-                                 np.array([0.75, 0.75, 0.72, 1.0]))
+    add_perturbed_ground(plant, ground or GroundConfig(friction=GROUND_FRICTION),
+                         footsteps, sole_sizes)
 
 
 def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
-                        description: RobotDescription) -> SimulatedRobot:
-    """Adds the plant (scenario.plant config), the ground and the servoed robot.
+                        description: RobotDescription, footsteps=None) -> SimulatedRobot:
+    """Adds the plant (scenario.plant config), the ground (scenario.ground; with
+    `footsteps`, its unevenness tiles lie under them) and the servoed robot.
 
     Leg joints get the scenario's leg servo gains; every other actuated joint (arms,
     joints of no limb) the arm gains."""
     plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
-    add_ground(plant)
+    add_ground(plant, scenario.ground, footsteps,
+               [(leg.sole.length, leg.sole.width) for leg in description.legs])
     model_instance, model_file = add_robot(plant, description)
     plant.Finalize()
     robot = make_robot(plant, model_instance, description, model_file)

@@ -49,7 +49,7 @@ def walk_row(scenario, feedforward_only: bool) -> dict:
 
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
-                   walk.loggers, monitor=fall_monitor(walk))
+                   walk.loggers, monitor=fall_monitor(walk), setup=walk.setup)
     log = walk_log(walk, run, scenario, feedforward_only)
     metrics = walk_metrics(log, walk.robot.description)
     com = log["com_measured"]
