@@ -1,0 +1,230 @@
+"""`drake-walk sweep`: campaigns on Dask, rows kept per trial, resume after a kill.
+
+The campaigns here are walks of one step with short stands (a few seconds each), on a
+2-worker LocalCluster or on a scheduler and worker this test starts on localhost.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from sweep_trials import FRAGILE_STEP_PERIOD, fragile_trial
+
+from drake_walk.cli import main
+from drake_walk.sweep import run_sweep
+from drake_walk.sweep.trial import run_trial
+
+REPO = Path(__file__).resolve().parent.parent
+SHORT_WALK = """
+scenario:
+  walk: {steps: 1, initial_standing_time: 0.2, final_standing_time: 0.2}
+"""
+
+
+def _campaign(tmp_path, grid: str, name="campaign.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(SHORT_WALK + grid)
+    return path
+
+
+FOUR = """
+grid:
+  - field: gait.step_period
+    values: [0.8, 1.0]
+  - field: controller.k_p[0]
+    values: [3.0, 1.0]
+"""
+
+
+def _quiet(*args):
+    pass
+
+
+def test_four_trial_campaign_on_two_local_workers(tmp_path):
+    campaign = _campaign(tmp_path, FOUR)
+    out = tmp_path / "sweep"
+    stats = run_sweep(campaign, out, workers=2, announce=_quiet)
+    assert stats.workers == 2
+    assert (stats.trials_total, stats.trials_run, stats.trials_reused) == (4, 4, 0)
+    results = pd.read_parquet(out / "results.parquet")
+    assert len(results) == 4 and results["trial_id"].is_unique
+    assert sorted(zip(results["gait.step_period"], results["controller.k_p[0]"])) == [
+        (0.8, 1.0), (0.8, 3.0), (1.0, 1.0), (1.0, 3.0)]
+    # One-step walks on the paper's gains and gait: every one lands its step.
+    assert list(results["outcome"]) == ["completed"] * 4
+    assert (results["steps_completed"] == 1).all() and results["survived"].all()
+    assert (results["zmp_rms_error_y_m"] > 0).all()
+    # Different workers ran them (two processes, one thread each).
+    assert results["worker"].nunique() == 2
+    assert len(list((out / "trials").glob("*.parquet"))) == 4
+    summary = (out / "summary.md").read_text()
+    assert "4/4 (100.0 %)" in summary and "### By gait.step_period" in summary
+    assert (out / "survival_map.png").read_bytes()[:4] == b"\x89PNG"
+    # The same command again: nothing left to run.
+    again = run_sweep(campaign, out, workers=2, announce=_quiet)
+    assert (again.trials_total, again.trials_run, again.trials_reused) == (4, 0, 4)
+
+
+def _trial_files(out: Path) -> dict:
+    return {p.name: p.stat().st_mtime_ns for p in (out / "trials").glob("*.parquet")}
+
+
+def test_a_sweep_killed_with_sigkill_resumes_with_only_the_missing_trials(tmp_path):
+    campaign = _campaign(tmp_path, """
+grid:
+  - field: gait.step_period
+    values: [0.8, 0.9, 1.0]
+  - field: controller.k_c[0]
+    values: [6.6, 5.0]
+""")
+    out = tmp_path / "sweep"
+    command = [sys.executable, "-m", "drake_walk.cli", "sweep", str(campaign), "--out",
+               str(out), "--workers", "2"]
+    process = subprocess.Popen(command, cwd=REPO, start_new_session=True,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline and (
+                not (out / "trials").is_dir() or len(_trial_files(out)) < 2):
+            assert process.poll() is None, process.communicate()
+            time.sleep(0.2)
+    finally:
+        os.killpg(process.pid, signal.SIGKILL)  # the sweep and its worker processes
+        process.wait()
+    kept = _trial_files(out)
+    assert 2 <= len(kept) < 6, "the kill came too late to leave trials missing"
+    assert not (out / "results.parquet").exists()
+    rerun = subprocess.run(command, cwd=REPO, capture_output=True, text=True,
+                           timeout=300)
+    assert rerun.returncode == 0, rerun.stderr
+    assert f"({6 - len(kept)} run, {len(kept)} reused)" in rerun.stdout
+    after = _trial_files(out)
+    assert len(after) == 6
+    assert {name: after[name] for name in kept} == kept  # the finished ones untouched
+    assert len(pd.read_parquet(out / "results.parquet")) == 6
+
+
+def test_a_trial_that_raises_is_a_row_with_its_error(tmp_path):
+    campaign = _campaign(tmp_path, f"""
+grid:
+  - field: gait.step_period
+    values: [{FRAGILE_STEP_PERIOD}, 1.0]
+""")
+    out = tmp_path / "sweep"
+    stats = run_sweep(campaign, out, workers=2, trial_function=fragile_trial,
+                      announce=_quiet)
+    assert stats.trials_errored == 1
+    results = pd.read_parquet(out / "results.parquet").set_index("gait.step_period")
+    broken = results.loc[FRAGILE_STEP_PERIOD]
+    assert broken["outcome"] == "error" and not broken["survived"]
+    assert "fragile trial" in broken["error"]
+    assert results.loc[1.0, "outcome"] == "completed"
+    assert "fragile trial" in (out / "summary.md").read_text()
+
+
+def test_a_walk_that_raises_inside_the_trial_is_an_error_row():
+    # Footsteps whose yaw jumps by 3 rad: the footstep plan refuses them at build time.
+    from pydrake.common.yaml import yaml_dump_typed, yaml_load
+
+    from drake_walk.scenario import Scenario
+    scenario = yaml_load(data=yaml_dump_typed(Scenario()))
+    scenario["walk"]["footsteps"] = [{"side": "left", "x": 0.1, "y": 0.09, "yaw": 3.0}]
+    row = run_trial(scenario, False)
+    assert row["outcome"] == "error" and row["survived"] is False
+    assert row["error"].startswith("InputError") and "yaw" in row["error"]
+
+
+def test_a_campaign_through_a_scheduler_and_worker_on_localhost(tmp_path):
+    dask = Path(sys.executable).with_name("dask")
+    scheduler_file = tmp_path / "scheduler.json"
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    started = [subprocess.Popen(
+        [str(dask), "scheduler", "--host", "127.0.0.1", "--port", "0",
+         "--no-dashboard", "--scheduler-file", str(scheduler_file)],
+        cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        deadline = time.monotonic() + 60
+        while not scheduler_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        started.append(subprocess.Popen(
+            [str(dask), "worker", "--scheduler-file", str(scheduler_file),
+             "--nthreads", "1", "--nworkers", "1", "--no-dashboard"],
+            cwd=tmp_path, env=env, stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL))
+        import json
+
+        from distributed import Client
+        address = json.loads(scheduler_file.read_text())["address"]
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(1, timeout=60)
+        campaign = _campaign(tmp_path, """
+grid:
+  - field: walk.step_height
+    values: [0.04, 0.05]
+""")
+        out = tmp_path / "sweep"
+        stats = run_sweep(campaign, out, scheduler=address, announce=_quiet)
+        assert stats.workers == 1 and stats.trials_run == 2
+        results = pd.read_parquet(out / "results.parquet")
+        assert list(results["outcome"]) == ["completed"] * 2
+        assert "Dask scheduler tcp://127.0.0.1" in (out / "summary.md").read_text()
+    finally:
+        for process in reversed(started):
+            process.terminate()
+        for process in reversed(started):
+            try:
+                process.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                process.kill()
+
+
+BAD_CAMPAIGNS = {
+    "unknown campaign field": ("grids: []\n", "unknown campaign field 'grids'"),
+    "unknown scenario path": ("grid:\n  - field: gait.step_perod\n    values: [1.0]\n",
+                              "'step_perod'"),
+    "bad value": ("grid:\n  - field: gait.step_period\n    values: [-1.0]\n",
+                  "gait.step_period"),
+    "text for a number": ("grid:\n  - field: gait.step_period\n    texts: [fast]\n",
+                          "gait.step_period"),
+    "unknown inline field": ("scenario:\n  gait: {speed: 1.0}\n", "scenario.gait.speed"),
+    "bad base scenario": ("base_scenario: no_such_scenario.yaml\n",
+                          "no_such_scenario.yaml"),
+    "no values": ("grid:\n  - field: gait.step_period\n", "exactly one of"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CAMPAIGNS))
+def test_a_bad_campaign_file_is_one_line_and_exit_2_and_writes_nothing(
+        tmp_path, capfd, case):
+    text, expected = BAD_CAMPAIGNS[case]
+    campaign = tmp_path / "campaign.yaml"
+    campaign.write_text(text)
+    out = tmp_path / "out"
+    start = time.monotonic()
+    code = main(["sweep", str(campaign), "--out", str(out), "--workers", "2"])
+    elapsed = time.monotonic() - start
+    _, err = capfd.readouterr()
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and expected in err, err
+    assert not out.exists()
+    assert elapsed < 10
+
+
+def test_an_unreachable_scheduler_is_one_line_and_exit_2_and_writes_nothing(
+        tmp_path, capfd):
+    campaign = _campaign(tmp_path, FOUR)
+    out = tmp_path / "out"
+    start = time.monotonic()
+    code = main(["sweep", str(campaign), "--out", str(out), "--scheduler",
+                 "tcp://127.0.0.1:9"])
+    elapsed = time.monotonic() - start
+    _, err = capfd.readouterr()
+    assert code == 2, err
+    assert len(err.strip().splitlines()) == 1 and "tcp://127.0.0.1:9" in err, err
+    assert not out.exists()
+    assert elapsed < 10
