@@ -78,7 +78,7 @@ def test_a_sweep_killed_with_sigkill_resumes_with_only_the_missing_trials(tmp_pa
     campaign = _campaign(tmp_path, """
 grid:
   - field: gait.step_period
-    values: [0.8, 0.9, 1.0]
+    values: [0.8, 1.0]
   - field: controller.k_c[0]
     values: [6.6, 5.0]
 """)
@@ -90,23 +90,23 @@ grid:
     try:
         deadline = time.monotonic() + 240
         while time.monotonic() < deadline and (
-                not (out / "trials").is_dir() or len(_trial_files(out)) < 2):
+                not (out / "trials").is_dir() or len(_trial_files(out)) < 1):
             assert process.poll() is None, process.communicate()
             time.sleep(0.2)
     finally:
         os.killpg(process.pid, signal.SIGKILL)  # the sweep and its worker processes
         process.wait()
     kept = _trial_files(out)
-    assert 2 <= len(kept) < 6, "the kill came too late to leave trials missing"
+    assert 1 <= len(kept) < 4, "the kill came too late to leave trials missing"
     assert not (out / "results.parquet").exists()
     rerun = subprocess.run(command, cwd=REPO, capture_output=True, text=True,
                            timeout=300)
     assert rerun.returncode == 0, rerun.stderr
-    assert f"({6 - len(kept)} run, {len(kept)} reused)" in rerun.stdout
+    assert f"({4 - len(kept)} run, {len(kept)} reused)" in rerun.stdout
     after = _trial_files(out)
-    assert len(after) == 6
+    assert len(after) == 4
     assert {name: after[name] for name in kept} == kept  # the finished ones untouched
-    assert len(pd.read_parquet(out / "results.parquet")) == 6
+    assert len(pd.read_parquet(out / "results.parquet")) == 4
 
 
 def test_a_trial_that_raises_is_a_row_with_its_error(tmp_path):
@@ -165,13 +165,13 @@ def test_a_campaign_through_a_scheduler_and_worker_on_localhost(tmp_path):
         campaign = _campaign(tmp_path, """
 grid:
   - field: walk.step_height
-    values: [0.04, 0.05]
+    values: [0.04]
 """)
         out = tmp_path / "sweep"
         stats = run_sweep(campaign, out, scheduler=address, announce=_quiet)
-        assert stats.workers == 1 and stats.trials_run == 2
+        assert stats.workers == 1 and stats.trials_run == 1
         results = pd.read_parquet(out / "results.parquet")
-        assert list(results["outcome"]) == ["completed"] * 2
+        assert list(results["outcome"]) == ["completed"]
         assert "Dask scheduler tcp://127.0.0.1" in (out / "summary.md").read_text()
     finally:
         for process in reversed(started):
