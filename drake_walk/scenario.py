@@ -31,6 +31,9 @@ class ControllerConfig:
     k_c: list[float] = field(default_factory=lambda: [6.6, 3.8])  # CoM gains [1/s]
     # Low-pass time constant of the measured ZMP fed back (see estimators.ZmpFilter).
     zmp_filter_time_constant: float = 0.25  # [s]
+    # Run gains outside the simplified model's exact stability region 0 < k_p < k_c
+    # (refused by default): for gain maps that test that region on the robot.
+    allow_unstable_gains: bool = False
 
     def validate(self) -> None:
         for name in ("k_p", "k_c"):

@@ -143,3 +143,15 @@ def test_a_short_walk_through_every_perturbation_at_once_lands_its_steps():
     scenario.validate()
     metrics = walk_row(scenario, feedforward_only=False)
     assert not metrics["fell"] and metrics["steps_completed"] == 2, metrics
+
+
+def test_gains_outside_the_exact_region_run_only_when_allowed():
+    from drake_walk.apps.walk import build_walk_diagram
+
+    scenario = Scenario()
+    scenario.walk.steps = 1
+    scenario.controller.k_p = [3.0, 5.0]  # k_p > k_c = 3.8 on y: unstable in theory
+    with pytest.raises(InputError, match="unstable"):
+        build_walk_diagram(scenario)
+    scenario.controller.allow_unstable_gains = True
+    assert build_walk_diagram(scenario).duration > 0

@@ -93,7 +93,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     controller = builder.AddNamedSystem("walking_controller", WalkingController(
         [0.0, 0.0] if feedforward_only else gains.k_p,
         [0.0, 0.0] if feedforward_only else gains.k_c,
-        natural_frequency(gait.com_height), feedforward_only=feedforward_only))
+        natural_frequency(gait.com_height), feedforward_only=feedforward_only,
+        validate=not gains.allow_unstable_gains))
     first_support = footsteps.steps[0].side.other() if footsteps.steps else Side.RIGHT
     resolver = builder.AddNamedSystem("kinematic_resolver", KinematicResolver(
         model, q0, scenario.control_period, gait.com_height,

@@ -2,6 +2,8 @@ description: >-
   Closed-loop gain map on the humanoid, lateral axis (k_p[1] x k_c[1], x at the
   paper's): survival beside the exact stability region of the simplified model,
   0 < k_p < k_c (drake_walk.control.gains.exactly_stable), 10 steps.
+scenario:
+  controller: {allow_unstable_gains: true}
 grid:
   - field: controller.k_p[1]
     values: [0.5, 1.8, 3.5, 5.0, 7.0]

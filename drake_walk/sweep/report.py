@@ -1,6 +1,7 @@
 """A sweep's consolidation: results.parquet, cells.parquet, summary.md and plots."""
 
 import io
+import json
 
 import matplotlib
 
@@ -143,6 +144,54 @@ def write_consolidation(store, loaded, cells: list, stats, engine: str) -> dict:
     return {"plots": plots}
 
 
+def _feedback_against_feedforward(cells: pd.DataFrame) -> list:
+    """Per cell, the largest push survived with feedback against feed-forward only."""
+    if FEEDFORWARD_ONLY not in cells or cells[FEEDFORWARD_ONLY].nunique() < 2:
+        return []
+    value = next(c for c in cells if c.startswith("largest_survived."))
+    keys = [c for c in cells.columns if c not in (
+        value, FEEDFORWARD_ONLY, "censored_at_high", "first_failure", "probes",
+        "probe_values", "probe_outcomes", "largest_survived_impulse_Ns")]
+    feedback = cells[~cells[FEEDFORWARD_ONLY].astype(bool)].set_index(keys)[value]
+    feedforward = cells[cells[FEEDFORWARD_ONLY].astype(bool)].set_index(keys)[value]
+    paired = pd.concat({"feedback": feedback, "feed-forward only": feedforward},
+                       axis=1).dropna()
+    at_least = int((paired["feedback"] >= paired["feed-forward only"]).sum())
+    return [f"With feedback, {at_least} of {len(paired)} cells survive a push at least "
+            f"as large as with feed-forward only (mean {paired['feedback'].mean():.0f} "
+            f"against {paired['feed-forward only'].mean():.0f}; {value}).", ""]
+
+
+def _gain_prediction(frame: pd.DataFrame, axes: list) -> list:
+    """For a k_p x k_c map (one axis of both), the simplified model's verdict
+    (drake_walk.control.gains.exactly_stable) beside the humanoid's survival."""
+    from drake_walk.control.gains import exactly_stable
+    from drake_walk.gait.parameters import natural_frequency
+
+    for i in (0, 1):
+        k_p, k_c = f"controller.k_p[{i}]", f"controller.k_c[{i}]"
+        if k_p in axes and k_c in axes:
+            break
+    else:
+        return []
+    scenarios = frame["scenario_json"].map(json.loads)
+    omega = scenarios.map(lambda s: natural_frequency(s["gait"]["com_height"]))
+    predicted = [exactly_stable(p, c, w) for p, c, w in zip(frame[k_p], frame[k_c],
+                                                              omega)]
+    survived = frame["survived"].astype(bool).tolist()
+    both = sum(p and s for p, s in zip(predicted, survived))
+    neither = sum(not p and not s for p, s in zip(predicted, survived))
+    only_model = sum(p and not s for p, s in zip(predicted, survived))
+    only_robot = sum(s and not p for p, s in zip(predicted, survived))
+    table = pd.DataFrame({k_p: frame[k_p], k_c: frame[k_c],
+                          "simplified model stable": predicted,
+                          "humanoid survived": survived}).sort_values([k_p, k_c])
+    return ["## The simplified model's exact region beside the humanoid", "",
+            f"Predicted stable and survived: {both}; predicted unstable and fell: "
+            f"{neither}; predicted stable but fell: {only_model}; predicted unstable "
+            f"but survived: {only_robot} (of {len(frame)}).", "", _table(table), ""]
+
+
 def summary_text(loaded, frame, cells_table, stats, engine, plots) -> str:
     campaign = loaded.campaign
     lines = [f"# Sweep: {loaded.path.name}", ""]
@@ -176,10 +225,19 @@ def summary_text(loaded, frame, cells_table, stats, engine, plots) -> str:
         described = frame.loc[survived, figures].astype(float).describe().loc[
             ["mean", "min", "max"]].T.reset_index().rename(columns={"index": "figure"})
         lines += ["## Figures of the surviving trials", "", _table(described), ""]
+    axes = [a for a in loaded.axis_fields() if a in frame]
+    if cells_table is None and axes and len(frame) <= 100:
+        columns = axes + ["outcome", "steps_completed"] + [
+            c for c in ("zmp_rms_error_x_m", "zmp_rms_error_y_m", "com_rms_error_x_m",
+                        "com_rms_error_y_m", "final_position_error_m") if c in frame]
+        columns = [c for c in columns if c in frame]
+        lines += ["## Every trial", "", _table(frame[columns].sort_values(axes)), ""]
+    lines += _gain_prediction(frame, axes)
     if cells_table is not None:
         keep = [c for c in cells_table.columns if c not in ("probe_values",
                                                             "probe_outcomes")]
         lines += ["## Bisection cells", "", _table(cells_table[keep]), ""]
+        lines += _feedback_against_feedforward(cells_table)
     errors = frame.loc[frame["outcome"] == "error", "error"]
     if len(errors):
         lines += ["## Errors", ""]
