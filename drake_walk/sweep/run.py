@@ -31,12 +31,15 @@ def run_sweep(campaign_file, out_dir, workers: int | None = None,
                  f"{engine} ({stats.workers} workers); dashboard {stats.dashboard}")
         store.open()
         shutil.copyfile(loaded.path, store.folder / "campaign.yaml")
+        store.write_manifest({"campaign": str(loaded.path), "engine": engine,
+                              "workers": stats.workers, "status": "running"})
         start = time.perf_counter()
         run_cells(cells, store, client, stats, trial_function=trial_function,
                   progress=progress)
         stats.wall_time_s = time.perf_counter() - start
         store.write_manifest({
             "campaign": str(loaded.path), "engine": engine, "workers": stats.workers,
+            "status": "complete",
             "trials": stats.trials_total, "trials_run": stats.trials_run,
             "trials_reused": stats.trials_reused, "wall_time_s": stats.wall_time_s,
             "trials_per_hour": (stats.trials_run / stats.wall_time_s * 3600
