@@ -46,7 +46,7 @@ def _modes(frame: pd.DataFrame):
 
 
 def plot_survival_map(path, frame: pd.DataFrame, x: str, y: str, value: str,
-                      label: str) -> None:
+                      label: str, limits=(None, None)) -> None:
     """`value` (mean per cell) over the axes x and y, one panel per run mode."""
     modes = _modes(frame)
     fig, axes = plt.subplots(1, len(modes), figsize=(5.5 * len(modes), 4.5),
@@ -54,7 +54,7 @@ def plot_survival_map(path, frame: pd.DataFrame, x: str, y: str, value: str,
     for ax, (title, part) in zip(axes[0], modes):
         table = part.pivot_table(index=y, columns=x, values=value, aggfunc="mean")
         image = ax.imshow(table.to_numpy(dtype=float), origin="lower", aspect="auto",
-                          cmap="RdYlGn")
+                          cmap="RdYlGn", vmin=limits[0], vmax=limits[1])
         for (i, j), v in np.ndenumerate(table.to_numpy(dtype=float)):
             if np.isfinite(v):
                 ax.text(j, i, f"{v:.2g}", ha="center", va="center", fontsize=7)
@@ -130,7 +130,7 @@ def write_consolidation(store, loaded, cells: list, stats, engine: str) -> dict:
         else:
             data = frame.assign(survived=frame["survived"].astype(float))
             plot_survival_map(store.folder / "survival_map.png", data, x, y,
-                              "survived", "fraction survived")
+                              "survived", "fraction survived", limits=(0.0, 1.0))
         plots.append("survival_map.png")
     if cells_table is not None and campaign.plots.polar_angle:
         value = ("largest_survived_impulse_Ns" if "largest_survived_impulse_Ns"
