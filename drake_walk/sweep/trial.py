@@ -69,7 +69,7 @@ def run_trial(scenario_data: dict, feedforward_only: bool) -> dict:
     """One row: the walk's metrics and its outcome, or the error it raised."""
     from drake_walk.sweep.campaign import scenario_from_mapping
 
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     row = {"outcome": "error", "error": "", "survived": False}
     try:
         scenario = scenario_from_mapping(scenario_data)
@@ -84,5 +84,8 @@ def run_trial(scenario_data: dict, feedforward_only: bool) -> dict:
         row["error"] = f"{type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}" \
                        f"{where}"
     row["trial_wall_time_s"] = time.perf_counter() - start
+    # CPU time of the worker process: on a shared machine, wall / CPU is the share of
+    # a core the trial got.
+    row["trial_cpu_time_s"] = time.process_time() - cpu_start
     row["worker"] = f"{socket.gethostname()}:{os.getpid()}"
     return row
