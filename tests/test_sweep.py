@@ -13,7 +13,12 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from sweep_trials import FRAGILE_STEP_PERIOD, fragile_trial
+from sweep_trials import (
+    FRAGILE_STEP_PERIOD,
+    fake_push_trial,
+    fragile_trial,
+    push_threshold,
+)
 
 from drake_walk.cli import main
 from drake_walk.sweep import run_sweep
@@ -45,10 +50,23 @@ def _quiet(*args):
     pass
 
 
-def test_four_trial_campaign_on_two_local_workers(tmp_path):
+@pytest.fixture(scope="module")
+def local_cluster():
+    """One 2-worker LocalCluster (one thread per worker process) for the tests here
+    that do not need a fresh one: starting one costs seconds. (`drake-walk sweep
+    --workers 2` starting its own is the SIGKILL test's.)"""
+    import logging
+
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=":0", silence_logs=logging.ERROR) as cluster:
+        yield cluster.scheduler_address
+
+
+def test_four_trial_campaign_on_two_local_workers(tmp_path, local_cluster):
     campaign = _campaign(tmp_path, FOUR)
     out = tmp_path / "sweep"
-    stats = run_sweep(campaign, out, workers=2, announce=_quiet)
+    stats = run_sweep(campaign, out, scheduler=local_cluster, announce=_quiet)
     assert stats.workers == 2
     assert (stats.trials_total, stats.trials_run, stats.trials_reused) == (4, 4, 0)
     results = pd.read_parquet(out / "results.parquet")
@@ -66,7 +84,7 @@ def test_four_trial_campaign_on_two_local_workers(tmp_path):
     assert "4/4 (100.0 %)" in summary and "### By gait.step_period" in summary
     assert (out / "survival_map.png").read_bytes()[:4] == b"\x89PNG"
     # The same command again: nothing left to run.
-    again = run_sweep(campaign, out, workers=2, announce=_quiet)
+    again = run_sweep(campaign, out, scheduler=local_cluster, announce=_quiet)
     assert (again.trials_total, again.trials_run, again.trials_reused) == (4, 0, 4)
 
 
@@ -109,15 +127,15 @@ grid:
     assert len(pd.read_parquet(out / "results.parquet")) == 4
 
 
-def test_a_trial_that_raises_is_a_row_with_its_error(tmp_path):
+def test_a_trial_that_raises_is_a_row_with_its_error(tmp_path, local_cluster):
     campaign = _campaign(tmp_path, f"""
 grid:
   - field: gait.step_period
     values: [{FRAGILE_STEP_PERIOD}, 1.0]
 """)
     out = tmp_path / "sweep"
-    stats = run_sweep(campaign, out, workers=2, trial_function=fragile_trial,
-                      announce=_quiet)
+    stats = run_sweep(campaign, out, scheduler=local_cluster,
+                      trial_function=fragile_trial, announce=_quiet)
     assert stats.trials_errored == 1
     results = pd.read_parquet(out / "results.parquet").set_index("gait.step_period")
     broken = results.loc[FRAGILE_STEP_PERIOD]
@@ -125,6 +143,40 @@ grid:
     assert "fragile trial" in broken["error"]
     assert results.loc[1.0, "outcome"] == "completed"
     assert "fragile trial" in (out / "summary.md").read_text()
+
+
+def test_a_push_bisection_campaign_finds_each_cells_threshold(tmp_path, local_cluster):
+    campaign = tmp_path / "push.yaml"
+    campaign.write_text("""
+scenario:
+  walk: {steps: 6, push: {phase_step: 3, duration: 0.1}}
+grid:
+  - field: walk.push.direction_degrees
+    linspace: [0.0, 270.0, 4]
+  - field: walk.push.start_phase
+    values: [0.0, 0.5]
+feedforward_only: [false, true]
+bisect: {field: walk.push.force, low: 0.0, high: 400.0, tolerance: 5.0}
+plots:
+  polar_angle: walk.push.direction_degrees
+  polar_series: walk.push.start_phase
+""")
+    out = tmp_path / "sweep"
+    stats = run_sweep(campaign, out, scheduler=local_cluster,
+                      trial_function=fake_push_trial, announce=_quiet)
+    cells = pd.read_parquet(out / "cells.parquet").to_dict("records")
+    assert len(cells) == 4 * 2 * 2
+    assert stats.trials_total == 16 * 8  # 400 N, then 7 midpoints to 5 N
+    for cell in cells:
+        largest = cell["largest_survived.walk.push.force"]
+        threshold = push_threshold(cell["walk.push.direction_degrees"],
+                                   cell["feedforward_only"])
+        assert largest <= threshold < largest + 5.0
+        assert cell["largest_survived_impulse_Ns"] == pytest.approx(0.1 * largest)
+    summary = (out / "summary.md").read_text()
+    assert "With feedback, 8 of 8 cells survive a push at least as large" in summary
+    for plot in ("survival_map.png", "push_polar.png"):
+        assert (out / plot).read_bytes()[:4] == b"\x89PNG"
 
 
 def test_a_walk_that_raises_inside_the_trial_is_an_error_row():
