@@ -89,6 +89,8 @@ def plot_push_polar(path, cells: pd.DataFrame, angle: str, series: str,
             ax.plot(np.append(theta, theta[:1]), np.append(r, r[:1]), "-o",
                     color=color, markersize=3, linewidth=1,
                     label=f"{series} = {key:.3g}" if isinstance(key, float) else key)
+        # One radial scale for every panel, so feedback and feed-forward compare.
+        ax.set_ylim(0.0, 1.05 * max(float(np.nanmax(cells[value])), 1e-9))
         ax.set_title(title or value, fontsize=9)
         ax.legend(fontsize=6, loc="upper right", bbox_to_anchor=(1.35, 1.1))
     fig.suptitle(f"{value} by push direction ({angle}, 0 = forward, 90 = left)",
