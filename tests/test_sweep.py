@@ -267,6 +267,15 @@ def test_a_bad_campaign_file_is_one_line_and_exit_2_and_writes_nothing(
     assert elapsed < 10
 
 
+def test_workers_and_a_scheduler_together_are_refused(tmp_path, capfd):
+    campaign = _campaign(tmp_path, FOUR)
+    code = main(["sweep", str(campaign), "--out", str(tmp_path / "out"), "--workers",
+                 "2", "--scheduler", "tcp://127.0.0.1:9"])
+    _, err = capfd.readouterr()
+    assert code == 2 and "give one or the other" in err
+    assert not (tmp_path / "out").exists()
+
+
 def test_an_unreachable_scheduler_is_one_line_and_exit_2_and_writes_nothing(
         tmp_path, capfd):
     campaign = _campaign(tmp_path, FOUR)

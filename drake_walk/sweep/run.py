@@ -3,6 +3,7 @@
 import shutil
 import time
 
+from drake_walk.errors import InputError
 from drake_walk.sweep.campaign import load_campaign
 from drake_walk.sweep.engine import Progress, SweepStats, connect, make_cells, run_cells
 from drake_walk.sweep.report import write_consolidation
@@ -17,6 +18,9 @@ def run_sweep(campaign_file, out_dir, workers: int | None = None,
 
     Everything that can be refused is refused before anything is written: the
     campaign file and every trial's scenario, the output folder, the scheduler."""
+    if workers is not None and scheduler:
+        raise InputError(f"--workers {workers} with --scheduler {scheduler}: the "
+                         f"scheduler's workers run the trials; give one or the other")
     loaded = load_campaign(campaign_file)
     cells = make_cells(loaded)
     store = TrialStore(out_dir)
