@@ -143,9 +143,14 @@ def _run_report(args) -> None:
 
 def _run_sweep(args) -> None:
     from drake_walk.sweep import run_sweep
+    from drake_walk.sweep.engine import SweepInterrupted
 
-    stats = run_sweep(args.campaign, args.out, workers=args.workers,
-                      scheduler=args.scheduler)
+    try:
+        stats = run_sweep(args.campaign, args.out, workers=args.workers,
+                          scheduler=args.scheduler)
+    except SweepInterrupted as e:
+        print(f"drake-walk sweep: {e}", file=sys.stderr)
+        raise SystemExit(1) from None
     print(f"sweep: {stats.trials_total} trials ({stats.trials_run} run, "
           f"{stats.trials_reused} reused), {stats.trials_failed} failed, "
           f"{stats.trials_errored} errors, {stats.wall_time_s:.0f} s; wrote {args.out}")

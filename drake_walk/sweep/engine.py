@@ -34,6 +34,10 @@ from drake_walk.sweep.trial import run_trial
 SCHEDULER_TIMEOUT_S = 5.0
 
 
+class SweepInterrupted(RuntimeError):
+    """The cluster went away mid-campaign (the finished trials are kept)."""
+
+
 class GridCell:
     """One grid point: one trial."""
 
@@ -242,11 +246,21 @@ def run_cells(cells: list, store: TrialStore, client, stats: SweepStats,
                   0.0, 0, final=True)
     for future in futures:
         trial = submitted.pop(future.key)
-        try:
-            result = future.result()
-        except Exception as e:  # noqa: BLE001 - e.g. KilledWorker: the trial's row
+        if future.status == "error":
+            # The trial raised (past its retries) or killed worker after worker
+            # (KilledWorker): that is the trial's row.
+            e = future.exception()
             result = {"outcome": "error", "survived": False,
                       "error": f"{type(e).__name__}: {str(e).splitlines()[0][:300]}"}
+        elif future.status != "finished":
+            # Cancelled or lost: the scheduler went away. Not the trial's fault, so no
+            # row: a rerun runs it.
+            raise SweepInterrupted(
+                f"the Dask scheduler went away ({future.status}); the "
+                f"{len(stats.rows)} finished trials are kept: run the same command "
+                f"again to finish")
+        else:
+            result = future.result()
         future.release()
         row = row_for(trial, result)
         tid = trial.trial_id
