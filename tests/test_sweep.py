@@ -93,10 +93,15 @@ def _trial_files(out: Path) -> dict:
 
 
 def test_a_sweep_killed_with_sigkill_resumes_with_only_the_missing_trials(tmp_path):
-    campaign = _campaign(tmp_path, """
+    # Standing walks (no step: the weight shifts and back, ~1 s simulated): the test
+    # is about the store, so the trials are as short as a walk gets.
+    campaign = tmp_path / "campaign.yaml"
+    campaign.write_text("""
+scenario:
+  walk: {steps: 0, initial_standing_time: 0.1, final_standing_time: 0.1}
 grid:
   - field: gait.step_period
-    values: [0.8, 1.0]
+    values: [0.6, 0.8]
   - field: controller.k_c[0]
     values: [6.6, 5.0]
 """)
