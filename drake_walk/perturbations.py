@@ -8,6 +8,8 @@ nothing. Pushes are `walk.push` (drake_walk.scenario.PushConfig).
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from drake_walk.errors import InputError
 
 
@@ -87,3 +89,13 @@ class GroundConfig:
         if self.unevenness > 0.1:
             raise InputError(f"ground.unevenness = {self.unevenness!r}: must be <= "
                              f"0.1 m (small steps under the soles)")
+
+
+def ground_height(tilt_degrees, x, y):
+    """The tilted ground's height [m] at world (x, y): the plane through the origin
+    rotated about x then y by `tilt_degrees` (see GroundConfig; flat: 0)."""
+    about_x, about_y = (math.radians(a) for a in tilt_degrees)
+    # The plane's normal: R_y(about_y) R_x(about_x) e_z (Drake's RollPitchYaw order).
+    normal = np.array([math.cos(about_x) * math.sin(about_y), -math.sin(about_x),
+                       math.cos(about_x) * math.cos(about_y)])
+    return -(normal[0] * np.asarray(x) + normal[1] * np.asarray(y)) / normal[2]

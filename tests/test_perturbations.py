@@ -155,3 +155,16 @@ def test_gains_outside_the_exact_region_run_only_when_allowed():
         build_walk_diagram(scenario)
     scenario.controller.allow_unstable_gains = True
     assert build_walk_diagram(scenario).duration > 0
+
+
+def test_the_ground_height_is_that_of_the_tilted_plane():
+    from pydrake.math import RollPitchYaw, RotationMatrix
+
+    from drake_walk.perturbations import ground_height
+    for tilt in ([2.0, 0.0], [0.0, -2.0], [1.5, 3.0]):
+        R = RotationMatrix(RollPitchYaw(*np.radians(tilt), 0.0)).matrix()
+        for u, v in [(1.0, 0.3), (-0.5, 2.0)]:
+            point = R @ np.array([u, v, 0.0])  # on the tilted plane
+            assert ground_height(tilt, point[0], point[1]) == pytest.approx(
+                point[2], abs=1e-12)
+    assert ground_height([0.0, 0.0], 3.0, -1.0) == 0.0

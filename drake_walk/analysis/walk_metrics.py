@@ -7,7 +7,10 @@ from drake_walk.analysis.plots import (
     plot_zmp_com_against_time,
     sole_corners,
 )
+from pydrake.common.yaml import yaml_load
+
 from drake_walk.gait.footsteps import SupportPhase
+from drake_walk.perturbations import ground_height
 from drake_walk.robots import make_robot_plant
 from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE
 
@@ -89,6 +92,14 @@ def zmp_inside_support_polygon(zmp, soles_left, soles_right, loaded,
     return inside
 
 
+def _ground_tilt(log: dict) -> list[float]:
+    """The run's ground tilt [degrees] (scenario.ground; flat for older logs)."""
+    if "scenario_yaml" not in log:
+        return [0.0, 0.0]
+    scenario = yaml_load(data=str(log["scenario_yaml"])) or {}
+    return list((scenario.get("ground") or {}).get("tilt_degrees", [0.0, 0.0]))
+
+
 def _rms(error: np.ndarray) -> list[float]:
     return np.sqrt(np.nanmean(error**2, axis=0)).tolist()
 
@@ -104,7 +115,11 @@ def walk_metrics(log: dict, description) -> dict:
     com, com_desired = log["com_measured"], log["com_desired"]
     zmp, zmp_desired = log["zmp_measured"], log["zmp_desired"]
     soles = sole_poses(q, robot)
-    height = q[:, robot.body_center_height_index()]
+    # Height above the ground under the body center (a tilted ground rises and falls
+    # under a robot that walks on it).
+    floating = robot.floating_q_indices()
+    height = q[:, floating[6]] - ground_height(_ground_tilt(log), q[:, floating[4]],
+                                               q[:, floating[5]])
     height_deviation = np.abs(height - height[0])
     non_sole = log["non_sole_contacts"][:, 0] > 0
     stopped_early = float(log["sim_time_s"]) < float(log["planned_duration_s"]) - 1e-6

@@ -33,6 +33,7 @@ from drake_walk.gait import (
     natural_frequency,
 )
 from drake_walk.output import atomic_output_dir
+from drake_walk.perturbations import ground_height
 from drake_walk.plant import perturbations
 from drake_walk.plant import (
     ServoFeedforward,
@@ -70,6 +71,7 @@ class WalkDiagram:
     duration: float
     # Run on the root context before the simulation starts (the model error), or None.
     setup: object = None
+    ground_tilt_degrees: tuple = (0.0, 0.0)
 
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
@@ -195,21 +197,26 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                        duration=plan.duration,
                        setup=perturbations.combine_setups(
                            perturbations.model_error_setup(
-                               plant, sim.robot, scenario.model_error), sensors_setup))
+                               plant, sim.robot, scenario.model_error), sensors_setup),
+                       ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
 
 
 def fall_monitor(walk: WalkDiagram):
     """A simulator monitor that stops the run once the body center's height is off by
     more than FALL_HEIGHT_DEVIATION (the robot fell)."""
     plant = walk.plant
-    # The body center is the floating base: its height is a position of q itself.
-    height_index = walk.robot.body_center_height_index()
+    # The body center is the floating base: its height is a position of q itself;
+    # measured above the ground under it (a tilted ground rises under the robot).
+    x_index, y_index, height_index = walk.robot.floating_q_indices()[4:7]
+    tilt = walk.ground_tilt_degrees
     nominal_height = None
 
     def monitor(root_context):
         nonlocal nominal_height
         context = plant.GetMyContextFromRoot(root_context)
-        height = plant.GetPositions(context)[height_index]
+        q = plant.GetPositions(context)
+        height = q[height_index] - (ground_height(tilt, q[x_index], q[y_index])
+                                    if any(tilt) else 0.0)
         if nominal_height is None:
             nominal_height = height
         if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:
