@@ -12,5 +12,15 @@ from drake_walk.sweep.campaign import (
 from drake_walk.sweep.run import run_sweep
 from drake_walk.sweep.trial import OUTCOMES, run_trial
 
-__all__ = ["Axis", "Bisection", "Campaign", "OUTCOMES", "Trial", "expand_trials",
-           "load_campaign", "run_sweep", "run_trial", "trial_id"]
+__all__ = [
+    "OUTCOMES",
+    "Axis",
+    "Bisection",
+    "Campaign",
+    "Trial",
+    "expand_trials",
+    "load_campaign",
+    "run_sweep",
+    "run_trial",
+    "trial_id",
+]
