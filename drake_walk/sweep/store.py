@@ -64,7 +64,7 @@ class TrialStore:
         for path in self.trials.glob("*.parquet"):
             try:
                 frame = pd.read_parquet(path)
-            except Exception:
+            except Exception:  # unreadable (a foreign file): run that trial again
                 continue
             if len(frame) == 1:
                 rows[path.stem] = frame.iloc[0].to_dict()

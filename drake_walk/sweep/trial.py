@@ -77,7 +77,7 @@ def run_trial(scenario_data: dict, feedforward_only: bool) -> dict:
         row.update(_flatten(metrics))
         row["outcome"] = outcome_of(metrics)
         row["survived"] = row["outcome"] == "completed"
-    except Exception as e:
+    except Exception as e:  # a trial's failure is data, not the end of a campaign
         last = traceback.extract_tb(e.__traceback__)[-1:]
         where = f" (at {last[0].filename.rsplit('/', 1)[-1]}:{last[0].lineno})" if (
             last) else ""
