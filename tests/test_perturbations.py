@@ -168,3 +168,19 @@ def test_the_ground_height_is_that_of_the_tilted_plane():
             assert ground_height(tilt, point[0], point[1]) == pytest.approx(
                 point[2], abs=1e-12)
     assert ground_height([0.0, 0.0], 3.0, -1.0) == 0.0
+
+
+def test_the_ground_has_the_scenarios_friction_and_tilt():
+    scenario = Scenario()
+    scenario.ground = GroundConfig(friction=0.3, tilt_degrees=[2.0, 0.0])
+    sim = _simulated(scenario)
+    inspector = sim.scene_graph.model_inspector()
+    (ground,) = [g for g in inspector.GetAllGeometryIds()
+                 if inspector.GetName(g).endswith("ground")]
+    friction = inspector.GetProximityProperties(ground).GetProperty(
+        "material", "coulomb_friction")
+    assert friction.static_friction() == friction.dynamic_friction() == 0.3
+    # The box's top face (its center + half its depth along its z) is the tilted plane.
+    X_WG = inspector.GetPoseInFrame(ground)
+    top = X_WG.multiply([0.0, 0.5, 0.5])  # 0.5 m to the left on the top face
+    assert top[2] == pytest.approx(0.5 * math.sin(math.radians(2.0)), abs=1e-12)
