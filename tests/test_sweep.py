@@ -230,6 +230,34 @@ grid:
         results = pd.read_parquet(out / "results.parquet")
         assert list(results["outcome"]) == ["completed"]
         assert "Dask scheduler tcp://127.0.0.1" in (out / "summary.md").read_text()
+
+        # The scheduler going away mid-sweep stops the sweep (exit 1, one line); the
+        # trials it did not finish are not rows, so a rerun runs them.
+        standing = tmp_path / "standing.yaml"
+        standing.write_text("""
+scenario:
+  walk: {steps: 0, initial_standing_time: 0.1, final_standing_time: 0.1}
+grid:
+  - field: gait.step_period
+    values: [0.6, 0.7, 0.8, 0.9]
+""")
+        interrupted = tmp_path / "interrupted"
+        sweep = subprocess.Popen(
+            [sys.executable, "-m", "drake_walk.cli", "sweep", str(standing), "--out",
+             str(interrupted), "--scheduler", address], cwd=REPO,
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline and not list(
+                (interrupted / "trials").glob("*.parquet")):
+            time.sleep(0.1)
+        started[0].kill()  # the scheduler
+        _, err = sweep.communicate(timeout=120)
+        rows = [pd.read_parquet(p) for p in (interrupted / "trials").glob("*.parquet")]
+        assert sweep.returncode == 1, err
+        last = err.strip().splitlines()[-1]  # after Dask's own "failed to reconnect"
+        assert "scheduler went away" in last and "run the same command again" in last
+        assert 1 <= len(rows) < 4
+        assert all(row["outcome"][0] == "completed" for row in rows)
     finally:
         for process in reversed(started):
             process.terminate()
