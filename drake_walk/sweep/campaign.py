@@ -8,6 +8,7 @@ before any trial runs. A trial's identity is the hash of that mapping and its ru
 so the same trial in a rerun (or in another campaign) is recognised and not run twice.
 """
 
+import contextlib
 import copy
 import dataclasses
 import hashlib
@@ -333,12 +334,34 @@ def expand_trials(loaded: LoadedCampaign) -> list[Trial]:
                     continue
                 seen.add(trial.trial_id)
                 trials.append(trial)
-    for trial in trials:
-        where = ", ".join(f"{k} = {v!r}" for k, v in trial.parameters.items())
-        scenario_from_mapping(trial.scenario, f"trial ({where or 'base'})")
-    if campaign.bisect is not None:
-        _check_bisection(campaign.bisect, trials)
+    with _robot_descriptions_loaded_once():
+        for trial in trials:
+            where = ", ".join(f"{k} = {v!r}" for k, v in trial.parameters.items())
+            scenario_from_mapping(trial.scenario, f"trial ({where or 'base'})")
+        if campaign.bisect is not None:
+            _check_bisection(campaign.bisect, trials)
     return trials
+
+
+@contextlib.contextmanager
+def _robot_descriptions_loaded_once():
+    """While validating a campaign's trials, each robot description file is read once
+    (Scenario.validate reads it for every trial otherwise: most of the check's time,
+    and a bad campaign must be refused within seconds)."""
+    original = Scenario.robot_description
+    loaded = {}
+
+    def robot_description(self):
+        key = self.robot.description
+        if key not in loaded:
+            loaded[key] = original(self)
+        return loaded[key]
+
+    Scenario.robot_description = robot_description
+    try:
+        yield
+    finally:
+        Scenario.robot_description = original
 
 
 def _sample_draws(samples: Samples) -> list[dict]:
