@@ -1,5 +1,7 @@
 """Campaign files: loading, expansion into trials, trial identity, bisection cells."""
 
+from pathlib import Path
+
 import pytest
 
 from drake_walk.errors import InputError
@@ -146,3 +148,13 @@ bisect: {field: walk.push.force, low: 0.0, high: 400.0, tolerance: 5.0}
 """))
     assert _Cell(cell, threshold=1000.0).run() == [400.0]
     assert cell.result()["censored_at_high"] and cell.trials_left() == 0
+
+
+SHIPPED = sorted((Path(__file__).resolve().parent.parent / "drake_walk" / "campaigns"
+                  ).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_every_shipped_campaign_is_valid(path):
+    cells = make_cells(load_campaign(path))
+    assert cells and all(cell.trials_left() >= 1 for cell in cells)

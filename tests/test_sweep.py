@@ -322,3 +322,12 @@ def test_an_unreachable_scheduler_is_one_line_and_exit_2_and_writes_nothing(
     assert len(err.strip().splitlines()) == 1 and "tcp://127.0.0.1:9" in err, err
     assert not out.exists()
     assert elapsed < 10
+
+
+@pytest.mark.slow
+def test_the_shipped_friction_campaign_meets_its_target(tmp_path):
+    # The target: friction 0.5 survives (0.3 did too when measured).
+    campaign = REPO / "drake_walk" / "campaigns" / "friction.yaml"
+    run_sweep(campaign, tmp_path / "friction", workers=2, announce=_quiet)
+    results = pd.read_parquet(tmp_path / "friction" / "results.parquet")
+    assert results.set_index("ground.friction").loc[0.5, "survived"]
