@@ -13,6 +13,7 @@ import math
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Optional
 
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
@@ -25,6 +26,7 @@ from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.limits import MAX_STEPS
+from drake_walk.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.robots import (
     DEFAULT_ROBOT,
     RobotDescription,
@@ -52,6 +54,9 @@ class ControllerConfig:
     k_c: list[float] = field(default_factory=lambda: [6.6, 3.8])  # CoM gains [1/s]
     # Low-pass time constant of the measured ZMP fed back (see estimators.ZmpFilter).
     zmp_filter_time_constant: float = 0.25  # [s]
+    # Run gains outside the simplified model's exact stability region 0 < k_p < k_c
+    # (refused by default): for gain maps that test that region on the robot.
+    allow_unstable_gains: bool = False
 
     def validate(self, com_height: float | None = None) -> None:
         """With `com_height` [m], the gains must also make the error dynamics stable
@@ -67,7 +72,7 @@ class ControllerConfig:
         if not (math.isfinite(tau) and tau >= 0):
             raise InputError(f"controller.zmp_filter_time_constant = {tau!r}: must be "
                              f">= 0 s")
-        if com_height is None:
+        if com_height is None or self.allow_unstable_gains:
             return
         omega_n = natural_frequency(com_height)
         for i, axis in enumerate(("x", "y")):
@@ -113,14 +118,22 @@ class FootstepRow:
 
 @dataclass
 class PushConfig:
-    """A lateral push on the body center during the walk (force 0: no push)."""
+    """A horizontal push on a body during the walk (force 0: no push)."""
 
-    force: float = 0.0  # [N], along world +y (negative pushes to the right)
+    force: float = 0.0  # [N], along `direction_degrees` (negative: the opposite way)
+    # The push's direction in the ground plane, from world +x (forward) towards +y
+    # (left) [degrees]; the default 90 pushes along +y.
+    direction_degrees: float = 90.0
     start_time: float = 5.0  # [s]
+    # When set, the push starts at this phase [0, 1) of step `phase_step` (0 at its
+    # swing foot's liftoff, one step period T per phase unit) instead of start_time.
+    start_phase: Optional[float] = None
+    phase_step: int = 4  # which step (0 = the first) start_phase counts from
     duration: float = 0.1  # [s]
+    body: str = ""  # the pushed body's name; empty: the robot's body center
 
     def validate(self) -> None:
-        for name in ("force", "start_time", "duration"):
+        for name in ("force", "direction_degrees", "start_time", "duration"):
             if not math.isfinite(getattr(self, name)):
                 raise InputError(f"walk.push.{name} = {getattr(self, name)!r}: must be "
                                  f"a finite number")
@@ -128,6 +141,9 @@ class PushConfig:
             raise InputError(
                 f"walk.push: start_time = {self.start_time!r} must be >= 0 s and "
                 f"duration = {self.duration!r} > 0 s")
+        if self.start_phase is not None and not 0 <= self.start_phase < 1:
+            raise InputError(f"walk.push.start_phase = {self.start_phase!r}: must be "
+                             f"in [0, 1) (a fraction of the step period)")
 
 
 @dataclass
@@ -199,6 +215,11 @@ class WalkConfig:
             raise InputError(f"walk.footsteps: {len(self.footsteps)} footsteps; at most "
                              f"{MAX_STEPS}")
         self.push.validate()
+        if self.push.start_phase is not None and not (
+                0 <= self.push.phase_step < max(self.steps, len(self.footsteps))):
+            raise InputError(
+                f"walk.push.phase_step = {self.push.phase_step!r}: must name one of the "
+                f"walk's steps, 0 to {max(self.steps, len(self.footsteps)) - 1}")
         for name in ("initial_standing_time", "final_standing_time"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
@@ -284,6 +305,10 @@ class Scenario:
     log_period: float = 0.01  # logger sampling period [s]
     plant: MultibodyPlantConfig = field(default_factory=_default_plant_config)
     simulator: SimulatorConfig = field(default_factory=_default_simulator_config)
+    # Perturbations of the simulated world (drake_walk.perturbations); none by default.
+    model_error: ModelErrorConfig = field(default_factory=ModelErrorConfig)
+    sensors: SensorConfig = field(default_factory=SensorConfig)
+    ground: GroundConfig = field(default_factory=GroundConfig)
 
     def robot_description(self) -> RobotDescription:
         """The description of the scenario's robot (robot.description), loaded."""
@@ -304,6 +329,9 @@ class Scenario:
             self.robot.servos.validate("robot.servos", legs_must_hold=False)
         self.resolver.validate()
         self.dance.validate()
+        self.model_error.validate()
+        self.sensors.validate()
+        self.ground.validate()
         for i, wave in enumerate(self.dance.waves or []):
             if wave.joint not in robot.arm_joint_labels:
                 raise InputError(

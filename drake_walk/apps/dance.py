@@ -63,6 +63,7 @@ class DanceDiagram:
     model: Robot | None = None  # the resolver's kinematic model
     hand_arm: int | None = None  # the hand task's arm (index into robot.arms)
     hand_source: object = None  # its HandPoseSource
+    ground_tilt_degrees: tuple = (0.0, 0.0)  # the ground the fall monitor measures from
 
 
 def build_dance_diagram(scenario: Scenario, compensate: bool = True,
@@ -151,7 +152,8 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     diagram.set_name("dance" if compensate else "dance_without_compensation")
     return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                         initial_q=q0, com_desired=com_desired, loggers=loggers,
-                        model=model, hand_arm=hand_arm, hand_source=hand_source)
+                        model=model, hand_arm=hand_arm, hand_source=hand_source,
+                        ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
 
 
 def _hand_task_arm(scenario: Scenario, model: Robot):

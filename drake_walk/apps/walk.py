@@ -35,6 +35,8 @@ from drake_walk.gait import (
     natural_frequency,
 )
 from drake_walk.output import atomic_output_dir
+from drake_walk.perturbations import ground_height
+from drake_walk.plant import perturbations
 from drake_walk.plant import (
     ServoFeedforward,
     SimulatedRobot,
@@ -44,7 +46,6 @@ from drake_walk.plant import (
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
 from drake_walk.systems import (
-    BodyPush,
     GroundContactMonitor,
     KinematicResolver,
     SwingFootPlanner,
@@ -68,6 +69,9 @@ class WalkDiagram:
     loggers: dict
     duration: float
     commanded: object = None  # apps.commanded_walk.CommandedPlanner, if steered
+    # Run on the root context before the simulation starts (the model error), or None.
+    setup: object = None
+    ground_tilt_degrees: tuple = (0.0, 0.0)
 
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
@@ -90,7 +94,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     else:
         footsteps, plan = make_gait_plan(scenario, steps)
     description = scenario.robot_description()
-    sim = add_simulated_robot(builder, scenario, description)
+    sim = add_simulated_robot(builder, scenario, description, footsteps)
     plant = sim.plant
     plant.set_name("plant")
     _, model = make_robot_plant(description)
@@ -107,7 +111,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     controller = builder.AddNamedSystem("walking_controller", blocks.walking_controller(
         [0.0, 0.0] if feedforward_only else gains.k_p,
         [0.0, 0.0] if feedforward_only else gains.k_c,
-        natural_frequency(gait.com_height), feedforward_only=feedforward_only))
+        natural_frequency(gait.com_height), feedforward_only=feedforward_only,
+        validate=not gains.allow_unstable_gains))
     first_support = footsteps.steps[0].side.other() if footsteps.steps else Side.RIGHT
     resolver = builder.AddNamedSystem("kinematic_resolver", KinematicResolver(
         model, q0, scenario.control_period, gait.com_height,
@@ -116,8 +121,11 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     com_estimator = builder.AddNamedSystem("com_estimator", blocks.com_estimator(
         model, plant.num_positions(), plant.num_velocities()))
     feet = sim.robot.foot_body_names()
-    zmp_estimator = builder.AddNamedSystem("zmp_estimator",
-                                           blocks.zmp_estimator(plant, feet))
+    sensors = scenario.sensors
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator", blocks.zmp_estimator(
+        plant, feet) if sensors.contact_force_noise == 0 else
+        perturbations.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
+                                          scenario.control_period, sensors.seed))
     # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
     # through the same filter so the controller compares like with like: its ZMP term
     # acts on the filtered error and perfect tracking leaves no lag-induced error.
@@ -172,20 +180,19 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                 feedforward.GetInputPort("support_phase"))
         connect(feedforward.get_output_port(),
                 plant.get_actuation_input_port(sim.robot.model_instance))
-    connect(plant.get_state_output_port(), com_estimator.GetInputPort("plant_state"))
+    # What the estimators read: the plant's state and contacts, or through the
+    # scenario's sensor noise and delay.
+    measured_state, measured_contacts, sensors_setup = perturbations.add_sensors(
+        builder, sensors, plant, sim.robot, scenario.control_period)
+    connect(measured_state, com_estimator.GetInputPort("plant_state"))
     for port in ("base_sole_pose", "base_limb"):
         connect(resolver.GetOutputPort(port), com_estimator.GetInputPort(port))
-    connect(plant.get_contact_results_output_port(),
-            zmp_estimator.GetInputPort("contact_results"))
+    connect(measured_contacts, zmp_estimator.GetInputPort("contact_results"))
     connect(plant.get_contact_results_output_port(),
             contact_monitor.GetInputPort("contact_results"))
 
-    push = scenario.walk.push
-    if push.force != 0.0:
-        pusher = builder.AddNamedSystem("body_push", BodyPush(
-            sim.robot.body_center().index(),
-            np.array([0.0, push.force, 0.0]), push.start_time, push.duration))
-        connect(pusher.get_output_port(), plant.get_applied_spatial_force_input_port())
+    perturbations.check_pushed_body(scenario.walk.push, plant, sim.robot.model_instance)
+    perturbations.add_push(builder, scenario.walk.push, sim, footsteps)
 
     loggers = add_loggers(builder, scenario.log_period, {
         "plant_state": plant.get_state_output_port(),
@@ -206,21 +213,29 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
                        duration=commanded.duration if commanded else plan.duration,
-                       commanded=commanded)
+                       commanded=commanded,
+                       setup=perturbations.combine_setups(
+                           perturbations.model_error_setup(
+                               plant, sim.robot, scenario.model_error), sensors_setup),
+                       ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
 
 
 def fall_monitor(walk: WalkDiagram):
     """A simulator monitor that stops the run once the body center's height is off by
     more than FALL_HEIGHT_DEVIATION (the robot fell)."""
     plant = walk.plant
-    # The body center is the floating base: its height is a position of q itself.
-    height_index = walk.robot.body_center_height_index()
+    # The body center is the floating base: its height is a position of q itself;
+    # measured above the ground under it (a tilted ground rises under the robot).
+    x_index, y_index, height_index = walk.robot.floating_q_indices()[4:7]
+    tilt = walk.ground_tilt_degrees
     nominal_height = None
 
     def monitor(root_context):
         nonlocal nominal_height
         context = plant.GetMyContextFromRoot(root_context)
-        height = plant.GetPositions(context)[height_index]
+        q = plant.GetPositions(context)
+        height = q[height_index] - (ground_height(tilt, q[x_index], q[y_index])
+                                    if any(tilt) else 0.0)
         if nominal_height is None:
             nominal_height = height
         if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:
@@ -266,7 +281,8 @@ def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only,
                               meshcat=meshcat)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
-                   walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk))
+                   walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk),
+                   setup=walk.setup)
     log = walk_log(walk, run, scenario, feedforward_only)
     if walk.commanded is not None:
         log.update(commanded_log(run, walk.footsteps))

@@ -48,11 +48,15 @@ class WalkBlocks:
         return (make_fast_com_planner(plan, self.control_period) if self.fast
                 else ComPlanner(plan))
 
-    def walking_controller(self, k_p, k_c, omega_n, feedforward_only=False):
+    def walking_controller(self, k_p, k_c, omega_n, feedforward_only=False,
+                           validate=True):
+        """`validate=False` runs gains outside the stable region (gain maps)."""
         if self.fast:
             return make_fast_walking_controller(k_p, k_c, omega_n,
-                                                feedforward_only=feedforward_only)
-        return WalkingController(k_p, k_c, omega_n, feedforward_only=feedforward_only)
+                                                feedforward_only=feedforward_only,
+                                                validate=validate)
+        return WalkingController(k_p, k_c, omega_n, feedforward_only=feedforward_only,
+                                 validate=validate)
 
     def zmp_filter(self, name: str, time_constant: float, period: float, initial_zmp,
                    never_nan: bool):
