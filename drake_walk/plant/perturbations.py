@@ -210,36 +210,12 @@ def noisy_zmp_estimator(plant, sole_body_names, sigma: float, period: float,
 
     Drake's ContactResults cannot be built in Python, so the noise goes in where the
     estimator reads each contact force (a subclass; the ZMP math is the estimator's)."""
-    from drake_walk.systems.zmp_estimator import ZmpEstimator, zmp_on_ground
+    from drake_walk.systems.zmp_estimator import ZmpEstimator
 
     class NoisyZmpEstimator(ZmpEstimator):
-        def _calc_estimate(self, context, value):
-            results = self._contact_port.Eval(context)
+        def _force_offsets(self, context, count):
             sample = int(math.floor(context.get_time() / period + 1e-9))
-            count = results.num_point_pair_contacts()
-            noise = sigma * _noise(seed, 1, sample, 3 * count).reshape(-1, 3)
-            points, forces = [[], []], [[], []]
-            for i in range(count):
-                info = results.point_pair_contact_info(i)
-                body_a, body_b = info.bodyA_index(), info.bodyB_index()
-                for k, foot in enumerate(self._feet):
-                    if foot in (body_a, body_b):
-                        force = info.contact_force() + noise[i]
-                        points[k].append(info.contact_point())
-                        forces[k].append(force if foot == body_b else -force)
-                        break
-            per_foot = [(np.array(p).reshape(-1, 3), np.array(f).reshape(-1, 3))
-                        for p, f in zip(points, forces)]
-            cops, normal_forces = [], []
-            for foot_points, foot_forces in per_foot:
-                cop, fz = zmp_on_ground(foot_points, foot_forces, self._min_normal_force)
-                cops.append(cop)
-                normal_forces.append(fz)
-            zmp, _ = zmp_on_ground(np.vstack([p for p, _ in per_foot]),
-                                   np.vstack([f for _, f in per_foot]),
-                                   self._min_normal_force)
-            value.set_value(dict(zmp=zmp, valid=bool(np.all(np.isfinite(zmp))),
-                                 cop=cops, normal_forces=np.array(normal_forces)))
+            return sigma * _noise(seed, 1, sample, 3 * count).reshape(-1, 3)
 
     return NoisyZmpEstimator(plant, sole_body_names)
 

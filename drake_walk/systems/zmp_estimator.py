@@ -82,6 +82,11 @@ class ZmpEstimator(LeafSystem):
             lambda c, o: o.SetFromVector(self._estimate(c)["normal_forces"]),
             prerequisites_of_calc=depends)
 
+    def _force_offsets(self, context, count: int):
+        """What the force sensors add to each of the `count` contact forces [N] (count,
+        3), or None for ideal sensors (a noisy estimator overrides it)."""
+        return None
+
     def _estimate(self, context) -> dict:
         return self._cache.Eval(context)
 
@@ -92,12 +97,16 @@ class ZmpEstimator(LeafSystem):
                 "ZmpEstimator reads point contacts only: use plant.contact_model "
                 "'point' (the soles are point-contact spheres)")
         points, forces = [[], []], [[], []]
-        for i in range(results.num_point_pair_contacts()):
+        count = results.num_point_pair_contacts()
+        offsets = self._force_offsets(context, count)
+        for i in range(count):
             info = results.point_pair_contact_info(i)
             body_a, body_b = info.bodyA_index(), info.bodyB_index()
             for k, foot in enumerate(self._feet):
                 if foot == body_b or foot == body_a:
                     force = info.contact_force()
+                    if offsets is not None:
+                        force = force + offsets[i]
                     points[k].append(info.contact_point())
                     forces[k].append(force if foot == body_b else -force)
                     break
