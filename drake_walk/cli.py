@@ -190,8 +190,10 @@ def _run_iss(args) -> None:
 
 def _run_bench(args) -> None:
     from drake_walk.bench.run import run_bench
+    from drake_walk.robots import DEFAULT_ROBOT
 
-    run_bench(quick=args.quick, out_dir=args.out)
+    run_bench(quick=args.quick, out_dir=args.out,
+              robot=args.robot if args.robot is not None else DEFAULT_ROBOT)
     from pathlib import Path
     report = (Path(args.out) / "bench.md").read_text()
     summary = report.split("## Summary", 1)[-1].split("\n## ", 1)[0].strip()
@@ -318,6 +320,7 @@ def _make_parser() -> argparse.ArgumentParser:
     bench = commands.add_parser(
         "bench", help="benchmarks against Drake's ZmpPlanner and whole-body resolutions")
     bench.add_argument("--quick", action="store_true", help="a short smoke run (< 1 min)")
+    _add_robot_option(bench)
     bench.add_argument("--out", required=True, help="output folder")
     bench.set_defaults(run=_run_bench)
 

@@ -25,6 +25,8 @@ from drake_walk.bench.resolution import (
 from drake_walk.bench.run import HEADLINE_KEYS, QUICK, run_bench
 from drake_walk.bench.simulation import run_simulation
 from drake_walk.errors import InputError
+from drake_walk.robots import load_robot_description, make_robot_plant
+from drake_walk.robots import nominal_posture as robot_nominal_posture
 from drake_walk.gait.com_plan import plan_zmp_and_com
 from drake_walk.gait.footsteps import straight_walk
 from drake_walk.gait.parameters import GaitParameters
@@ -132,6 +134,27 @@ def test_the_three_resolutions_agree_on_every_task():
         # The stacked task is square and full rank: one answer.
         assert_allclose(velocities[0], velocities[1], atol=1e-9)
         assert_allclose(velocities[0], velocities[2], atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["g1", "talos", "jvrc1"])
+def test_the_three_resolutions_agree_on_every_robot(name):
+    """drake-walk bench --robot: the stacked task holds the joints of no limb still, as
+    the resolver does, so it stays square on robots with a waist or a neck."""
+    description = load_robot_description(name)
+    _, robot = make_robot_plant(description)
+    q0 = robot_nominal_posture(robot, description.gait.com_height,
+                               description.gait.half_step_width)
+    stacked = StackedLeastSquaresTick(robot)
+    assert stacked.rows == robot.plant.num_velocities()
+    referee = TaskReferee(robot)
+    methods = (EmbeddedMotionTick(robot), stacked, DifferentialIkTick(robot, 0.005))
+    for tick in make_ticks(robot, q0, 2, seed=1):
+        velocities = [method(tick) for method in methods]
+        for v in velocities:
+            assert max(referee.errors(tick, v).values()) < 1e-9
+        assert_allclose(velocities[0], velocities[1], atol=1e-9)
+        assert_allclose(velocities[0], velocities[2], atol=1e-9)
+        assert_allclose(velocities[0][robot.held_v_indices()], 0.0, atol=1e-12)
 
 
 def test_a_walking_diagram_that_does_not_build_gives_way_to_the_dance(monkeypatch):

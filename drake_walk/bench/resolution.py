@@ -151,7 +151,9 @@ class StackedLeastSquaresTick:
 
     Rows: CoM (3, Drake's whole-body CoM Jacobian), body angular velocity (3, selector
     of the floating joint's angular velocity, which Drake expresses in world), base sole
-    [v; omega] (6, commanded 0), swing sole [v; omega] (6), arm joints (12, selector).
+    [v; omega] (6, commanded 0), swing sole [v; omega] (6), arm joints (selector), and
+    the joints of no limb (waist, neck: selector, commanded 0, as the resolver holds
+    them), so that the stack is square on every robot.
     """
 
     name = "stacked"
@@ -164,10 +166,13 @@ class StackedLeastSquaresTick:
         self._frames = {leg.name: robot.end_frame(leg.name) for leg in robot.legs}
         nv = self._plant.num_velocities()
         arm_v = robot.arm_v_indices()
-        self.rows = 3 + 3 + 6 + 6 + len(arm_v)
+        held_v = robot.held_v_indices()
+        self._arm_rows = slice(18, 18 + len(arm_v))
+        self.rows = 18 + len(arm_v) + len(held_v)
         self._J = np.zeros((self.rows, nv))
         self._J[3:6, robot.floating_v_indices()[:3]] = np.eye(3)
-        self._J[18:, arm_v] = np.eye(len(arm_v))
+        self._J[self._arm_rows, arm_v] = np.eye(len(arm_v))
+        self._J[self._arm_rows.stop:, held_v] = np.eye(len(held_v))
         self._V = np.zeros(self.rows)
         self._origin = np.zeros(3)
 
@@ -187,7 +192,8 @@ class StackedLeastSquaresTick:
         V[3:6] = tick.body_angular_velocity
         V[6:12] = 0.0
         V[12:18] = tick.swing_velocity
-        V[18:] = tick.arm_qdot
+        V[self._arm_rows] = tick.arm_qdot
+        V[self._arm_rows.stop:] = 0.0
         return J, V
 
     @staticmethod
@@ -322,9 +328,10 @@ def _stage_breakdown(ours, stacked, diffik, ticks: list) -> dict:
     return result
 
 
-def run_resolution(settings) -> dict:
-    """Part 2: headline keys, targets, details, and its Markdown."""
-    scenario = Scenario()
+def run_resolution(settings, scenario: Scenario | None = None) -> dict:
+    """Part 2: headline keys, targets, details, and its Markdown; on the scenario's
+    robot (default: the default scenario)."""
+    scenario = Scenario() if scenario is None else scenario
     _, robot = make_robot_plant(scenario.robot_description())
     q_nominal = nominal_posture(robot, scenario.gait.com_height,
                                 scenario.gait.half_step_width)

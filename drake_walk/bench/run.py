@@ -42,6 +42,8 @@ from drake_walk.bench.planning import run_planning
 from drake_walk.bench.resolution import run_resolution
 from drake_walk.bench.simulation import run_simulation
 from drake_walk.errors import InputError
+from drake_walk.robots import DEFAULT_ROBOT
+from drake_walk.scenario import load_scenario
 from drake_walk.output import atomic_output_dir
 
 SCHEMA = "drake-walk-bench/1"
@@ -91,9 +93,10 @@ FULL = BenchSettings(planning_repeats=200, planning_eval_samples=5000,
 # ----- the machine ---------------------------------------------------------------------
 
 
-def command_line(quick: bool, out_dir) -> str:
+def command_line(quick: bool, out_dir, robot: str = DEFAULT_ROBOT) -> str:
     """The `drake-walk bench` command that does this run."""
     return shlex.join(["drake-walk", "bench"] + (["--quick"] if quick else [])
+                      + ([] if robot == DEFAULT_ROBOT else ["--robot", robot])
                       + ["--out", str(out_dir)])
 
 
@@ -103,19 +106,22 @@ def command_line(quick: bool, out_dir) -> str:
 # ----- the command ---------------------------------------------------------------------
 
 
-def run_bench(quick: bool, out_dir, settings: BenchSettings | None = None) -> dict:
+def run_bench(quick: bool, out_dir, settings: BenchSettings | None = None,
+              robot: str = DEFAULT_ROBOT) -> dict:
     """Runs the three comparisons and writes bench.json and bench.md into `out_dir`.
 
     `quick` selects the smoke-test sizes (QUICK, well under a minute) over FULL (the
     README figures, a few minutes); `settings` overrides both. The output folder is
-    written all at once (drake_walk.output.atomic_output_dir). Returns the bench.json
-    dictionary.
+    written all at once (drake_walk.output.atomic_output_dir). The resolution and the
+    simulation run on `robot` (a bundled robot or a description file) with its default
+    scenario. Returns the bench.json dictionary.
     """
 
     if not isinstance(quick, bool):
         raise InputError(f"quick = {quick!r}: must be True or False")
     if not isinstance(out_dir, (str, os.PathLike)) or not str(out_dir):
         raise InputError(f"out_dir = {out_dir!r}: must name a folder")
+    scenario = load_scenario(None, robot)  # InputError for an unknown robot, before work
     if settings is None:
         settings = QUICK if quick else FULL
     elif not isinstance(settings, BenchSettings):
@@ -126,12 +132,13 @@ def run_bench(quick: bool, out_dir, settings: BenchSettings | None = None) -> di
         machine = machine_info()
         versions = package_versions()
         planning = run_planning(settings)
-        resolution = run_resolution(settings)
-        simulation = run_simulation(settings)
+        resolution = run_resolution(settings, scenario)
+        simulation = run_simulation(settings, scenario)
         machine["load_average_at_end"] = machine_info()["load_average_1_5_15"]
         result = dict(
             schema=SCHEMA,
-            command=command_line(quick, out_dir),
+            command=command_line(quick, out_dir, robot),
+            robot=scenario.robot_description().name,
             argv=list(sys.argv),
             quick=quick,
             settings=asdict(settings),

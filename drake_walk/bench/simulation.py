@@ -142,9 +142,10 @@ def _rates(runs: list, clock: str) -> list:
     return [r["sim_s"] / r[clock] for r in runs]
 
 
-def run_simulation(settings) -> dict:
-    """Part 3: headline keys, targets, details, and its Markdown."""
-    scenario = Scenario()
+def run_simulation(settings, scenario: Scenario | None = None) -> dict:
+    """Part 3: headline keys, targets, details, and its Markdown; on the scenario's
+    robot (default: the default scenario)."""
+    scenario = Scenario() if scenario is None else scenario
     load_before = list(os.getloadavg())
     plant_only = build_plant_only(scenario)
     controlled = build_controlled(scenario)
