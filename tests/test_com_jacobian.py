@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from drake_referee import drake_com_velocity, drake_end_velocity, full_velocity
 from humanoid_model import LIMB_NAMES, make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 from pydrake.multibody.tree import JacobianWrtVariable
@@ -55,31 +56,6 @@ def stretched_knees_context(plant, q_nominal):
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q)
     return context
-
-
-def full_velocity(humanoid, body_velocity, qdot):
-    """Drake's generalized velocity from the paper's [rdot_o; omega_o] and limb rates."""
-    v = np.zeros(humanoid.plant.num_velocities())
-    v[humanoid.floating_v_indices()] = np.concatenate([body_velocity[3:],
-                                                       body_velocity[:3]])
-    for name, rates in qdot.items():
-        v[humanoid.limbs[name].v_indices] = rates
-    return v
-
-
-def drake_com_velocity(plant, context, v):
-    world = plant.world_frame()
-    return plant.CalcJacobianCenterOfMassTranslationalVelocity(
-        context, JacobianWrtVariable.kV, world, world) @ v
-
-
-def drake_end_velocity(plant, context, frame, v):
-    """[v; omega] of a frame's origin in world (the paper's order)."""
-    world = plant.world_frame()
-    J = plant.CalcJacobianSpatialVelocity(
-        context, JacobianWrtVariable.kV, frame, np.zeros(3), world, world)
-    spatial = J @ v
-    return np.concatenate([spatial[3:], spatial[:3]])
 
 
 def test_transforms_match_their_definitions():

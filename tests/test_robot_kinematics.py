@@ -8,6 +8,7 @@ joints of no limb (held: zero rate).
 
 import numpy as np
 import pytest
+from drake_referee import drake_com_velocity, drake_end_velocity, full_velocity
 from numpy.testing import assert_allclose
 from pydrake.multibody.tree import JacobianWrtVariable
 
@@ -51,28 +52,6 @@ def _random_context(plant, robot, q0, rng):
     return context
 
 
-def _full_velocity(robot, body_velocity, qdot):
-    """Drake's v from the paper's [rdot_o; omega_o] and the limb rates (held joints 0)."""
-    v = np.zeros(robot.plant.num_velocities())
-    v[robot.floating_v_indices()] = np.concatenate([body_velocity[3:], body_velocity[:3]])
-    for name, rates in qdot.items():
-        v[robot.limbs[name].v_indices] = rates
-    return v
-
-
-def _drake_com_velocity(plant, context, v):
-    world = plant.world_frame()
-    return plant.CalcJacobianCenterOfMassTranslationalVelocity(
-        context, JacobianWrtVariable.kV, world, world) @ v
-
-
-def _drake_end_velocity(plant, context, frame, v):
-    world = plant.world_frame()
-    spatial = plant.CalcJacobianSpatialVelocity(
-        context, JacobianWrtVariable.kV, frame, np.zeros(3), world, world) @ v
-    return np.concatenate([spatial[3:], spatial[:3]])
-
-
 def _limb_names(robot):
     legs = tuple(leg.name for leg in robot.legs)
     arms = tuple(arm.name for arm in robot.arms)
@@ -107,13 +86,13 @@ def test_whole_body_com_velocity_equals_drake(model, seed):
     body_velocity = rng.normal(size=6)
     qdot = {name: rng.normal(size=len(limb.v_indices)) for name, limb in robot.limbs.items()}
     assert_allclose(com_velocity_whole_body(kin, body_velocity, qdot),
-                    _drake_com_velocity(plant, context, _full_velocity(robot, body_velocity,
+                    drake_com_velocity(plant, context, full_velocity(robot, body_velocity,
                                                                        qdot)), atol=1e-9)
 
 
 @pytest.mark.parametrize("base_index", (0, 1))
 @pytest.mark.parametrize("seed", SEEDS)
-def test_embedded_com_jacobian_predicts_drake_com_velocity(model, base_index, seed):
+def test_embedded_com_jacobian_predictsdrake_com_velocity(model, base_index, seed):
     """Eq. (23)/(24) on a moving and a planted base: the other leg and one arm (7-DOF:
     pseudo-inverse plus null-space rates) carry end-point motions, the other arm a
     joint-space one."""
@@ -149,13 +128,13 @@ def test_embedded_com_jacobian_predicts_drake_com_velocity(model, base_index, se
             if motion.null_space_velocity is not None:
                 z = motion.null_space_velocity
                 qdot[name] += z - J_plus @ limb.jacobian @ z
-        v = _full_velocity(robot, x_o, qdot)
+        v = full_velocity(robot, x_o, qdot)
         assert_allclose(J_emc @ qdot_base + embedded,
-                        _drake_com_velocity(plant, context, v), atol=1e-9)
-        assert_allclose(_drake_end_velocity(plant, context, robot.end_frame(base), v),
+                        drake_com_velocity(plant, context, v), atol=1e-9)
+        assert_allclose(drake_end_velocity(plant, context, robot.end_frame(base), v),
                         base_velocity, atol=1e-9)
         # The 7-DOF hand moves as asked whatever its null-space rates.
-        assert_allclose(_drake_end_velocity(plant, context, robot.end_frame(task_arm), v),
+        assert_allclose(drake_end_velocity(plant, context, robot.end_frame(task_arm), v),
                         motions[task_arm].end_velocity, atol=1e-9)
 
 
@@ -180,16 +159,16 @@ def test_resolution_reproduces_every_command_in_drake(model, seed):
                                                            .v_indices)))}
     result = resolve(kin, base, com_velocity, body_angular_velocity, motions)
     assert all(d == 0.0 for d in result.damping.values())
-    v = _full_velocity(robot, result.body_velocity, result.qdot)
-    assert_allclose(_drake_com_velocity(plant, context, v), com_velocity, atol=1e-9)
-    assert_allclose(_drake_end_velocity(plant, context, robot.end_frame(base), v),
+    v = full_velocity(robot, result.body_velocity, result.qdot)
+    assert_allclose(drake_com_velocity(plant, context, v), com_velocity, atol=1e-9)
+    assert_allclose(drake_end_velocity(plant, context, robot.end_frame(base), v),
                     np.zeros(6), atol=1e-9)
     body_spatial = plant.CalcJacobianSpatialVelocity(
         context, JacobianWrtVariable.kV, robot.body_center_frame(), np.zeros(3),
         plant.world_frame(), plant.world_frame()) @ v
     assert_allclose(body_spatial[:3], body_angular_velocity, atol=1e-9)
     for name in (other_leg, task_arm):
-        assert_allclose(_drake_end_velocity(plant, context, robot.end_frame(name), v),
+        assert_allclose(drake_end_velocity(plant, context, robot.end_frame(name), v),
                         motions[name].end_velocity, atol=1e-9)
     if n_task > 6:
         J = kin.limbs[task_arm].jacobian
@@ -227,7 +206,7 @@ def test_the_fast_path_agrees_with_the_general_path(model, seed):
         motions = {other: LimbVelocity(commands[2]),
                    **{a: JointVelocity(r) for a, r in zip(arms, arm_rates)}}
         result = resolve(kin, base, commands[0], commands[1], motions)
-        v_general = _full_velocity(robot, result.body_velocity, result.qdot)
+        v_general = full_velocity(robot, result.body_velocity, result.qdot)
         v_fast = fast.resolve(base, *commands)
         assert_allclose(v_fast, v_general, rtol=0, atol=1e-12)
         assert_allclose(v_fast[robot.held_v_indices()], 0.0, atol=0)
@@ -259,14 +238,14 @@ def test_the_fast_path_with_a_hand_task_agrees_with_the_general_path(model, arm_
             motions[name] = (LimbVelocity(hand_velocity, rates) if k == arm_index
                              else JointVelocity(rates))
         result = resolve(kin, base, com_velocity, body_angular_velocity, motions)
-        v_general = _full_velocity(robot, result.body_velocity, result.qdot)
+        v_general = full_velocity(robot, result.body_velocity, result.qdot)
         v_fast = fast.resolve(base, com_velocity, body_angular_velocity, other_velocity,
                               arm_qdot, hand_velocity=hand_velocity)
         assert_allclose(v_fast, v_general, rtol=0, atol=1e-12)
         assert fast.damping == pytest.approx(result.damping, abs=1e-15)
-        assert_allclose(_drake_com_velocity(plant, context, v_fast), com_velocity,
+        assert_allclose(drake_com_velocity(plant, context, v_fast), com_velocity,
                         atol=1e-9)
         if result.damping[arms[arm_index]] == 0.0:  # (a damped hand lags, by design)
-            assert_allclose(_drake_end_velocity(
+            assert_allclose(drake_end_velocity(
                 plant, context, robot.end_frame(arms[arm_index]), v_fast),
                 hand_velocity, atol=1e-9)
