@@ -15,8 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
+from drake_walk.apps.simulation import connect_planned_limb_motions
 from drake_walk.gait import FootstepPlan, Side, ZmpComPlan, natural_frequency
 from drake_walk.gait.zmp_compensation import CompensationResult, compensate_multibody_zmp
 from drake_walk.kinematics.multibody_zmp import (
@@ -82,9 +83,6 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
     command = builder.AddSystem(WalkingController(
         [0.0, 0.0], [com_gain, com_gain], natural_frequency(gait.com_height),
         validate=False))
-    arm_q = model.arm_q_indices()
-    arm_positions = builder.AddSystem(ConstantVectorSource(q0[arm_q]))
-    arm_velocities = builder.AddSystem(ConstantVectorSource(np.zeros(len(arm_q))))
     connect = builder.Connect
     for port in ("com_desired", "com_velocity_desired"):
         connect(com_planner.GetOutputPort(port), command.GetInputPort(port))
@@ -92,14 +90,9 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
         connect(zmp_planner.GetOutputPort("zmp_desired"), command.GetInputPort(port))
     connect(resolver.GetOutputPort("com_commanded"), command.GetInputPort("com_measured"))
     connect(command.get_output_port(), resolver.GetInputPort("com_velocity_command"))
-    for port in ("left_sole_pose_desired", "left_sole_velocity_desired",
-                 "right_sole_pose_desired", "right_sole_velocity_desired",
-                 "body_orientation_desired"):
-        connect(foot_planner.GetOutputPort(port), resolver.GetInputPort(port))
-    connect(zmp_planner.GetOutputPort("support_phase"), resolver.GetInputPort("support_phase"))
-    connect(arm_positions.get_output_port(), resolver.GetInputPort("arm_positions_desired"))
-    connect(arm_velocities.get_output_port(),
-            resolver.GetInputPort("arm_velocities_desired"))
+    connect_planned_limb_motions(builder, resolver, foot_planner,
+                                 zmp_planner.GetOutputPort("support_phase"),
+                                 q0[model.arm_q_indices()])
     logger = LogVectorOutput(resolver.GetOutputPort("q_desired"), builder, dt)
     diagram = builder.Build()
     simulator = Simulator(diagram)

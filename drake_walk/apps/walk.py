@@ -13,13 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.geometry import StartMeshcat
 from pydrake.systems.framework import DiagramBuilder, EventStatus
-from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.apps.commanded_walk import add_commanded_planner, commanded_log
 from drake_walk.apps.planning import make_gait_plan
 from drake_walk.apps.simulation import (
     actuation_log,
+    connect_planned_limb_motions,
     add_loggers,
     add_replay_visualization,
     scenario_text,
@@ -137,11 +137,6 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     contact_monitor = builder.AddNamedSystem(
         "ground_contact_monitor",
         GroundContactMonitor(plant, sim.robot.model_instance, feet))
-    arm_q_indices = model.arm_q_indices()
-    arm_positions = builder.AddNamedSystem(
-        "arm_positions_desired", ConstantVectorSource(q0[arm_q_indices]))
-    arm_velocities = builder.AddNamedSystem(
-        "arm_velocities_desired", ConstantVectorSource(np.zeros(len(arm_q_indices))))
 
     connect = builder.Connect
     for port in ("com_desired", "com_velocity_desired"):
@@ -158,14 +153,9 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
             controller.GetInputPort("zmp_measured"))
     connect(controller.GetOutputPort("com_velocity_command"),
             resolver.GetInputPort("com_velocity_command"))
-    for port in ("left_sole_pose_desired", "left_sole_velocity_desired",
-                 "right_sole_pose_desired", "right_sole_velocity_desired",
-                 "body_orientation_desired"):
-        connect(foot_planner.GetOutputPort(port), resolver.GetInputPort(port))
-    connect(zmp_planner.GetOutputPort("support_phase"), resolver.GetInputPort("support_phase"))
-    connect(arm_positions.get_output_port(), resolver.GetInputPort("arm_positions_desired"))
-    connect(arm_velocities.get_output_port(),
-            resolver.GetInputPort("arm_velocities_desired"))
+    connect_planned_limb_motions(builder, resolver, foot_planner,
+                                 zmp_planner.GetOutputPort("support_phase"),
+                                 q0[model.arm_q_indices()])
     add_servo_command_hold(builder, sim, resolver, q0)
     if scenario.robot.servo_feedforward:
         feedforward = builder.AddNamedSystem(
