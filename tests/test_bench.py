@@ -41,7 +41,8 @@ from drake_walk.kinematics.com_jacobian import (
 )
 
 TIMING_KEYS = ("resolver_us_per_tick", "stacked_us_per_tick", "diffik_us_per_tick",
-               "plant_only_real_time_factor", "planner_speedup_vs_drake_zmp_planner")
+               "plant_only_real_time_factor", "planner_speedup_vs_drake_zmp_planner",
+               "plant_replay_real_time_factor")
 
 
 @pytest.fixture(scope="module")
@@ -97,6 +98,16 @@ def test_resolution_task_errors(quick_run):
         assert result[key] < 1e-9, key
     assert result["resolution"]["diffik_failed_ticks"] == 0
     assert result["resolution"]["resolver_damped_ticks"] == 0
+
+
+def test_the_plant_replay_reproduces_the_walk(quick_run):
+    """The plant alone replaying the walk is the walk's plant: same base motion."""
+    out, result = quick_run
+    check = result["simulation"]["plant_replay_check"]
+    assert check["reproduces"] is True
+    assert result["plant_replay_max_base_deviation_m"] <= 1e-9
+    assert check["plant_steps"] > 100
+    assert "replaying the walk" in (out / "bench.md").read_text()
 
 
 def test_targets_are_reported(quick_run):

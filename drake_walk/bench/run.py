@@ -60,6 +60,8 @@ HEADLINE_KEYS = (
     "walking_to_plant_only_rtf_ratio",
     "reference_walking_to_plant_only_rtf_ratio",
     "default_walk_real_time_factor",
+    "plant_replay_real_time_factor",
+    "walking_to_plant_replay_rtf_ratio",
 )
 """Keys of bench.json that the issue asks for (numbers; null only where not measured)."""
 

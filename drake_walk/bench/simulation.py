@@ -11,7 +11,14 @@ under the scenario's SimulatorConfig.
   and loggers around the same plant) with its fast blocks (the default), simulated over
   its first seconds;
 - walking, reference blocks: the same diagram with `fast_blocks=False` (every Fig. 4
-  block the readable LeafSystem), the "before" of issue 13 in the same run.
+  block the readable LeafSystem), the "before" of issue 13 in the same run;
+- plant alone, replaying the walk (`plant_replay`): the plant alone fed, by C++
+  TrajectorySources, the servo command and feed-forward torques that one run of the
+  walking diagram gave it at every plant step. It repeats the walk (checked: the
+  floating base within REPLAY_TOLERANCE of the walk's), so it measures the plant's own
+  cost of the walk, a harder contact problem than standing; the walking diagram's
+  ratio to it is what the controllers cost on top, and its ratio to the plant standing
+  bounds the issue's ratio from above.
   If the walking diagram cannot be built, the dance diagram
   (`dancing.build_dance_diagram(scenario, compensate=True)`) stands in, and
   walking_real_time_factor is null with a note saying why.
@@ -20,7 +27,9 @@ The runs alternate (plant, walking, reference, plant, ...); each is a fresh Simu
 the already-built diagram, and only AdvanceTo is timed, by the wall clock and by the
 process's CPU time (less sensitive to other work on the machine). The real-time factor
 is simulated time over that time. The whole default walk (all its steps) is also timed
-once per repeat. The per-system profile (`tick_profile`) says what each Python block
+(twice at most), together with its replay and the plant standing, all three advanced in
+turns of WHOLE_WALK_CHUNK simulated seconds (`chunked_runs`: a change in the machine's
+load hits the three alike, so their ratios hold on a shared machine). The per-system profile (`tick_profile`) says what each Python block
 costs per control tick, and how much of it is Drake calls, numpy calls and Python.
 """
 
@@ -42,6 +51,11 @@ from drake_walk.bench.common import (
     summary,
     target,
 )
+from drake_walk.bench.plant_replay import (
+    build_plant_replay,
+    record_plant_inputs,
+    replay_deviation,
+)
 from drake_walk.bench.tick_profile import run_tick_profile
 from drake_walk.plant import add_simulated_robot
 from drake_walk.robots import make_robot_plant, nominal_posture
@@ -50,6 +64,13 @@ from drake_walk.scenario import Scenario
 RATIO_TARGET = 0.6
 REAL_TIME_TARGET = 4.0  # the whole default walk, on one core (issue 13)
 FALL_DEVIATION = 0.15  # [m] of body center height: a fallen robot makes other contact work
+# [m] The replay reproduces the walk when the floating base stays this close to the
+# walk's at every plant step: the same plant fed the same inputs repeats the walk's
+# arithmetic, so anything above round-off means the replay is not the walk.
+REPLAY_TOLERANCE = 1e-9
+# [s] simulated per turn when the whole walk, its replay and the plant alone are timed
+# together (chunked_runs).
+WHOLE_WALK_CHUNK = 0.1
 
 
 def build_plant_only(scenario: Scenario):
@@ -126,12 +147,63 @@ def timed_run(diagram, plant, q0, duration: float, scenario: Scenario) -> dict:
                 body_center_height_change_m=end_height - start_height)
 
 
+def _plant_replay(controlled: dict, settings, scenario: Scenario, duration: float) -> dict:
+    """The plant alone replaying one run of the controlled diagram (plant_replay): over
+    the whole walk if it is timed, else over `duration`; and how well it reproduces
+    the run (replay_deviation)."""
+    whole = controlled["kind"] == "walking" and settings.sim_whole_walk
+    recorded_s = controlled["duration"] if whole else duration
+    diagram, plant, q0 = _diagram_of(controlled)
+    recording = record_plant_inputs(diagram, plant, q0, recorded_s, scenario)
+    replay_diagram, replay_plant = build_plant_replay(scenario, recording)
+    check = replay_deviation(scenario, recording, q0, (replay_diagram, replay_plant))
+    check["reproduces"] = (check["max_base_position_deviation_m"]
+                           <= REPLAY_TOLERANCE)
+    return dict(diagram=(replay_diagram, replay_plant, q0), check=check,
+                recorded_s=recorded_s,
+                has_feedforward=recording.actuation is not None)
+
+
 def _alternating_runs(diagrams: dict, settings, scenario: Scenario, duration: float):
     runs = {name: [] for name in diagrams}
     for _ in range(max(1, settings.sim_repeats)):
         for name, (diagram, plant, q0) in diagrams.items():
             runs[name].append(timed_run(diagram, plant, q0, duration, scenario))
     return runs
+
+
+def chunked_runs(diagrams: dict, duration: float, scenario: Scenario,
+                 chunk: float = WHOLE_WALK_CHUNK) -> dict:
+    """Each diagram simulated over the same `duration`, all advanced in turn by `chunk`
+    simulated seconds (the order reversed each chunk), so that a change in the
+    machine's load hits all alike; per diagram, the summed AdvanceTo times, as
+    timed_run gives them."""
+    simulators = {name: _simulator(*diagram, scenario)
+                  for name, diagram in diagrams.items()}
+    starts = {name: _body_center_height(diagrams[name][1], simulator)
+              for name, simulator in simulators.items()}
+    wall = dict.fromkeys(simulators, 0.0)
+    cpu = dict.fromkeys(simulators, 0.0)
+    order, t = list(simulators), 0.0
+    while t < duration:
+        t = min(duration, t + chunk)
+        for name in order:
+            start_cpu, start = time.process_time(), time.perf_counter()
+            simulators[name].AdvanceTo(t)
+            wall[name] += time.perf_counter() - start
+            cpu[name] += time.process_time() - start_cpu
+        order.reverse()
+    return {name: dict(
+        sim_s=float(simulator.get_context().get_time()), wall_s=wall[name],
+        cpu_s=cpu[name], body_center_height_change_m=_body_center_height(
+            diagrams[name][1], simulator) - starts[name])
+        for name, simulator in simulators.items()}
+
+
+def _whole_ratio(numerator: list, denominator: list) -> float:
+    """The median over rounds of the rate ratio (CPU time) of two chunked runs."""
+    return float(np.median([b["cpu_s"] / a["cpu_s"]
+                            for a, b in zip(numerator, denominator)]))
 
 
 def _diagram_of(controlled: dict):
@@ -156,6 +228,8 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
         diagrams["reference"] = _diagram_of(reference)
     duration = min(settings.sim_duration, controlled["duration"])
     try:
+        replay = _plant_replay(controlled, settings, scenario, duration)
+        diagrams["plant_replay"] = replay["diagram"]
         runs = _alternating_runs(diagrams, settings, scenario, duration)
     except Exception as e:  # a walking diagram that builds but does not run
         if controlled["kind"] != "walking":
@@ -163,6 +237,8 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
         controlled = build_stand_in(scenario, _reason(e))
         diagrams = {"plant_only": plant_only, "controlled": _diagram_of(controlled)}
         duration = min(settings.sim_duration, controlled["duration"])
+        replay = _plant_replay(controlled, settings, scenario, duration)
+        diagrams["plant_replay"] = replay["diagram"]
         runs = _alternating_runs(diagrams, settings, scenario, duration)
     is_walking = controlled["kind"] == "walking"
     rtf = {clock: {name: _rates(rs, clock) for name, rs in runs.items()}
@@ -174,10 +250,20 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
              for clock, rates in rtf.items()}
     fell = {name: any(abs(r["body_center_height_change_m"]) > FALL_DEVIATION for r in rs)
             for name, rs in runs.items()}
-    whole = None
+    # The walking diagram against the plant alone replaying it: paired rounds.
+    replay_ratio = {clock: paired_ratio(rates["controlled"], rates["plant_replay"])
+                    for clock, rates in rtf.items()}
+    whole = whole_replay = whole_plant_only = None
     if is_walking and settings.sim_whole_walk:
-        whole = [timed_run(*diagrams["controlled"], controlled["duration"], scenario)
-                 for _ in range(max(1, min(2, settings.sim_repeats)))]
+        whole, whole_replay, whole_plant_only = [], [], []
+        for _ in range(max(1, min(2, settings.sim_repeats))):
+            rounds = chunked_runs(
+                {name: diagrams[name] for name in ("controlled", "plant_replay",
+                                                   "plant_only")},
+                controlled["duration"], scenario)
+            whole.append(rounds["controlled"])
+            whole_replay.append(rounds["plant_replay"])
+            whole_plant_only.append(rounds["plant_only"])
     walking_rtf = rtf_summary["wall_s"]["controlled"]["median"] if is_walking else None
     has_reference = "reference" in ratio["wall_s"]
 
@@ -198,6 +284,26 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
             float(np.median([r["sim_s"] / r["wall_s"] for r in whole])) if whole else None),
         default_walk_cpu_real_time_factor=(
             float(np.median([r["sim_s"] / r["cpu_s"] for r in whole])) if whole else None),
+        plant_replay_real_time_factor=rtf_summary["wall_s"]["plant_replay"]["median"],
+        plant_replay_to_plant_only_rtf_ratio=ratio["wall_s"]["plant_replay"]["median"],
+        plant_replay_to_plant_only_cpu_ratio=ratio["cpu_s"]["plant_replay"]["median"],
+        walking_to_plant_replay_rtf_ratio=(
+            replay_ratio["wall_s"]["median"] if is_walking else None),
+        walking_to_plant_replay_cpu_ratio=(
+            replay_ratio["cpu_s"]["median"] if is_walking else None),
+        default_walk_plant_replay_real_time_factor=(
+            float(np.median([r["sim_s"] / r["wall_s"] for r in whole_replay]))
+            if whole_replay else None),
+        default_walk_plant_replay_cpu_real_time_factor=(
+            float(np.median([r["sim_s"] / r["cpu_s"] for r in whole_replay]))
+            if whole_replay else None),
+        plant_replay_max_base_deviation_m=replay["check"]["max_base_position_deviation_m"],
+        default_walk_plant_replay_to_plant_only_cpu_ratio=(
+            _whole_ratio(whole_replay, whole_plant_only) if whole else None),
+        default_walk_to_plant_replay_cpu_ratio=(
+            _whole_ratio(whole, whole_replay) if whole else None),
+        default_walk_to_plant_only_cpu_ratio=(
+            _whole_ratio(whole, whole_plant_only) if whole else None),
         simulation_stand_in=None if is_walking else controlled["kind"],
     )
     note = controlled["note"]
@@ -226,6 +332,11 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
             controlled=f"{controlled['kind']} diagram as built by drake_walk "
                        f"({controlled['diagram'].get_name()}, fast blocks)",
             reference="the walking diagram with fast_blocks=False",
+            plant_replay=f"the plant alone, its servo command"
+                         f"{' and feed-forward torques' if replay['has_feedforward'] else ''}"
+                         f" replayed from one run of the {controlled['kind']} diagram "
+                         f"({replay['recorded_s']:g} s) by TrajectorySources "
+                         "(zero-order hold, one value per plant step)",
             runs=f"{len(runs['plant_only'])} alternating rounds of {duration:g} s each, "
                  "fresh Simulator per run, AdvanceTo timed (wall clock and CPU time)",
             control_period_s=scenario.control_period),
@@ -233,15 +344,21 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
         simulated_s_per_run=duration,
         real_time_factor=rtf_summary["wall_s"], cpu_real_time_factor=rtf_summary["cpu_s"],
         ratio_to_plant_only=ratio["wall_s"], cpu_ratio_to_plant_only=ratio["cpu_s"],
-        whole_walk=whole, runs=runs, fell=fell, profiles=profiles)
+        ratio_to_plant_replay=replay_ratio["wall_s"],
+        cpu_ratio_to_plant_replay=replay_ratio["cpu_s"],
+        plant_replay_check=replay["check"],
+        whole_walk=whole, whole_walk_plant_replay=whole_replay,
+        whole_walk_plant_only=whole_plant_only, runs=runs, fell=fell,
+        profiles=profiles)
     return dict(headline=headline, targets=targets, details=details,
                 summary_rows=_summary_rows(controlled["kind"], rtf_summary, ratio,
-                                           headline, targets),
+                                           headline, targets, replay_ratio),
                 markdown=_markdown(controlled, duration, rtf_summary, ratio, fell,
-                                   headline, profiles, scenario, load_before, load_after))
+                                   headline, profiles, scenario, load_before, load_after,
+                                   replay, replay_ratio))
 
 
-def _summary_rows(kind, rtf, ratio, headline, targets) -> list[str]:
+def _summary_rows(kind, rtf, ratio, headline, targets, replay_ratio) -> list[str]:
     label = "walking" if kind == "walking" else f"{kind} (stand-in for walking)"
     wall = rtf["wall_s"]
     reference = ratio["wall_s"].get("reference")
@@ -257,7 +374,93 @@ def _summary_rows(kind, rtf, ratio, headline, targets) -> list[str]:
         f"{fmt_number(headline['default_walk_real_time_factor'])} (CPU time: "
         f"{fmt_number(headline['default_walk_cpu_real_time_factor'])}) | - | - | "
         f">= {REAL_TIME_TARGET:g}x real time | {met_text(targets[1]['met'])} |",
+        f"| real-time factor: {label} vs the plant alone replaying it (the bound) | "
+        f"{fmt_spread(wall['controlled'])} | plant replaying the walk "
+        f"{fmt_spread(wall['plant_replay'])} ("
+        f"{fmt_number(ratio['wall_s']['plant_replay']['median'])}x the plant standing); "
+        f"whole walk replayed "
+        f"{fmt_number(headline['default_walk_plant_replay_real_time_factor'])}x real time"
+        f" | {fmt_number(replay_ratio['wall_s']['median'])}x the rate (CPU time: "
+        f"{fmt_number(replay_ratio['cpu_s']['median'])}x) | - | - |",
     ]
+
+
+def _noun(kind: str) -> str:
+    """"walk" for the walking diagram's run, else the kind ("dance")."""
+    return "walk" if kind == "walking" else kind
+
+
+def _replay_markdown(kind, duration, period, replay, ratio, replay_ratio,
+                     headline) -> list[str]:
+    """What the plant alone replaying the walk shows: the walking diagram's cost on top
+    of the plant doing the same work, and the bound it puts on the issue's targets."""
+    check = replay["check"]
+    run = _noun(kind)
+    inputs = "servo command" + (" and feed-forward torques" if replay["has_feedforward"]
+                                else "")
+    whole = headline["default_walk_plant_replay_cpu_real_time_factor"]
+    lines = [
+        f"**The plant alone, replaying the {run}.** One run "
+        f"of the {kind} diagram ({replay['recorded_s']:g} simulated s) recorded the "
+        f"plant's {inputs} at every plant step; the same plant, ground and servos then "
+        "ran alone, those inputs fed by TrajectorySources (zero-order hold, one value "
+        "per plant step, no Python). "
+        + (f"It reproduces the {run}: the floating base stays within "
+           f"{fmt_number(check['max_base_position_deviation_m'])} m of the "
+           f"{run}'s at every one of {check['plant_steps']} plant steps (tolerance "
+           f"{REPLAY_TOLERANCE:g} m), the servo command within "
+           f"{fmt_number(check['max_servo_command_difference'])}; body center height "
+           f"change {fmt_number(check['replay_height_change_m'])} m (the {run}: "
+           f"{fmt_number(check['walk_height_change_m'])} m)."
+           if check["reproduces"] else
+           f"It does NOT reproduce the {run}: the floating base ends up to "
+           f"{fmt_number(check['max_base_position_deviation_m'])} m away (tolerance "
+           f"{REPLAY_TOLERANCE:g} m), so its figures below are not the walk's plant."),
+        "",
+        f"In the alternating runs (the first {duration:g} simulated s) the plant doing the {run}'s "
+        f"work runs at {fmt_spread(ratio['wall_s']['plant_replay'])}x the rate of the "
+        "plant standing (CPU time "
+        f"{fmt_spread(ratio['cpu_s']['plant_replay'])}x), and the {kind} diagram at "
+        f"{fmt_spread(replay_ratio['wall_s'])}x the rate of the replay (CPU time "
+        f"{fmt_spread(replay_ratio['cpu_s'])}x): that is what the controllers, "
+        "estimators, loggers and Drake's framework around them cost on top of the plant "
+        "doing the same work.",
+    ]
+    if whole is not None:
+        bound = headline["default_walk_plant_replay_to_plant_only_cpu_ratio"]
+        # CPU us per control tick over the whole walk, from the chunked rounds.
+        replay_us = 1e6 * period / whole
+        walk_us = 1e6 * period / headline["default_walk_cpu_real_time_factor"]
+        standing_us = replay_us * bound
+        ratio_allows = standing_us / RATIO_TARGET
+        real_time_allows = 1e6 * period / REAL_TIME_TARGET
+        lines += [
+            "",
+            "Over the whole walk (walk, replay and plant standing advanced in turns of "
+            f"{WHOLE_WALK_CHUNK:g} simulated s, so the machine's load hits all alike; "
+            f"CPU time): the plant alone replaying it runs at {fmt_number(whole)}x"
+            f" real time, {fmt_number(bound)}x the rate of the plant standing; the walk "
+            f"at {fmt_number(headline['default_walk_to_plant_replay_cpu_ratio'])}x the "
+            "replay's rate and "
+            f"{fmt_number(headline['default_walk_to_plant_only_cpu_ratio'])}x the "
+            "standing plant's. Per control tick: the plant standing "
+            f"{fmt_number(standing_us)} us, the plant doing the walk "
+            f"{fmt_number(replay_us)} us, the walk {fmt_number(walk_us)} us, i.e. "
+            f"{fmt_number(walk_us - replay_us)} us for the controllers, estimators, "
+            "loggers and the framework. With controllers that cost nothing the issue's "
+            f"ratio (to the plant standing) would be {fmt_number(bound)}x, so the "
+            f"{RATIO_TARGET:g}x target "
+            + ("is above even that bound." if bound < RATIO_TARGET else
+               f"allows {fmt_number(ratio_allows)} us a tick: "
+               f"{fmt_number(ratio_allows - replay_us)} us on top of the walking "
+               "plant's.")
+            + f" The {REAL_TIME_TARGET:g}x real-time target allows "
+            f"{fmt_number(real_time_allows)} us a tick: "
+            + ("less than the plant alone takes to do the walk, on this machine now."
+               if whole < REAL_TIME_TARGET else
+               f"{fmt_number(real_time_allows - replay_us)} us on top of the walking "
+               "plant's.")]
+    return lines
 
 
 _PROFILE_NOTE = (
@@ -291,7 +494,7 @@ def _profile_table(profile: dict) -> list[str]:
 
 
 def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenario,
-              load_before, load_after) -> list[str]:
+              load_before, load_after, replay, replay_ratio) -> list[str]:
     kind = controlled["kind"]
     wall, cpu = rtf["wall_s"], rtf["cpu_s"]
     lines = [
@@ -307,7 +510,9 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
     ]
     if controlled["note"]:
         lines += ["", f"Note: {controlled['note']}."]
-    names = [("plant_only", "plant alone"), ("controlled", f"{kind} (fast blocks)"),
+    names = [("plant_only", "plant alone"),
+             ("plant_replay", f"plant alone, replaying the {_noun(kind)}"),
+             ("controlled", f"{kind} (fast blocks)"),
              ("reference", f"{kind} (reference blocks)")]
     lines += [
         "",
@@ -330,7 +535,13 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
                       f"{fmt_number(headline['default_walk_real_time_factor'])} by the "
                       "wall clock, "
                       f"{fmt_number(headline['default_walk_cpu_real_time_factor'])} by "
-                      "CPU time."]
+                      "CPU time; the plant alone replaying it: "
+                      f"{fmt_number(headline['default_walk_plant_replay_real_time_factor'])}"
+                      " by the wall clock, "
+                      f"{fmt_number(headline['default_walk_plant_replay_cpu_real_time_factor'])}"
+                      " by CPU time."]
+    lines += ["", *_replay_markdown(kind, duration, scenario.control_period, replay,
+                                    ratio, replay_ratio, headline)]
     period_us = 1e6 * scenario.control_period
     plant_us = period_us / wall["plant_only"]["median"]
     lines += [
@@ -342,7 +553,7 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
         + f". The ratio target allows {fmt_number(plant_us / RATIO_TARGET)} us, i.e. "
           f"{fmt_number(plant_us * (1 / RATIO_TARGET - 1))} us on top of the plant.",
     ]
-    for name, label in names[1:]:
+    for name, label in names[2:]:
         if name not in profiles:
             continue
         profile = profiles[name]
