@@ -27,11 +27,15 @@ def load_share_left(zmp: np.ndarray, left: np.ndarray, right: np.ndarray,
         return 1.0
     if support == SupportPhase.RIGHT:
         return 0.0
-    axis = left - right
-    length_squared = float(axis @ axis)
+    # Python floats: numpy's per-call overhead (np.clip above all) on 2-vectors cost
+    # more than the arithmetic.
+    (zx, zy), (lx, ly), (rx, ry) = (np.asarray(v, dtype=float).tolist()
+                                    for v in (zmp, left, right))
+    ax, ay = lx - rx, ly - ry
+    length_squared = ax * ax + ay * ay
     if length_squared == 0.0:
         return 0.5
-    return float(np.clip((zmp - right) @ axis / length_squared, 0.0, 1.0))
+    return min(max(((zx - rx) * ax + (zy - ry) * ay) / length_squared, 0.0), 1.0)
 
 
 class ServoFeedforward(LeafSystem):

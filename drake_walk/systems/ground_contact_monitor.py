@@ -31,8 +31,10 @@ class GroundContactMonitor(LeafSystem):
 
     def _calc_count(self, context, output):
         results = self._contact_port.Eval(context)
-        count = sum(
-            1 for i in range(results.num_point_pair_contacts())
-            if {results.point_pair_contact_info(i).bodyA_index(),
-                results.point_pair_contact_info(i).bodyB_index()} & self._robot_bodies)
+        robot_bodies = self._robot_bodies
+        count = 0
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)  # fetched once per contact
+            if info.bodyA_index() in robot_bodies or info.bodyB_index() in robot_bodies:
+                count += 1
         output.SetFromVector([float(count)])

@@ -177,7 +177,8 @@ class KinematicResolver(LeafSystem):
 
         support = int(round(self._support_port.Eval(context)[0]))
         wanted_base = {SupportPhase.LEFT: 0, SupportPhase.RIGHT: 1}.get(support, base)
-        if wanted_base != base:
+        base_changed = wanted_base != base
+        if base_changed:
             # The new base sole is anchored where the model has it (the snapshot's pose).
             base = wanted_base
             anchor_vector = _pose_to_vector(kin.sole_pose[base])
@@ -219,16 +220,17 @@ class KinematicResolver(LeafSystem):
         q[self._limb_q] += self._dt * v[self._limb_v]  # the limb joints, forward Euler
         q = self._anchored(q, base, anchor)
 
-        discrete_state.get_mutable_vector(self._q_index).SetFromVector(q)
-        discrete_state.get_mutable_vector(self._v_index).SetFromVector(v)
-        discrete_state.get_mutable_vector(self._servo_v_index).SetFromVector(
-            v[self._actuated_v])
-        discrete_state.get_mutable_vector(self._base_index).SetFromVector([float(base)])
-        discrete_state.get_mutable_vector(self._anchor_index).SetFromVector(anchor_vector)
-        discrete_state.get_mutable_vector(self._damping_index).SetFromVector(
-            [max(kin.damping.values())])
-        discrete_state.get_mutable_vector(self._update_time_index).SetFromVector(
-            [context.get_time()])
+        # One call per group written (set_value); Drake hands the update the current
+        # state, so the base and its anchor are written only when the base changes.
+        write = discrete_state.set_value
+        write(self._q_index, q)
+        write(self._v_index, v)
+        write(self._servo_v_index, v[self._actuated_v])
+        if base_changed:
+            write(self._base_index, [float(base)])
+            write(self._anchor_index, anchor_vector)
+        write(self._damping_index, [max(kin.damping.values())])
+        write(self._update_time_index, [context.get_time()])
 
     def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
         """The anchor state as a RigidTransform, rebuilt only when it changes."""

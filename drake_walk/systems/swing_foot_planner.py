@@ -2,7 +2,7 @@
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_walk.gait.footsteps import FootstepPlan, Side
@@ -54,7 +54,9 @@ class SwingFootPlanner(LeafSystem):
 
     @staticmethod
     def _pose(state):
-        return RigidTransform(RollPitchYaw(0, 0, state.yaw), state.position)
+        # The rotation about z by the yaw: RollPitchYaw(0, 0, yaw)'s matrix, built
+        # directly (half the pybind11 calls).
+        return RigidTransform(RotationMatrix.MakeZRotation(state.yaw), state.position)
 
     @staticmethod
     def _velocity(state):

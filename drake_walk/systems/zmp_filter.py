@@ -1,5 +1,7 @@
 """The ZmpFilter system: a first-order low-pass filter of a ZMP signal."""
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
@@ -38,8 +40,12 @@ class ZmpFilter(LeafSystem):
         return min(1.0, period / time_constant) if time_constant > 0 else 1.0
 
     def _update(self, context, discrete_state):
-        filtered = context.get_discrete_state(self._state).value()
-        measured = self._measured.Eval(context)
-        if np.all(np.isfinite(measured)):
-            filtered = filtered + self._alpha * (measured - filtered)
-        discrete_state.get_mutable_vector(self._state).SetFromVector(filtered)
+        # Two numbers: Python floats, not numpy's per-call overhead on 2-vectors (the
+        # same arithmetic). Drake hands the update the current state, so a hold (NaN
+        # in) writes nothing.
+        x, y = self._measured.Eval(context).tolist()
+        if math.isfinite(x) and math.isfinite(y):
+            alpha = self._alpha
+            fx, fy = context.get_discrete_state(self._state).value().tolist()
+            discrete_state.set_value(self._state, [fx + alpha * (x - fx),
+                                                   fy + alpha * (y - fy)])
