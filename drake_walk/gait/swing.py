@@ -81,6 +81,11 @@ class SwingFootTrajectory:
         self._from = poses[:-1]
         self._to = poses[1:]
         self._initial = poses[0]
+        # The same poses as Python floats for state_at, the per-tick path: indexing a
+        # numpy row and its scalars costs more than the arithmetic (same numbers).
+        self._from_rows = self._from.tolist()
+        self._to_rows = self._to.tolist()
+        self._initial_row = self._initial.tolist()
 
     def evaluate(self, t) -> FootSample:
         """Pose and velocity at times t (vectorised)."""
@@ -120,11 +125,11 @@ class SwingFootTrajectory:
         t = float(t)
         j = bisect.bisect_right(self._liftoff_list, t) - 1
         if j < 0:
-            x, y, yaw = self._initial
-            return FootState(np.array([x, y, 0.0]), float(yaw), np.zeros(3), 0.0)
+            x, y, yaw = self._initial_row
+            return FootState(np.array([x, y, 0.0]), yaw, np.zeros(3), 0.0)
         if t >= self._touchdown_list[j]:
-            x, y, yaw = self._to[j]
-            return FootState(np.array([x, y, 0.0]), float(yaw), np.zeros(3), 0.0)
+            x, y, yaw = self._to_rows[j]
+            return FootState(np.array([x, y, 0.0]), yaw, np.zeros(3), 0.0)
         duration = self._touchdown_list[j] - self._liftoff_list[j]
         tau = min(max((t - self._liftoff_list[j]) / duration, 0.0), 1.0)
         s = tau ** 3 * (10 - 15 * tau + 6 * tau * tau)
@@ -132,15 +137,14 @@ class SwingFootTrajectory:
         u = 1 - tau
         height = 64 * tau ** 3 * u ** 3
         height_rate = 192 * tau * tau * u * u * (u - tau)
-        start, delta = self._from[j], self._to[j] - self._from[j]
+        (x0, y0, yaw0), (x1, y1, yaw1) = self._from_rows[j], self._to_rows[j]
+        dx, dy, dyaw = x1 - x0, y1 - y0, yaw1 - yaw0
         rate = ds / duration
         return FootState(
-            np.array([start[0] + s * delta[0], start[1] + s * delta[1],
-                      self.step_height * height]),
-            float(start[2] + s * delta[2]),
-            np.array([rate * delta[0], rate * delta[1],
-                      self.step_height * height_rate / duration]),
-            float(rate * delta[2]))
+            np.array([x0 + s * dx, y0 + s * dy, self.step_height * height]),
+            yaw0 + s * dyaw,
+            np.array([rate * dx, rate * dy, self.step_height * height_rate / duration]),
+            rate * dyaw)
 
     def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(R, p) at time t: the sole's rotation matrix (yaw about world z) and position."""
