@@ -10,7 +10,8 @@ machine:
    motion (`com_jacobian`) against a whole-body least-squares resolution and Drake's
    `DoDifferentialInverseKinematics`, from the same states and commands;
 3. simulation (`bench_simulation`): the real-time factor of the walking diagram against
-   the plant alone (same model, time step, contact model and servos).
+   the plant alone (same model, time step, contact model and servos), standing and
+   replaying the walk (`plant_replay`: the plant's own cost of the walk's work).
 
 Every timing is the median of repeated runs, with its spread (quartiles, min, max);
 every ratio is the median of ratios of runs paired in time (with its quartiles). Where
