@@ -23,14 +23,16 @@ under the scenario's SimulatorConfig.
   (`dancing.build_dance_diagram(scenario, compensate=True)`) stands in, and
   walking_real_time_factor is null with a note saying why.
 
-The runs alternate (plant, walking, reference, plant, ...); each is a fresh Simulator on
-the already-built diagram, and only AdvanceTo is timed, by the wall clock and by the
-process's CPU time (less sensitive to other work on the machine). The real-time factor
-is simulated time over that time. The whole default walk (all its steps) is also timed
-(twice at most), together with its replay and the plant standing, all three advanced in
-turns of WHOLE_WALK_CHUNK simulated seconds (`chunked_runs`: a change in the machine's
-load hits the three alike, so their ratios hold on a shared machine). The per-system profile (`tick_profile`) says what each Python block
-costs per control tick, and how much of it is Drake calls, numpy calls and Python.
+Each round simulates every diagram over the same span on a fresh Simulator of the
+already-built diagram, all advanced in turns of CHUNK simulated seconds (`chunked_runs`:
+plant, replay, walking, reference, then back in reverse order, ...), so that a change in
+the machine's load hits all alike and their ratios hold on a shared machine. Only
+AdvanceTo is timed, by the wall clock and by the process's CPU time (less sensitive to
+other work on the machine); the real-time factor is simulated time over that time. The
+whole default walk (all its steps) is also timed (twice at most) the same way, with its
+replay and the plant standing. The per-system profile (`tick_profile`) says what each
+Python block costs per control tick, and how much of it is Drake calls, numpy calls and
+Python.
 """
 
 import os
@@ -68,9 +70,8 @@ FALL_DEVIATION = 0.15  # [m] of body center height: a fallen robot makes other c
 # walk's at every plant step: the same plant fed the same inputs repeats the walk's
 # arithmetic, so anything above round-off means the replay is not the walk.
 REPLAY_TOLERANCE = 1e-9
-# [s] simulated per turn when the whole walk, its replay and the plant alone are timed
-# together (chunked_runs).
-WHOLE_WALK_CHUNK = 0.1
+# [s] simulated per turn when diagrams are timed together (chunked_runs).
+CHUNK = 0.1
 
 
 def build_plant_only(scenario: Scenario):
@@ -165,15 +166,16 @@ def _plant_replay(controlled: dict, settings, scenario: Scenario, duration: floa
 
 
 def _alternating_runs(diagrams: dict, settings, scenario: Scenario, duration: float):
+    """settings.sim_repeats rounds of chunked_runs: per diagram, one run a round."""
     runs = {name: [] for name in diagrams}
     for _ in range(max(1, settings.sim_repeats)):
-        for name, (diagram, plant, q0) in diagrams.items():
-            runs[name].append(timed_run(diagram, plant, q0, duration, scenario))
+        for name, run in chunked_runs(diagrams, duration, scenario).items():
+            runs[name].append(run)
     return runs
 
 
 def chunked_runs(diagrams: dict, duration: float, scenario: Scenario,
-                 chunk: float = WHOLE_WALK_CHUNK) -> dict:
+                 chunk: float = CHUNK) -> dict:
     """Each diagram simulated over the same `duration`, all advanced in turn by `chunk`
     simulated seconds (the order reversed each chunk), so that a change in the
     machine's load hits all alike; per diagram, the summed AdvanceTo times, as
@@ -337,8 +339,9 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
                          f" replayed from one run of the {controlled['kind']} diagram "
                          f"({replay['recorded_s']:g} s) by TrajectorySources "
                          "(zero-order hold, one value per plant step)",
-            runs=f"{len(runs['plant_only'])} alternating rounds of {duration:g} s each, "
-                 "fresh Simulator per run, AdvanceTo timed (wall clock and CPU time)",
+            runs=f"{len(runs['plant_only'])} rounds of {duration:g} s each, fresh "
+                 f"Simulators, all advanced in turns of {CHUNK:g} s (chunked_runs), "
+                 "AdvanceTo timed (wall clock and CPU time)",
             control_period_s=scenario.control_period),
         load_average_before=load_before, load_average_after=load_after,
         simulated_s_per_run=duration,
@@ -417,7 +420,7 @@ def _replay_markdown(kind, duration, period, replay, ratio, replay_ratio,
            f"{fmt_number(check['max_base_position_deviation_m'])} m away (tolerance "
            f"{REPLAY_TOLERANCE:g} m), so its figures below are not the walk's plant."),
         "",
-        f"In the alternating runs (the first {duration:g} simulated s) the plant doing the {run}'s "
+        f"In the timed rounds (the first {duration:g} simulated s) the plant doing the {run}'s "
         f"work runs at {fmt_spread(ratio['wall_s']['plant_replay'])}x the rate of the "
         "plant standing (CPU time "
         f"{fmt_spread(ratio['cpu_s']['plant_replay'])}x), and the {kind} diagram at "
@@ -437,7 +440,7 @@ def _replay_markdown(kind, duration, period, replay, ratio, replay_ratio,
         lines += [
             "",
             "Over the whole walk (walk, replay and plant standing advanced in turns of "
-            f"{WHOLE_WALK_CHUNK:g} simulated s, so the machine's load hits all alike; "
+            f"{CHUNK:g} simulated s, so the machine's load hits all alike; "
             f"CPU time): the plant alone replaying it runs at {fmt_number(whole)}x"
             f" real time, {fmt_number(bound)}x the rate of the plant standing; the walk "
             f"at {fmt_number(headline['default_walk_to_plant_replay_cpu_ratio'])}x the "
@@ -503,7 +506,8 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
         f"Same plant ({scenario.plant.time_step} s step, "
         f"{scenario.plant.discrete_contact_approximation}, "
         f"{scenario.plant.contact_model} contact), ground and servos; the plant alone "
-        f"holds the nominal posture. Alternating runs of {duration:g} simulated s, "
+        f"holds the nominal posture. Rounds of {duration:g} simulated s, every diagram "
+        f"advanced in turns of {CHUNK:g} s so that the machine's load hits all alike, "
         "AdvanceTo timed by the wall clock and by CPU time. Load average (1, 5, 15 min) "
         f"before this part: {', '.join(f'{x:.2f}' for x in load_before)}; after: "
         f"{', '.join(f'{x:.2f}' for x in load_after)}.",
