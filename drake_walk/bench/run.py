@@ -10,7 +10,8 @@ machine:
    motion (`com_jacobian`) against a whole-body least-squares resolution and Drake's
    `DoDifferentialInverseKinematics`, from the same states and commands;
 3. simulation (`bench_simulation`): the real-time factor of the walking diagram against
-   the plant alone (same model, time step, contact model and servos).
+   the plant alone (same model, time step, contact model and servos), standing and
+   replaying the walk (`plant_replay`: the plant's own cost of the walk's work).
 
 Every timing is the median of repeated runs, with its spread (quartiles, min, max);
 every ratio is the median of ratios of runs paired in time (with its quartiles). Where
@@ -60,6 +61,8 @@ HEADLINE_KEYS = (
     "walking_to_plant_only_rtf_ratio",
     "reference_walking_to_plant_only_rtf_ratio",
     "default_walk_real_time_factor",
+    "plant_replay_real_time_factor",
+    "walking_to_plant_replay_rtf_ratio",
 )
 """Keys of bench.json that the issue asks for (numbers; null only where not measured)."""
 
