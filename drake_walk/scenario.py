@@ -276,6 +276,11 @@ class RobotConfig:
     # (see drake_walk.feedforward); without it the load shared in double support is set
     # by the servos' sag.
     servo_feedforward: bool = True
+    # Command each sole below its planned height by the depth the compliant ground lets
+    # it sink under its planned share of the weight (measured on the plant before the
+    # run, drake_walk.plant.measure_sole_sink): the swing foot lands when planned and
+    # double support shares the load as planned.
+    sole_sink_compensation: bool = False
 
 
 def _default_plant_config() -> MultibodyPlantConfig:

@@ -28,6 +28,7 @@ _COMMON = {
 _OPTIONAL = {
     "robot_yaml": ("text", ()),
     "planned_duration_s": ("number", ()),
+    "zmp_desired_step_start": ("number", ("N", 2)),
 }
 _BY_KIND = {
     "walk": {

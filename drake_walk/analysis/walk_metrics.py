@@ -156,6 +156,11 @@ def walk_metrics(log: dict, description) -> dict:
         "body_center_max_height_deviation_m": float(height_deviation.max()),
         "non_sole_ground_contact": bool(non_sole.any()),
         "zmp_rms_error_m": _rms(zmp_desired - zmp),
+        # The same against the desired ZMP at the start of the plant step whose contact
+        # forces the measured ZMP is (older logs lack it).
+        "zmp_rms_error_step_aligned_m": (
+            _rms(log["zmp_desired_step_start"] - zmp)
+            if "zmp_desired_step_start" in log else None),
         "com_rms_error_m": _rms(com_desired[:, :2] - com[:, :2]),
         "zmp_max_error_m": np.nanmax(np.abs(zmp_desired - zmp), axis=0).tolist(),
         "com_max_error_m": np.abs(com_desired[:, :2] - com[:, :2]).max(axis=0).tolist(),

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.geometry import StartMeshcat
 from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.apps.commanded_walk import add_commanded_planner, commanded_log
@@ -42,6 +43,7 @@ from drake_walk.plant import (
     SimulatedRobot,
     add_servo_command_hold,
     add_simulated_robot,
+    measure_sole_sink,
 )
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
@@ -72,6 +74,20 @@ class WalkDiagram:
     # Run on the root context before the simulation starts (the model error), or None.
     setup: object = None
     ground_tilt_degrees: tuple = (0.0, 0.0)
+
+
+def _step_start_zmp_desired(builder, zmp_planner, plant):
+    """The desired ZMP one plant step ago: what held when the step that produced the
+    measured contact forces began (the plant's sampled contact results at t are those
+    of the step from t - h to t). Where the desired ZMP jumps, at support changes, the
+    desired ZMP at t already has its new value while the contact forces at t are still
+    the old step's; compared at the step's start, a jump costs its real lag, not a
+    whole log period of error."""
+    # Sampled at each step's start; the loggers read it before the next sample.
+    hold = builder.AddNamedSystem("zmp_desired_step_start", ZeroOrderHold(
+        plant.time_step(), 2))
+    builder.Connect(zmp_planner.GetOutputPort("zmp_desired"), hold.get_input_port())
+    return hold.get_output_port()
 
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
@@ -117,7 +133,12 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     resolver = builder.AddNamedSystem("kinematic_resolver", KinematicResolver(
         model, q0, scenario.control_period, gait.com_height,
         initial_base=int(first_support), gains=scenario.resolver,
-        actuated_v_indices=sim.actuated_v_indices()))
+        actuated_v_indices=sim.actuated_v_indices(),
+        sole_sink=measure_sole_sink(scenario) if scenario.robot.sole_sink_compensation
+        else 0.0))
+    if resolver.HasInputPort("zmp_desired"):
+        builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
+                        resolver.GetInputPort("zmp_desired"))
     com_estimator = builder.AddNamedSystem("com_estimator", blocks.com_estimator(
         model, plant.num_positions(), plant.num_velocities()))
     feet = sim.robot.foot_body_names()
@@ -189,6 +210,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "com_desired": com_planner.GetOutputPort("com_desired"),
         "com_estimated": com_estimator.GetOutputPort("com_measured"),
         "zmp_desired": zmp_planner.GetOutputPort("zmp_desired"),
+        "zmp_desired_step_start": _step_start_zmp_desired(builder, zmp_planner, plant),
         "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
         "foot_normal_forces": zmp_estimator.GetOutputPort("foot_normal_forces"),
         "support": zmp_planner.GetOutputPort("support_phase"),
@@ -247,6 +269,7 @@ def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool)
         com_desired=run.signals["com_desired"], com_measured=true_com(state[:, :nq], walk.robot.description),
         com_estimated=run.signals["com_estimated"],
         zmp_desired=run.signals["zmp_desired"], zmp_measured=run.signals["zmp_measured"],
+        zmp_desired_step_start=run.signals["zmp_desired_step_start"],
         foot_normal_forces=run.signals["foot_normal_forces"],
         support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
         resolver_damping=run.signals["resolver_damping"],

@@ -10,6 +10,8 @@
   `footstep_plan_from_list`, `footstep_array`.
 - `com_plan`: the exact ZMP and CoM of any footstep plan, starting and stopping at
   rest: `plan_zmp_and_com` -> `ZmpComPlan`.
+- `load_share`: `load_share_left`, the left sole's share of the weight for a desired
+  ZMP (all of it on the support sole in single support).
 - `swing`: swing-foot trajectories: `SwingFootTrajectory`, `swing_trajectories`,
   `foot_state`.
 - `zmp_compensation`: the same plan for the desired ZMP plus a piecewise-linear offset
@@ -37,6 +39,7 @@ from drake_walk.gait.footsteps import (
     straight_walk,
     turning_walk,
 )
+from drake_walk.gait.load_share import load_share_left
 from drake_walk.gait.online_footsteps import StepLimits, integrate_pose, steps_ahead
 from drake_walk.gait.online_walk import (
     OnlineWalkState,
@@ -75,7 +78,8 @@ __all__ = [
     "sideways_walk", "straight_walk", "turning_walk", "GRAVITY", "GaitParameters",
     "natural_frequency", "PeriodicSample", "lateral_offset", "periodic_footsteps",
     "periodic_reference", "sagittal_offset", "FootSample", "FootState",
-    "SwingFootTrajectory", "foot_state", "swing_trajectories", "CompensatedPlan",
+    "SwingFootTrajectory", "foot_state", "swing_trajectories", "load_share_left",
+    "CompensatedPlan",
     "CompensationResult", "compensate_multibody_zmp", "plan_with_zmp_offset",
     "Replan", "continuity_jump", "replan_zmp_and_com", "StepLimits", "integrate_pose",
     "steps_ahead", "OnlineWalkState", "WalkPiece", "advance_walk", "initial_walk_state",

@@ -6,10 +6,13 @@
   servos through a first-order hold (C++ primitives).
 - `servo_feedforward`: `ServoFeedforward`, the servos' static torque for gravity and
   the planned ground reaction.
+- `sole_sink`: `measure_sole_sink`, how deep a sole sinks into the ground under the
+  robot's weight (what the resolver's sole-sink compensation commands).
 """
 
 from drake_walk.plant.servo_command_hold import add_servo_command_hold
 from drake_walk.plant.servo_feedforward import ServoFeedforward, load_share_left
+from drake_walk.plant.sole_sink import measure_sole_sink
 from drake_walk.plant.simulated_robot import (
     GROUND_FRICTION,
     SimulatedRobot,
@@ -19,5 +22,5 @@ from drake_walk.plant.simulated_robot import (
 
 __all__ = [
     "add_servo_command_hold", "ServoFeedforward", "load_share_left", "GROUND_FRICTION",
-    "SimulatedRobot", "add_ground", "add_simulated_robot",
+    "SimulatedRobot", "add_ground", "add_simulated_robot", "measure_sole_sink",
 ]

@@ -16,6 +16,7 @@ from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from drake_walk.gait.footsteps import SupportPhase
+from drake_walk.gait.load_share import load_share_left
 from drake_walk.kinematics.com_jacobian import contiguous_index
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
@@ -28,6 +29,13 @@ class KinematicResolver(LeafSystem):
     The base limb is the support leg (`support_phase` 1: left, 2: right); in double
     support (0) the last base is kept. When the base changes, the new base sole is
     anchored where the model has it, so the commands do not jump.
+
+    With `sole_sink` > 0 (the depth [m] a sole sinks into the ground under the whole
+    weight, `drake_walk.plant.measure_sole_sink`) each sole is commanded that depth
+    times its planned share of the weight (from `zmp_desired`) below its planned
+    height: the rigid model then stands as low as the compliant contact lets the real
+    robot, so the swing foot lands when planned and double support shares the load as
+    planned (issue 14).
 
     .. pydrake_system::
 
@@ -44,6 +52,7 @@ class KinematicResolver(LeafSystem):
         - support_phase                 # 0 double, 1 left, 2 right
         - hand_pose_desired             # (with a hand task) RigidTransform, world
         - hand_velocity_desired         # (with a hand task) (omega; v), world
+        - zmp_desired                   # (with sole_sink > 0) [m], (x, y)
         output_ports:
         - q_desired                     # the commanded model's configuration (nq)
         - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
@@ -57,7 +66,7 @@ class KinematicResolver(LeafSystem):
     def __init__(self, robot, initial_q: np.ndarray, control_period: float,
                  com_height: float, initial_base: int = 1,
                  gains: ResolverGains | None = None, actuated_v_indices=None,
-                 hand_task_arm: int | None = None):
+                 hand_task_arm: int | None = None, sole_sink: float = 0.0):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
@@ -66,8 +75,9 @@ class KinematicResolver(LeafSystem):
         (RigidTransform, world) and `hand_velocity_desired` ((omega; v), world) as an
         end-point motion, and its arm_positions/velocities_desired become the
         null-space pull of a redundant arm (the foot gains feed the hand's error
-        back)."""
+        back). `sole_sink` [m] (class docstring)."""
         super().__init__()
+        self._sole_sink = float(sole_sink)
         self._plant = robot.plant
         self._context = self._plant.CreateDefaultContext()
         self._dt = control_period
@@ -124,6 +134,8 @@ class KinematicResolver(LeafSystem):
         self._arm_v_port = self.DeclareVectorInputPort("arm_velocities_desired",
                                                        len(arm_q))
         self._support_port = self.DeclareVectorInputPort("support_phase", 1)
+        if self._sole_sink > 0:
+            self._zmp_port = self.DeclareVectorInputPort("zmp_desired", 2)
         if self._hand_task:
             self._hand_pose_port = self.DeclareAbstractInputPort(
                 "hand_pose_desired", AbstractValue.Make(RigidTransform()))
@@ -183,6 +195,12 @@ class KinematicResolver(LeafSystem):
             anchor_vector = _pose_to_vector(kin.sole_pose[base])
         else:
             anchor_vector = context.get_discrete_state(self._anchor_index).value()
+        sinks = (0.0, 0.0)
+        if self._sole_sink > 0:
+            sinks = self._sinks(context, support)
+            anchor_vector = anchor_vector.copy()
+            # The anchor's height: every planned sole rests on z = 0 (gait.swing).
+            anchor_vector[11] = -sinks[base]
         anchor = self._anchor_pose(anchor_vector)
 
         u = self._com_port.Eval(context)
@@ -195,6 +213,9 @@ class KinematicResolver(LeafSystem):
         # The other sole's embedded motion, with its pose error fed back: [v; omega].
         other = 1 - base
         X_desired = self._sole_pose_ports[other].Eval(context).GetAsMatrix34()
+        if sinks[other] != 0.0:
+            X_desired = X_desired.copy()
+            X_desired[2, 3] -= sinks[other]
         V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
         swing_velocity = self._swing_velocity
         swing_velocity[:3] = V_desired[3:] + gains.foot_position * (
@@ -229,6 +250,14 @@ class KinematicResolver(LeafSystem):
             [max(kin.damping.values())])
         discrete_state.get_mutable_vector(self._update_time_index).SetFromVector(
             [context.get_time()])
+
+    def _sinks(self, context, support: int) -> tuple[float, float]:
+        """How far [m] below its planned height each sole is commanded: sole_sink times
+        its planned share of the weight."""
+        left, right = (port.Eval(context).translation()[:2]
+                       for port in self._sole_pose_ports)
+        share_left = load_share_left(self._zmp_port.Eval(context), left, right, support)
+        return self._sole_sink * share_left, self._sole_sink * (1.0 - share_left)
 
     def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
         """The anchor state as a RigidTransform, rebuilt only when it changes."""

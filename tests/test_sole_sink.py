@@ -1,0 +1,150 @@
+"""Sole-sink compensation (issue 14): the soles commanded as low as the compliant ground
+lets them sink, the desired ZMP logged at each plant step's start, and what both do to
+a walk's touchdowns and ZMP error.
+
+The walks are short (3 steps, about 6 simulated s each) and run in CI.
+"""
+
+import copy
+
+import numpy as np
+import pytest
+from humanoid_model import make_humanoid_plant, nominal_posture
+from pydrake.common.value import AbstractValue
+
+from drake_walk.analysis.report import load_log
+from drake_walk.apps.planning import make_gait_plan
+from drake_walk.apps.walk import run_walk
+from drake_walk.plant import measure_sole_sink
+from drake_walk.robots import make_robot_plant
+from drake_walk.scenario import Scenario
+from drake_walk.systems.kinematic_resolver import KinematicResolver
+
+DT = 0.005
+COM_HEIGHT = 0.687
+SINK = 1e-3  # [m], larger than any real one so the offsets stand out
+
+
+def _resolver_rig(sole_sink):
+    plant, humanoid = make_humanoid_plant()
+    q0 = nominal_posture(humanoid, COM_HEIGHT)
+    resolver = KinematicResolver(humanoid, q0, DT, COM_HEIGHT, initial_base=1,
+                                 sole_sink=sole_sink)
+    context = resolver.CreateDefaultContext()
+    plant_context = plant.CreateDefaultContext()
+    plant.SetPositions(plant_context, q0)
+    soles = humanoid.sole_frames()
+    planned = [frame.CalcPoseInWorld(plant_context) for frame in soles]
+    fixed = {"com_velocity_command": np.zeros(2), "body_orientation_desired": np.zeros(3),
+             "left_sole_velocity_desired": np.zeros(6),
+             "right_sole_velocity_desired": np.zeros(6)}
+    for name, value in fixed.items():
+        resolver.GetInputPort(name).FixValue(context, value)
+    for side, pose in zip(("left", "right"), planned):
+        resolver.GetInputPort(f"{side}_sole_pose_desired").FixValue(
+            context, AbstractValue.Make(pose))
+    arms = q0[humanoid.arm_q_indices()]
+    resolver.GetInputPort("arm_positions_desired").FixValue(context, arms)
+    resolver.GetInputPort("arm_velocities_desired").FixValue(context, np.zeros(len(arms)))
+
+    def soles_z(support, zmp, ticks=200):
+        resolver.GetInputPort("support_phase").FixValue(context, [float(support)])
+        if sole_sink > 0:
+            resolver.GetInputPort("zmp_desired").FixValue(context, np.asarray(zmp))
+        for _ in range(ticks):
+            context.SetDiscreteState(resolver.EvalUniquePeriodicDiscreteUpdate(context))
+            context.SetTime(context.get_time() + DT)
+        plant.SetPositions(plant_context, resolver.GetOutputPort("q_desired").Eval(context))
+        return np.array([frame.CalcPoseInWorld(plant_context).translation()[2]
+                         for frame in soles])
+
+    left, right = (pose.translation()[:2] for pose in planned)
+    return resolver, soles_z, left, right, np.array([p.translation()[2] for p in planned])
+
+
+def test_each_sole_is_commanded_its_share_of_the_sink_below_its_plan():
+    resolver, soles_z, left, right, planned_z = _resolver_rig(SINK)
+    assert resolver.HasInputPort("zmp_desired")
+    # Left single support: the left sole carries everything, the right nothing.
+    z = soles_z(support=1, zmp=left)
+    np.testing.assert_allclose(z - planned_z, [-SINK, 0.0], atol=1e-6)
+    # Double support with the ZMP three quarters of the way to the left sole.
+    z = soles_z(support=0, zmp=right + 0.75 * (left - right))
+    np.testing.assert_allclose(z - planned_z, [-0.75 * SINK, -0.25 * SINK], atol=1e-6)
+
+
+def test_without_a_sink_the_soles_are_commanded_where_planned():
+    resolver, soles_z, left, _, planned_z = _resolver_rig(0.0)
+    assert not resolver.HasInputPort("zmp_desired")
+    np.testing.assert_allclose(soles_z(support=1, zmp=left), planned_z, atol=1e-9)
+
+
+def _walk(tmp_path, name, sole_sink_compensation):
+    scenario = Scenario()
+    scenario.robot.sole_sink_compensation = sole_sink_compensation
+    out = tmp_path / name
+    metrics = run_walk(scenario, out, steps=3, replay=False)
+    return scenario, load_log(out), metrics
+
+
+def _stance_depth_and_touchdown_lag(log, robot):
+    """The loaded stance sole's mean depth in single support [m], and the time [s] from
+    each planned touchdown to the swing sole's first 20 N (negative: early)."""
+    plant, model = robot
+    context = plant.CreateDefaultContext()
+    t, q, forces = log["t"], log["q"], log["foot_normal_forces"]
+    support = np.round(log["support"][:, 0]).astype(int)
+    depths = []
+    for i in np.flatnonzero(support > 0)[::5]:
+        plant.SetPositions(context, q[i])
+        stance = model.sole_frames()[support[i] - 1]
+        depths.append(-stance.CalcPoseInWorld(context).translation()[2])
+    lags = []
+    for touchdown in log["touchdown_times"]:
+        before = np.searchsorted(t, touchdown - 0.2)
+        swing = 1 if support[before] == 1 else 0  # left support: the right foot swings
+        loaded = np.flatnonzero(forces[before:, swing] >= 20.0)
+        lags.append(t[before + loaded[0]] - touchdown)
+    return float(np.mean(depths)), np.array(lags)
+
+
+@pytest.fixture(scope="module")
+def walks(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("sink")
+    return {on: _walk(tmp, f"sink_{on}", on) for on in (False, True)}
+
+
+def test_the_measured_sink_is_the_stance_soles_depth(walks):
+    scenario, log, _ = walks[True]
+    robot = make_robot_plant(scenario.robot_description())
+    sink = measure_sole_sink(scenario)
+    assert 1e-4 < sink < 3e-3
+    depth, _ = _stance_depth_and_touchdown_lag(log, robot)
+    # The standing measure misses the stance leg's own servo sag (about 0.04 mm here).
+    assert depth == pytest.approx(sink, abs=1e-4)
+
+
+def test_with_the_sink_compensated_the_swing_foot_lands_when_planned(walks):
+    scenario, _, _ = walks[True]
+    robot = make_robot_plant(scenario.robot_description())
+    _, lags_off = _stance_depth_and_touchdown_lag(walks[False][1], robot)
+    _, lags_on = _stance_depth_and_touchdown_lag(walks[True][1], robot)
+    assert np.all(lags_off <= -0.03)  # the rigid model lands its swing foot early
+    assert np.all(np.abs(lags_on) <= 0.015)  # one or two log periods
+    for on in (False, True):
+        assert walks[on][2]["steps_completed"] == 3 and not walks[on][2]["fell"]
+
+
+def test_the_step_start_desired_zmp_is_the_plan_one_plant_step_earlier(walks):
+    scenario, log, metrics = walks[False]
+    scenario = copy.deepcopy(scenario)
+    scenario.walk.steps = 3
+    _, plan = make_gait_plan(scenario)
+    t = log["t"][1:]
+    np.testing.assert_allclose(log["zmp_desired_step_start"][1:],
+                               plan.zmp(t - scenario.plant.time_step), atol=1e-12)
+    aligned = np.asarray(metrics["zmp_rms_error_step_aligned_m"])
+    same_instant = np.asarray(metrics["zmp_rms_error_m"])
+    # At each support change the same-instant comparison counts a whole log period of
+    # the ZMP's jump; the aligned one only what the contact forces really lag.
+    assert np.all(aligned < same_instant)
