@@ -148,3 +148,8 @@ def test_the_step_start_desired_zmp_is_the_plan_one_plant_step_earlier(walks):
     # At each support change the same-instant comparison counts a whole log period of
     # the ZMP's jump; the aligned one only what the contact forces really lag.
     assert np.all(aligned < same_instant)
+    # A robot reproducing the desired ZMP one plant step late scores the floor.
+    floor = np.sqrt(np.mean(
+        (log["zmp_desired"][1:] - log["zmp_desired_step_start"][1:]) ** 2, axis=0))
+    np.testing.assert_allclose(metrics["zmp_rms_error_same_instant_floor_m"], floor)
+    assert np.all(floor > 0.005)  # the plan's ZMP jumps ~7 cm at each support change

@@ -158,8 +158,14 @@ def walk_metrics(log: dict, description) -> dict:
         "zmp_rms_error_m": _rms(zmp_desired - zmp),
         # The same against the desired ZMP at the start of the plant step whose contact
         # forces the measured ZMP is (older logs lack it).
+        # (From the second sample: at t = 0 no step has started or been measured.)
         "zmp_rms_error_step_aligned_m": (
-            _rms(log["zmp_desired_step_start"] - zmp)
+            _rms(log["zmp_desired_step_start"][1:] - zmp[1:])
+            if "zmp_desired_step_start" in log else None),
+        # zmp_rms_error_m of a robot whose ZMP is the desired one exactly, one plant step
+        # late (as the measured one must be): the least the same-instant figure can be.
+        "zmp_rms_error_same_instant_floor_m": (
+            _rms(zmp_desired[1:] - log["zmp_desired_step_start"][1:])
             if "zmp_desired_step_start" in log else None),
         "com_rms_error_m": _rms(com_desired[:, :2] - com[:, :2]),
         "zmp_max_error_m": np.nanmax(np.abs(zmp_desired - zmp), axis=0).tolist(),

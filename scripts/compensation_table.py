@@ -1,0 +1,72 @@
+"""The closed-loop walk on each bundled robot with and without the two compensations of
+issue 14: the multibody ZMP compensation of the plan (planner.multibody_compensation)
+and the sole-sink compensation of the resolver (robot.sole_sink_compensation).
+
+    python scripts/compensation_table.py --out DIR [--robots humanoid g1 ...]
+                                         [--workers N]
+
+Runs the 10-step walk of each robot's gait with the paper's gains in the four
+combinations (DIR/<robot>-<combination>/, each a `drake-walk walk` output folder) and
+prints the Markdown table of the README: ZMP RMS error compared at the same instant
+(zmp_rms_error_m) and at the plant step's start (zmp_rms_error_step_aligned_m), CoM RMS
+error, steps landed.
+"""
+
+import argparse
+import json
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from drake_walk.apps.walk import run_walk
+from drake_walk.robots import bundled_robots
+from drake_walk.scenario import default_scenario
+
+COMBINATIONS = {  # name -> (multibody_compensation, sole_sink_compensation)
+    "neither": (False, False),
+    "multibody": (True, False),
+    "sole sink": (False, True),
+    "both": (True, True),
+}
+
+
+def run_one(robot: str, combination: str, out: Path) -> dict:
+    scenario = default_scenario(robot)  # the robot's own gait and servo gains
+    scenario.planner.multibody_compensation, scenario.robot.sole_sink_compensation = (
+        COMBINATIONS[combination])
+    folder = out / f"{robot}-{combination.replace(' ', '_')}"
+    if not (folder / "metrics.json").exists():
+        run_walk(scenario, folder, replay=False)
+    return json.loads((folder / "metrics.json").read_text())
+
+
+def _cm(pair) -> str:
+    return "-" if pair is None else ", ".join(f"{100 * value:.2f}" for value in pair)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", required=True, type=Path)
+    parser.add_argument("--robots", nargs="+", default=None)
+    parser.add_argument("--workers", type=int, default=1)
+    args = parser.parse_args()
+    robots = args.robots or sorted(bundled_robots(), key=lambda name: name != "humanoid")
+    args.out.mkdir(parents=True, exist_ok=True)
+    jobs = [(robot, combination) for robot in robots for combination in COMBINATIONS]
+    with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
+        results = list(pool.map(run_one, *zip(*jobs), [args.out] * len(jobs)))
+    print("| robot | compensation | steps landed | ZMP RMS x, y [cm], same instant "
+          "| ZMP RMS x, y [cm], step start | CoM RMS x, y [cm] |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for (robot, combination), m in zip(jobs, results):
+        print(f"| {robot} | {combination} | {m['steps_completed']}/{m['steps_planned']}"
+              f"{', fell' if m['fell'] else ''} | {_cm(m['zmp_rms_error_m'])} | "
+              f"{_cm(m.get('zmp_rms_error_step_aligned_m'))} | "
+              f"{_cm(m['com_rms_error_m'])} |")
+    (args.out / "table.json").write_text(json.dumps(
+        [dict(robot=r, combination=c, **{k: m[k] for k in (
+            "steps_completed", "fell", "zmp_rms_error_m", "zmp_rms_error_step_aligned_m",
+            "com_rms_error_m")}) for (r, c), m in zip(jobs, results)], indent=1))
+
+
+if __name__ == "__main__":
+    main()
