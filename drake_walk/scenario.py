@@ -91,10 +91,11 @@ class PlannerConfig:
     With multibody_compensation the CoM is planned for the desired ZMP minus the
     multibody ZMP error of the plan (the swing leg's and arms' momentum, which the
     rolling sphere leaves out), iterated up to compensation_passes times; see
-    drake_walk.gait.zmp_compensation and drake_walk.apps.multibody_plan. Off by
-    default: on the bundled humanoid it puts the plan's whole-body ZMP within 1 mm of
-    the desired one, but the closed-loop walk's ZMP error does not improve (its
-    touchdowns are harder; see the README).
+    drake_walk.gait.zmp_compensation and drake_walk.apps.multibody_plan. It puts the
+    plan's whole-body ZMP within 1 mm of the desired one on every bundled robot; the
+    closed-loop walk gains from it only with robot.sole_sink_compensation too, and not
+    on G1 (the README's table), so it is off by default. Fixed footstep plans only (a
+    steered walk is planned online).
     """
 
     multibody_compensation: bool = False
@@ -359,6 +360,11 @@ class Scenario:
             raise InputError(
                 f"log_period = {self.log_period!r}: must be in (0, {MAX_LOG_PERIOD}] s "
                 f"(the metrics need several samples per step)")
+        if self.planner.multibody_compensation and self.walk.commands:
+            raise InputError(
+                "planner.multibody_compensation = True with walk.commands: a steered walk "
+                "is planned online, step by step, and the compensation needs the whole "
+                "plan; set it false (robot.sole_sink_compensation works with commands)")
         check_plant_config(self.plant)
         check_simulator_config(self.simulator)
         loops = [(f"resolver.{f.name}", getattr(self.resolver, f.name))

@@ -152,4 +152,19 @@ def test_the_step_start_desired_zmp_is_the_plan_one_plant_step_earlier(walks):
     floor = np.sqrt(np.mean(
         (log["zmp_desired"][1:] - log["zmp_desired_step_start"][1:]) ** 2, axis=0))
     np.testing.assert_allclose(metrics["zmp_rms_error_same_instant_floor_m"], floor)
-    assert np.all(floor > 0.005)  # the plan's ZMP jumps ~7 cm at each support change
+    assert np.all(floor > 0.003)  # the plan's ZMP jumps 3-13 cm at each support change
+
+
+def test_a_steered_walk_refuses_the_plan_compensation(tmp_path):
+    from drake_walk.errors import InputError
+    from drake_walk.scenario import load_scenario
+
+    path = tmp_path / "steered.yaml"
+    path.write_text("walk:\n  commands:\n    - {time: 1.0, forward: 0.2}\n"
+                    "planner: {multibody_compensation: true}\n"
+                    "robot: {sole_sink_compensation: true}\n")
+    with pytest.raises(InputError, match="planner.multibody_compensation = True"):
+        load_scenario(path)
+    path.write_text("walk:\n  commands:\n    - {time: 1.0, forward: 0.2}\n"
+                    "robot: {sole_sink_compensation: true}\n")
+    assert load_scenario(path).robot.sole_sink_compensation
