@@ -242,13 +242,15 @@ class KinematicResolver(LeafSystem):
         q = self._anchored(q, base, anchor)
 
         # One call per group written (set_value); Drake hands the update the current
-        # state, so the base and its anchor are written only when the base changes.
+        # state, so the base and its anchor are written only when they change (the
+        # anchor's height follows the load share with a sole sink).
         write = discrete_state.set_value
         write(self._q_index, q)
         write(self._v_index, v)
         write(self._servo_v_index, v[self._actuated_v])
         if base_changed:
             write(self._base_index, [float(base)])
+        if base_changed or self._sole_sink > 0:
             write(self._anchor_index, anchor_vector)
         write(self._damping_index, [max(kin.damping.values())])
         write(self._update_time_index, [context.get_time()])
