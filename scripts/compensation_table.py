@@ -3,13 +3,13 @@ issue 14: the multibody ZMP compensation of the plan (planner.multibody_compensa
 and the sole-sink compensation of the resolver (robot.sole_sink_compensation).
 
     python scripts/compensation_table.py --out DIR [--robots humanoid g1 ...]
-                                         [--workers N]
+                                         [--workers N] [--quick]
 
 Runs the 10-step walk of each robot's gait with the paper's gains in the four
 combinations (DIR/<robot>-<combination>/, each a `drake-walk walk` output folder) and
 prints the Markdown table of the README: ZMP RMS error compared at the same instant
 (zmp_rms_error_m) and at the plant step's start (zmp_rms_error_step_aligned_m), CoM RMS
-error, steps landed.
+error, steps landed. --quick: the humanoid only, 2 steps (a smoke test).
 """
 
 import argparse
@@ -29,13 +29,13 @@ COMBINATIONS = {  # name -> (multibody_compensation, sole_sink_compensation)
 }
 
 
-def run_one(robot: str, combination: str, out: Path) -> dict:
+def run_one(robot: str, combination: str, out: Path, steps: int | None = None) -> dict:
     scenario = default_scenario(robot)  # the robot's own gait and servo gains
     scenario.planner.multibody_compensation, scenario.robot.sole_sink_compensation = (
         COMBINATIONS[combination])
     folder = out / f"{robot}-{combination.replace(' ', '_')}"
     if not (folder / "metrics.json").exists():
-        run_walk(scenario, folder, replay=False)
+        run_walk(scenario, folder, steps=steps, replay=False)
     return json.loads((folder / "metrics.json").read_text())
 
 
@@ -48,12 +48,18 @@ def main():
     parser.add_argument("--out", required=True, type=Path)
     parser.add_argument("--robots", nargs="+", default=None)
     parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--quick", action="store_true",
+                        help="the humanoid only, 2 steps")
     args = parser.parse_args()
     robots = args.robots or sorted(bundled_robots(), key=lambda name: name != "humanoid")
+    if args.quick:
+        robots = ["humanoid"]
+    steps = 2 if args.quick else None
     args.out.mkdir(parents=True, exist_ok=True)
     jobs = [(robot, combination) for robot in robots for combination in COMBINATIONS]
     with ProcessPoolExecutor(max_workers=max(1, args.workers)) as pool:
-        results = list(pool.map(run_one, *zip(*jobs), [args.out] * len(jobs)))
+        results = list(pool.map(run_one, *zip(*jobs), [args.out] * len(jobs),
+                                [steps] * len(jobs)))
     print("| robot | compensation | steps landed | ZMP RMS x, y [cm], same instant "
           "| ZMP RMS x, y [cm], step start | CoM RMS x, y [cm] |")
     print("| --- | --- | --- | --- | --- | --- |")
