@@ -1,7 +1,7 @@
 """Measure the multibody ZMP error of a gait plan and its exact compensation (issue 14).
 
-    python scripts/multibody_zmp.py [--scenario FILE] [--steps N] [--walk] [--out DIR]
-                                    [--quick]
+    python scripts/multibody_zmp.py [--scenario FILE] [--steps N] [--walk] [--sole-sink]
+                                    [--out DIR] [--quick]
 
 Prints and writes DIR/multibody_zmp.json: the multibody ZMP error (whole-robot ZMP of
 the plan's resolved motion minus the desired ZMP; max and RMS per axis) before and
@@ -11,7 +11,6 @@ the compensated plan. DIR/multibody_zmp_error.png plots the error before and aft
 """
 
 import argparse
-import bisect
 import copy
 import json
 import time
@@ -80,38 +79,16 @@ def contact_force_check(log, description) -> dict:
                     (contact - log["zmp_desired"])[inside]))
 
 
-def closed_loop(scenario, compensate: bool, out: Path, swing_sink: float = 0.0) -> dict:
-    """The walk's metrics, planned with or without planner.multibody_compensation.
-
-    swing_sink > 0 [m] is an experiment outside issue 14: each swing sole's reference
-    is raised by swing_sink * s(tau) (the quintic blend, 0 at liftoff, 1 at touchdown)
-    so that a robot sunk that much into the ground touches down at the end of the swing
-    rather than ~50 ms early while still descending.
-    """
+def closed_loop(scenario, compensate: bool, out: Path) -> dict:
+    """The walk's metrics, planned with or without planner.multibody_compensation (and
+    with the scenario's robot.sole_sink_compensation, which --sole-sink sets)."""
     from drake_walk.analysis import load_log
     from drake_walk.apps.walk import run_walk
-    from drake_walk.gait import swing
 
     scenario = copy.deepcopy(scenario)
     scenario.planner.multibody_compensation = compensate
-    original_state_at = swing.SwingFootTrajectory.state_at
-    if swing_sink > 0:
-        def state_at(self, t):
-            state = original_state_at(self, t)
-            j = bisect.bisect_right(self._liftoff_list, float(t)) - 1
-            if j >= 0 and t < self._touchdown_list[j]:
-                duration = self._touchdown_list[j] - self._liftoff_list[j]
-                tau = min(max((t - self._liftoff_list[j]) / duration, 0.0), 1.0)
-                s = tau ** 3 * (10 - 15 * tau + 6 * tau * tau)
-                state.position[2] += swing_sink * s
-                state.velocity[2] += swing_sink * 30 * tau * tau * (1 - tau) ** 2 / duration
-            return state
-        swing.SwingFootTrajectory.state_at = state_at
-    try:
-        metrics = run_walk(scenario, out, replay=False)
-    finally:
-        swing.SwingFootTrajectory.state_at = original_state_at
-    keys = ("zmp_rms_error_m", "com_rms_error_m", "zmp_max_error_m", "com_max_error_m",
+    metrics = run_walk(scenario, out, replay=False)
+    keys = ("zmp_rms_error_m", "zmp_rms_error_step_aligned_m", "com_rms_error_m", "zmp_max_error_m", "com_max_error_m",
             "steps_completed", "fell", "distance_travelled_m")
     result = {key: metrics[key] for key in keys}
     log = load_log(out)
@@ -127,12 +104,15 @@ def main():
     parser.add_argument("--steps", type=int, default=None, help="override the steps")
     parser.add_argument("--walk", action="store_true",
                         help="also simulate the closed-loop walk without and with it")
-    parser.add_argument("--swing-sink", type=float, default=0.0,
-                        help="experiment: raise the swing soles' touchdown by this [m]")
+    parser.add_argument("--sole-sink", action="store_true",
+                        help="walk with robot.sole_sink_compensation (the soles commanded "
+                             "as deep as the ground lets them sink)")
     parser.add_argument("--out", default="multibody_zmp", help="output folder")
     parser.add_argument("--quick", action="store_true", help="a 2-step plan (for tests)")
     args = parser.parse_args()
     scenario = load_scenario(args.scenario)
+    if args.sole_sink:
+        scenario.robot.sole_sink_compensation = True
     if args.quick:
         scenario.walk.steps = 2
     elif args.steps is not None:
@@ -160,11 +140,9 @@ def main():
         planning_cost_ratio=result.seconds / plain,
     )
     if args.walk and not args.quick:
-        report["swing_sink_m"] = args.swing_sink
-        report["walk_plain"] = closed_loop(scenario, False, out / "walk_plain",
-                                           args.swing_sink)
-        report["walk_compensated"] = closed_loop(scenario, True, out / "walk_compensated",
-                                                 args.swing_sink)
+        report["sole_sink_compensation"] = scenario.robot.sole_sink_compensation
+        report["walk_plain"] = closed_loop(scenario, False, out / "walk_plain")
+        report["walk_compensated"] = closed_loop(scenario, True, out / "walk_compensated")
     (out / "multibody_zmp.json").write_text(json.dumps(report, indent=2))
 
     import matplotlib
