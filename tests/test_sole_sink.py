@@ -168,3 +168,21 @@ def test_a_steered_walk_refuses_the_plan_compensation(tmp_path):
     path.write_text("walk:\n  commands:\n    - {time: 1.0, forward: 0.2}\n"
                     "robot: {sole_sink_compensation: true}\n")
     assert load_scenario(path).robot.sole_sink_compensation
+
+
+@pytest.mark.slow
+def test_both_compensations_meet_the_step_aligned_zmp_target_on_the_humanoid(tmp_path):
+    """Issue 14 on the default robot, 10 steps: with the plan compensated and the sole
+    sink compensated, step-aligned ZMP RMS <= 0.8 cm per axis and the CoM not worse."""
+    runs = {}
+    for both in (False, True):
+        scenario = Scenario()
+        scenario.planner.multibody_compensation = both
+        scenario.robot.sole_sink_compensation = both
+        runs[both] = run_walk(scenario, tmp_path / f"both_{both}", replay=False)
+    assert runs[True]["steps_completed"] == 10 and not runs[True]["fell"]
+    aligned = np.asarray(runs[True]["zmp_rms_error_step_aligned_m"])
+    assert np.all(aligned <= 0.008)  # measured 0.66, 0.66 cm
+    assert np.all(aligned < np.asarray(runs[False]["zmp_rms_error_step_aligned_m"]))
+    assert np.all(np.asarray(runs[True]["com_rms_error_m"])
+                  <= np.asarray(runs[False]["com_rms_error_m"]))
