@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from drake_walk.errors import SimulationFailed
+from drake_walk.plant import make_simulator
 from drake_walk.scenario import Scenario
 
 
@@ -55,10 +55,8 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
     runs before the simulation starts (e.g. to perturb the plant's parameters). The
     wall time counts AdvanceTo only.
     """
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
+    simulator = make_simulator(diagram, plant, initial_q, scenario)
     root = simulator.get_mutable_context()
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(root), initial_q)
     if setup is not None:
         setup(root)
     if monitor is not None:
@@ -75,6 +73,12 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
+    return collect_run(loggers, root, wall)
+
+
+def collect_run(loggers: dict, root, wall: float) -> SimulationRun:
+    """What the loggers recorded in the root context `root`, cut to the shortest log
+    (a logger may have sampled once more at the end), and the run's times."""
     signals = {}
     times = None
     for name, logger in loggers.items():

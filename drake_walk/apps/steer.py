@@ -11,13 +11,13 @@ import sys
 import time
 
 from pydrake.geometry import StartMeshcat
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from drake_walk.analysis import save_log, write_report
 from drake_walk.apps.commanded_walk import commanded_log, step_limits
-from drake_walk.apps.simulation import SimulationRun, write_replay
+from drake_walk.apps.simulation import collect_run, write_replay
 from drake_walk.apps.walk import build_walk_diagram, fall_monitor, walk_log
 from drake_walk.output import atomic_output_dir
+from drake_walk.plant import make_simulator
 from drake_walk.scenario import Scenario
 from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 
@@ -49,11 +49,9 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
     (a test sets the sliders there)."""
     meshcat = meshcat if meshcat is not None else StartMeshcat()
     walk, command = build_steer_diagram(scenario, meshcat)
-    simulator = Simulator(walk.diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
+    simulator = make_simulator(walk.diagram, walk.plant, walk.initial_q, scenario)
     simulator.set_target_realtime_rate(realtime_rate)
     root = simulator.get_mutable_context()
-    walk.plant.SetPositions(walk.plant.GetMyMutableContextFromRoot(root), walk.initial_q)
     simulator.set_monitor(fall_monitor(walk))
     print(f"steer: open {meshcat.web_url()} ; arrows go and turn, A / D step sideways, "
           f"Space stops" + ("" if duration else "; Ctrl-C ends the run"), file=sys.stderr)
@@ -80,7 +78,7 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
     if out_dir is None:
         return None
     meshcat.PublishRecording()
-    run = _collect(walk.loggers, root, wall)
+    run = collect_run(walk.loggers, root, wall)
     # The run lasted as long as asked (or until Ctrl-C): only a fall ends it early.
     walk.duration = duration if (fell and duration) else run.sim_time_s
     log = walk_log(walk, run, scenario, feedforward_only=False)
@@ -90,18 +88,3 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
         metrics = write_report(log, staging)
         write_replay(meshcat, staging / "replay.html")
     return metrics
-
-
-def _collect(loggers: dict, root, wall: float) -> SimulationRun:
-    signals, times = {}, None
-    for name, logger in loggers.items():
-        log = logger.FindLog(root)
-        signals[name] = log.data().T.copy()
-        if times is None or len(log.sample_times()) < len(times):
-            times = log.sample_times().copy()
-    n = len(times)
-    return SimulationRun(times=times, signals={k: v[:n] for k, v in signals.items()},
-                         sim_time_s=float(root.get_time()), wall_time_s=wall)
-
-
-__all__ = ["build_steer_diagram", "run_steer"]

@@ -21,12 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.multibody.tree import ModelInstanceIndex
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_walk.plant import add_simulated_robot
+from drake_walk.plant import add_simulated_robot, make_simulator
 from drake_walk.scenario import Scenario
 
 
@@ -53,14 +52,6 @@ def actuated_model_instance(plant) -> ModelInstanceIndex:
 def _floating_base(plant):
     (index,) = plant.GetFloatingBaseBodies()
     return plant.get_body(index)
-
-
-def _simulator(diagram, plant, initial_q, scenario: Scenario) -> Simulator:
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
-                       initial_q)
-    return simulator
 
 
 class _StepSampler:
@@ -94,7 +85,7 @@ class _StepSampler:
 def _sampled_run(diagram, plant, initial_q, duration: float, scenario: Scenario,
                  setup=None) -> PlantInputRecording:
     step = plant.time_step()
-    simulator = _simulator(diagram, plant, initial_q, scenario)
+    simulator = make_simulator(diagram, plant, initial_q, scenario)
     if setup is not None:
         setup(simulator.get_mutable_context())
     sampler = _StepSampler(plant, step)

@@ -39,9 +39,7 @@ import os
 import time
 
 import numpy as np
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
+from pydrake.systems.analysis import Simulator
 
 from drake_walk.apps.dance import build_dance_diagram
 from drake_walk.apps.walk import build_walk_diagram
@@ -59,8 +57,7 @@ from drake_walk.bench.plant_replay import (
     replay_deviation,
 )
 from drake_walk.bench.tick_profile import run_tick_profile
-from drake_walk.plant import add_simulated_robot
-from drake_walk.robots import make_robot_plant, nominal_posture
+from drake_walk.plant import build_standing_plant, make_simulator
 from drake_walk.scenario import Scenario
 
 RATIO_TARGET = 0.6
@@ -76,21 +73,9 @@ CHUNK = 0.1
 
 def build_plant_only(scenario: Scenario):
     """(diagram, plant, initial_q): the simulated robot with its servos holding the
-    nominal posture."""
-    description = scenario.robot_description()
-    builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, scenario, description)
-    sim.plant.set_name("plant")
-    _, model = make_robot_plant(description)
-    q0 = nominal_posture(model, scenario.gait.com_height, scenario.gait.half_step_width)
-    actuated = sim.actuated_v_indices()
-    # Revolute joints: a joint's position index is its velocity index + 1 (quaternion).
-    desired = np.concatenate([q0[actuated + 1], np.zeros(len(actuated))])
-    source = builder.AddNamedSystem("nominal_posture", ConstantVectorSource(desired))
-    builder.Connect(source.get_output_port(), sim.desired_state_input())
-    diagram = builder.Build()
-    diagram.set_name("plant_only")
-    return diagram, sim.plant, q0
+    nominal posture (`drake_walk.plant.build_standing_plant`)."""
+    standing = build_standing_plant(scenario)
+    return standing.diagram, standing.sim.plant, standing.initial_q
 
 
 def _reason(error: Exception) -> str:
@@ -119,10 +104,7 @@ def build_stand_in(scenario: Scenario, reason: str) -> dict:
 
 
 def _simulator(diagram, plant, q0, scenario: Scenario) -> Simulator:
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
-                       q0)
+    simulator = make_simulator(diagram, plant, q0, scenario)
     simulator.Initialize()
     return simulator
 

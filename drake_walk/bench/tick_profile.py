@@ -29,8 +29,9 @@ import time
 
 import numpy as np
 
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import LeafSystem
+
+from drake_walk.plant import make_simulator
 
 _CATEGORIES = ("drake", "numpy", "python")
 
@@ -137,10 +138,7 @@ def event_bias(repeats: int = 20000) -> float:
 def run_tick_profile(diagram, plant, initial_q, duration: float, scenario) -> dict:
     """Simulates `duration` s of `diagram` under the tracer; per-system costs per
     control tick [us], split into Drake, numpy and Python, and the run's wall time."""
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
-                       initial_q)
+    simulator = make_simulator(diagram, plant, initial_q, scenario)
     simulator.Initialize()
     bias = event_bias()
     tracer = _Tracer()

@@ -1,11 +1,14 @@
 """Plant: the simulated robot, a MultibodyPlant on the ground with joint servos.
 
 - `simulated_robot`: `add_simulated_robot(builder, scenario, description)` ->
-  `SimulatedRobot` (the plant, its SceneGraph and the robot's handles), `add_ground`.
+  `SimulatedRobot` (the plant, its SceneGraph and the robot's handles), `add_ground`,
+  `make_simulator` (a Simulator under the scenario's config, the plant at a posture).
 - `servo_command_hold`: `add_servo_command_hold`, the resolver's joint commands to the
   servos through a first-order hold (C++ primitives).
 - `servo_feedforward`: `ServoFeedforward`, the servos' static torque for gravity and
   the planned ground reaction.
+- `standing`: `build_standing_plant` -> `StandingPlant`, the robot alone, its servos
+  holding the nominal posture.
 - `sole_sink`: `measure_sole_sink`, how deep a sole sinks into the ground under the
   robot's weight (what the resolver's sole-sink compensation commands).
 """
@@ -18,9 +21,12 @@ from drake_walk.plant.simulated_robot import (
     SimulatedRobot,
     add_ground,
     add_simulated_robot,
+    make_simulator,
 )
+from drake_walk.plant.standing import StandingPlant, build_standing_plant
 
 __all__ = [
     "add_servo_command_hold", "ServoFeedforward", "load_share_left", "GROUND_FRICTION",
-    "SimulatedRobot", "add_ground", "add_simulated_robot", "measure_sole_sink",
+    "SimulatedRobot", "add_ground", "add_simulated_robot", "make_simulator",
+    "measure_sole_sink", "StandingPlant", "build_standing_plant",
 ]

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.robots import (
@@ -103,3 +104,14 @@ def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
             gains = PdControllerGains(p=servos.held_kp, d=servos.held_kd)
         actuator.set_controller_gains(gains)
     return SimulatedRobot(plant=plant, scene_graph=scene_graph, robot=robot)
+
+
+def make_simulator(diagram, plant, initial_q: np.ndarray, scenario: Scenario) -> Simulator:
+    """A Simulator of `diagram` under the scenario's SimulatorConfig, the plant at
+    `initial_q` (at rest); not yet initialized (a caller may set up the context or a
+    monitor first)."""
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
+                       initial_q)
+    return simulator

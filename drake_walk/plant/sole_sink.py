@@ -13,14 +13,10 @@ plant, once per robot and plant configuration.
 
 import copy
 
-import numpy as np
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource
-
 from drake_walk.perturbations import GroundConfig
-from drake_walk.plant.simulated_robot import add_simulated_robot
-from drake_walk.robots import description_yaml, make_robot_plant, nominal_posture
+from drake_walk.plant.simulated_robot import make_simulator
+from drake_walk.plant.standing import build_standing_plant
+from drake_walk.robots import RobotDescription, description_yaml
 from drake_walk.scenario import Scenario
 
 # Long enough for the standing robot's contact transient to die out (it settles within
@@ -40,31 +36,22 @@ def measure_sole_sink(scenario: Scenario, settle_time: float = SETTLE_TIME) -> f
            scenario.gait.com_height, scenario.gait.half_step_width,
            scenario.ground.friction, float(settle_time))
     if key not in _MEASURED:
-        _MEASURED[key] = _measured(scenario, settle_time)
+        _MEASURED[key] = _measured(scenario, description, settle_time)
     return _MEASURED[key]
 
 
 _MEASURED = {}  # measure_sole_sink's key -> depth [m]: one settling run per process
 
 
-def _measured(scenario: Scenario, settle_time: float) -> float:
+def _measured(scenario: Scenario, description: RobotDescription,
+              settle_time: float) -> float:
     flat = copy.copy(scenario)
     flat.ground = GroundConfig(friction=scenario.ground.friction)
-    description = flat.robot_description()
-    builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, flat, description)
-    _, model = make_robot_plant(description)
-    q0 = nominal_posture(model, flat.gait.com_height, flat.gait.half_step_width)
-    actuated = sim.actuated_v_indices()
-    # Revolute joints: a joint's position index is its velocity index + 1 (quaternion).
-    desired = np.concatenate([q0[actuated + 1], np.zeros(len(actuated))])
-    source = builder.AddSystem(ConstantVectorSource(desired))
-    builder.Connect(source.get_output_port(), sim.desired_state_input())
-    diagram = builder.Build()
-    simulator = Simulator(diagram)
-    plant_context = sim.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-    sim.plant.SetPositions(plant_context, q0)
+    standing = build_standing_plant(flat, description)
+    plant = standing.sim.plant
+    simulator = make_simulator(standing.diagram, plant, standing.initial_q, flat)
     simulator.AdvanceTo(settle_time)
+    plant_context = plant.GetMyContextFromRoot(simulator.get_context())
     heights = [frame.CalcPoseInWorld(plant_context).translation()[2]
-               for frame in sim.robot.sole_frames()]
+               for frame in standing.sim.robot.sole_frames()]
     return float(max(0.0, -sum(heights)))
