@@ -8,37 +8,12 @@ the measured q gives it, p_S = X_WS(q)^-1 p_WCoM(q), and the anchored CoM is
 X_anchor p_S. Equal to the reference up to round-off (tests/test_fast_blocks.py).
 """
 
-from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform
-from pydrake.systems.framework import LeafSystem
+from drake_walk.systems.com_estimator import ComEstimator
 
 
-class FastComEstimator(LeafSystem):
-    """ComEstimator's ports and output (see there), with one forward kinematics.
-
-    .. pydrake_system::
-
-        name: ComEstimator
-        input_ports:
-        - plant_state      # the simulated plant's state (q; v); joints are read
-        - base_sole_pose   # RigidTransform of the base sole in world
-        - base_limb        # 0 the first (left) leg, 1 the second (right) leg
-        output_ports:
-        - com_measured     # [m], (x, y, z) in world
-    """
-
-    def __init__(self, robot, plant_num_positions: int, plant_num_velocities: int):
-        super().__init__()
-        self._plant = robot.plant
-        self._context = self._plant.CreateDefaultContext()
-        self._sole_frames = robot.sole_frames()
-        self._state_port = self.DeclareVectorInputPort(
-            "plant_state", plant_num_positions + plant_num_velocities)
-        self._anchor_port = self.DeclareAbstractInputPort(
-            "base_sole_pose", AbstractValue.Make(RigidTransform()))
-        self._base_port = self.DeclareVectorInputPort("base_limb", 1)
-        self._nq = plant_num_positions
-        self.DeclareVectorOutputPort("com_measured", 3, self._calc_com)
+class FastComEstimator(ComEstimator):
+    """ComEstimator's constructor and ports (see its docstring), with one forward
+    kinematics for the estimate."""
 
     def _calc_com(self, context, output):
         plant, model = self._plant, self._context

@@ -15,7 +15,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE
+from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE, require_point_contacts
 
 _NAN2 = (math.nan, math.nan)
 
@@ -67,10 +67,7 @@ class FastZmpEstimator(LeafSystem):
 
     def _calc_estimate(self, context, value):
         results = self._contact_port.Eval(context)
-        if results.num_hydroelastic_contacts() > 0:
-            raise RuntimeError(
-                "ZmpEstimator reads point contacts only: use plant.contact_model "
-                "'point' (the soles are point-contact spheres)")
+        require_point_contacts(results)
         foot_of = self._foot_of
         # Per foot: F_z, M_x, M_y about the world origin.
         sums = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]

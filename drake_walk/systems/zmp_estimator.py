@@ -35,6 +35,15 @@ def zmp_on_ground(points: np.ndarray, forces: np.ndarray,
     return np.array([-moment_y, moment_x]) / total_force[2], float(total_force[2])
 
 
+def require_point_contacts(results: ContactResults) -> None:
+    """RuntimeError if `results` hold hydroelastic contacts: the estimators read point
+    contacts only."""
+    if results.num_hydroelastic_contacts() > 0:
+        raise RuntimeError(
+            "ZmpEstimator reads point contacts only: use plant.contact_model "
+            "'point' (the soles are point-contact spheres)")
+
+
 class ZmpEstimator(LeafSystem):
     """The measured ZMP from the soles' contact forces, per foot and for both.
 
@@ -92,10 +101,7 @@ class ZmpEstimator(LeafSystem):
 
     def _calc_estimate(self, context, value):
         results = self._contact_port.Eval(context)
-        if results.num_hydroelastic_contacts() > 0:
-            raise RuntimeError(
-                "ZmpEstimator reads point contacts only: use plant.contact_model "
-                "'point' (the soles are point-contact spheres)")
+        require_point_contacts(results)
         points, forces = [[], []], [[], []]
         count = results.num_point_pair_contacts()
         offsets = self._force_offsets(context, count)
