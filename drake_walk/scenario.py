@@ -360,11 +360,7 @@ class Scenario:
             raise InputError(
                 f"log_period = {self.log_period!r}: must be in (0, {MAX_LOG_PERIOD}] s "
                 f"(the metrics need several samples per step)")
-        if self.planner.multibody_compensation and self.walk.commands:
-            raise InputError(
-                "planner.multibody_compensation = True with walk.commands: a steered walk "
-                "is planned online, step by step, and the compensation needs the whole "
-                "plan; set it false (robot.sole_sink_compensation works with commands)")
+        self.check_plan_compensation(steered=bool(self.walk.commands))
         check_plant_config(self.plant)
         check_simulator_config(self.simulator)
         loops = [(f"resolver.{f.name}", getattr(self.resolver, f.name))
@@ -379,6 +375,16 @@ class Scenario:
                     f"{gain * self.control_period:.3g} >= {MAX_GAIN_TIMES_PERIOD:g}); "
                     f"lower the gain below {MAX_GAIN_TIMES_PERIOD / self.control_period:.4g}"
                     f" 1/s or the period below {MAX_GAIN_TIMES_PERIOD / gain:.4g} s")
+
+    def check_plan_compensation(self, steered: bool) -> None:
+        """InputError if planner.multibody_compensation is asked of a steered walk
+        (walk.commands or a live command source): it is planned online, step by step,
+        and the compensation needs the whole plan."""
+        if self.planner.multibody_compensation and steered:
+            raise InputError(
+                "planner.multibody_compensation = True with a steered walk (walk.commands "
+                "or steer): it is planned online, step by step, and the compensation needs "
+                "the whole plan; set it false (robot.sole_sink_compensation works there)")
 
     def servo_gains(self) -> ServoGains:
         """The joint servo gains: robot.servos, or the robot description's."""

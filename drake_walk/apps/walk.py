@@ -28,7 +28,6 @@ from drake_walk.apps.simulation import (
     write_diagram_graph,
     write_replay,
 )
-from drake_walk.errors import InputError
 from drake_walk.gait import (
     FootstepPlan,
     Side,
@@ -104,11 +103,9 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     gait = scenario.gait
     builder = DiagramBuilder()
     commanded = None
-    if walk_command_source is not None and scenario.planner.multibody_compensation:
-        raise InputError("planner.multibody_compensation = True: a steered walk is "
-                         "planned online, step by step, and the compensation needs the "
-                         "whole plan; set it false")
-    if scenario.walk.commands or walk_command_source is not None:
+    steered = bool(scenario.walk.commands) or walk_command_source is not None
+    scenario.check_plan_compensation(steered)
+    if steered:
         # One online planner stands in for the three fixed-plan planners (issue 11).
         commanded = add_commanded_planner(builder, scenario, walk_command_source)
         footsteps, plan = commanded.footsteps, commanded.plan
