@@ -149,6 +149,9 @@ def walk_metrics(log: dict, description) -> dict:
         if np.hypot(*(soles[int(side)][after, :2] - (x, y))) > FOOTSTEP_TOLERANCE:
             break
         completed += 1
+    # From the second sample: at t = 0 no plant step has started or been measured.
+    step_start = (log["zmp_desired_step_start"][1:] if "zmp_desired_step_start" in log
+                  else None)
     metrics = {
         "steps_planned": int(len(touchdowns)),
         "steps_completed": completed,
@@ -158,15 +161,12 @@ def walk_metrics(log: dict, description) -> dict:
         "zmp_rms_error_m": _rms(zmp_desired - zmp),
         # The same against the desired ZMP at the start of the plant step whose contact
         # forces the measured ZMP is (older logs lack it).
-        # (From the second sample: at t = 0 no step has started or been measured.)
         "zmp_rms_error_step_aligned_m": (
-            _rms(log["zmp_desired_step_start"][1:] - zmp[1:])
-            if "zmp_desired_step_start" in log else None),
+            _rms(step_start - zmp[1:]) if step_start is not None else None),
         # zmp_rms_error_m of a robot whose ZMP is the desired one exactly, one plant step
         # late (as the measured one must be): the least the same-instant figure can be.
         "zmp_rms_error_same_instant_floor_m": (
-            _rms(zmp_desired[1:] - log["zmp_desired_step_start"][1:])
-            if "zmp_desired_step_start" in log else None),
+            _rms(zmp_desired[1:] - step_start) if step_start is not None else None),
         "com_rms_error_m": _rms(com_desired[:, :2] - com[:, :2]),
         "zmp_max_error_m": np.nanmax(np.abs(zmp_desired - zmp), axis=0).tolist(),
         "com_max_error_m": np.abs(com_desired[:, :2] - com[:, :2]).max(axis=0).tolist(),
