@@ -8,6 +8,24 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
 
+def save_figure(fig, path) -> None:
+    """Writes `fig` to `path` (laid out, 120 dpi) and closes it."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def _finish_time_axes(fig, axes, title, path, legend_columns: int) -> None:
+    """Grid and legend on each of the stacked axes, time on the last, the title on the
+    first; then saved."""
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", ncol=legend_columns, fontsize=8)
+    axes[-1].set_xlabel("time [s]")
+    axes[0].set_title(title)
+    save_figure(fig, path)
+
+
 def plot_zmp_com_against_time(path, t, com_desired, zmp_desired, com_measured=None,
                               zmp_measured=None, title=""):
     """x and y of the ZMP and CoM against time, desired and (optionally) measured."""
@@ -22,13 +40,7 @@ def plot_zmp_com_against_time(path, t, com_desired, zmp_desired, com_measured=No
             ax.plot(t, com_measured[:, i], color="tab:blue", alpha=0.8,
                     label=f"$c_{axis_name}$")
         ax.set_ylabel(f"{axis_name} [m]")
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", ncol=4, fontsize=8)
-    axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish_time_axes(fig, axes, title, path, legend_columns=4)
 
 
 def sole_corners(x, y, yaw, sole_size):
@@ -74,9 +86,7 @@ def plot_top_view(path, footsteps, zmp, com, sole_sizes, zmp_measured=None,
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.32), fontsize=8, ncol=6,
               frameon=False)
     ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def plot_multibody_zmp_error(path, t, error_before, error_after, passes: int, title=""):
@@ -89,10 +99,4 @@ def plot_multibody_zmp_error(path, t, error_before, error_after, passes: int, ti
         ax.plot(t, 1000 * error_after[:, i], color="tab:blue", lw=0.8,
                 label=f"compensated ({passes} passes)")
         ax.set_ylabel(f"{axis_name} error [mm]")
-        ax.grid(True, alpha=0.3)
-        ax.legend(loc="upper left", ncol=2, fontsize=8)
-    axes[-1].set_xlabel("time [s]")
-    axes[0].set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish_time_axes(fig, axes, title, path, legend_columns=2)

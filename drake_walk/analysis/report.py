@@ -18,7 +18,10 @@ import yaml  # noqa: E402
 from pydrake.common.yaml import yaml_load  # noqa: E402
 
 from drake_walk.analysis.log_schema import check_log  # noqa: E402
-from drake_walk.analysis.plots import plot_zmp_com_against_time  # noqa: E402
+from drake_walk.analysis.plots import (  # noqa: E402
+    plot_zmp_com_against_time,
+    save_figure,
+)
 from drake_walk.analysis.strict_json import dumps, non_finite_paths  # noqa: E402
 from drake_walk.analysis.walk_metrics import (  # noqa: E402
     BODY_CENTER_HEIGHT_TOLERANCE,
@@ -215,9 +218,7 @@ def plot_arm_joints(path, log: dict) -> None:
         ax.legend(fontsize=7, ncol=3, loc="upper right")
     axes[-1].set_xlabel("time [s] (dashed: commanded, solid: measured)")
     axes[0].set_title("Arm joint trajectories while dancing (cf. paper Fig. 5)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def write_plots(log: dict, folder: Path) -> None:

@@ -20,6 +20,7 @@ from pydrake.systems.primitives import LogVectorOutput, Sine, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_walk.analysis import strict_json
+from drake_walk.analysis.plots import save_figure
 from drake_walk.control.gains import (
     error_dynamics_eigenvalues,
     exactly_stable,
@@ -398,9 +399,7 @@ def _plot_errors(path, run, baseline, title):
     axes[0].legend(loc="upper right", fontsize=8)
     axes[1].set_xlabel("time [s]")
     axes[0].set_title(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def _plot_lyapunov(path, t, V, positive_definite, title):
@@ -417,9 +416,7 @@ def _plot_lyapunov(path, t, V, positive_definite, title):
     ax.set_ylabel("V of Eq. (37) [m^2/s^2]")
     ax.set_title(title, fontsize=9)
     ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def run_iss(k_p, k_c, axis="x", disturbance=0.01, out_dir="iss", duration=10.0,
@@ -666,6 +663,4 @@ def _plot_map(path, summary, k_p_range, k_c_range):
     ax.set_title("Gain regions: green exact (0 < k_p < k_c), blue Eq. (32)/Remark 1, "
                  "orange Eq. (38) proof", fontsize=8)
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
