@@ -28,20 +28,8 @@ def _zmp(force_z: float, moment_x: float, moment_y: float, min_normal_force: flo
 
 
 class FastZmpEstimator(LeafSystem):
-    """ZmpEstimator's ports and outputs (see there), computed with scalar sums.
-
-    .. pydrake_system::
-
-        name: ZmpEstimator
-        input_ports:
-        - contact_results         # the plant's ContactResults
-        output_ports:
-        - zmp_measured            # [m], (x, y) of both feet together; NaN if unloaded
-        - zmp_valid               # 1 when the feet carry >= MIN_NORMAL_FORCE, else 0
-        - left_cop                # [m], center of pressure under the left sole
-        - right_cop               # [m], under the right sole
-        - foot_normal_forces      # [N], (left, right)
-    """
+    """ZmpEstimator's ports and outputs (see its docstring), computed with scalar
+    sums."""
 
     def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE):
         super().__init__()
