@@ -57,6 +57,11 @@ class ControllerConfig:
     # Run gains outside the simplified model's exact stability region 0 < k_p < k_c
     # (refused by default): for gain maps that test that region on the robot.
     allow_unstable_gains: bool = False
+    # Foot force difference control (drake_walk.control.foot_force_difference): the
+    # soles' height difference fed back from the measured foot forces to the planned
+    # load share, [m/(N s)] (0: off) and its leak time constant [s].
+    foot_force_difference_gain: float = 0.0
+    foot_force_difference_time_constant: float = 0.1
 
     def validate(self, com_height: float | None = None) -> None:
         """With `com_height` [m], the gains must also make the error dynamics stable
@@ -72,6 +77,14 @@ class ControllerConfig:
         if not (math.isfinite(tau) and tau >= 0):
             raise InputError(f"controller.zmp_filter_time_constant = {tau!r}: must be "
                              f">= 0 s")
+        gain = self.foot_force_difference_gain
+        if not (math.isfinite(gain) and gain >= 0):
+            raise InputError(f"controller.foot_force_difference_gain = {gain!r}: must be "
+                             f">= 0 m/(N s) (0: off)")
+        tau = self.foot_force_difference_time_constant
+        if not (math.isfinite(tau) and tau > 0):
+            raise InputError(f"controller.foot_force_difference_time_constant = {tau!r}: "
+                             f"must be > 0 s")
         if com_height is None or self.allow_unstable_gains:
             return
         omega_n = natural_frequency(com_height)
@@ -282,6 +295,10 @@ class RobotConfig:
     # run, drake_walk.plant.measure_sole_sink): the swing foot lands when planned and
     # double support shares the load as planned.
     sole_sink_compensation: bool = False
+    # Read the robot's IMU (the body orientation against gravity) for the stance sole's
+    # tilt on the compliant ground: the CoM estimate and the swing foot's target allow
+    # for it (drake_walk.kinematics.sole_tilt), so the swing foot lands when planned.
+    sole_tilt_compensation: bool = False
 
 
 def _default_plant_config() -> MultibodyPlantConfig:

@@ -1,11 +1,14 @@
-"""The closed-loop walk on each bundled robot with and without the two compensations of
-issue 14: the multibody ZMP compensation of the plan (planner.multibody_compensation)
-and the sole-sink compensation of the resolver (robot.sole_sink_compensation).
+"""The closed-loop walk on each bundled robot with and without the compensations of
+issue 14: the multibody ZMP compensation of the plan (planner.multibody_compensation),
+and three for the compliant ground: the sole-sink compensation of the resolver
+(robot.sole_sink_compensation), the stance sole's tilt read from the IMU
+(robot.sole_tilt_compensation) and the foot force difference control
+(controller.foot_force_difference_gain).
 
     python scripts/compensation_table.py --out DIR [--robots humanoid g1 ...]
                                          [--workers N] [--quick]
 
-Runs the 10-step walk of each robot's gait with the paper's gains in the four
+Runs the 10-step walk of each robot's gait with the paper's gains in the six
 combinations (DIR/<robot>-<combination>/, each a `drake-walk walk` output folder) and
 prints the Markdown table of the README: ZMP RMS error compared at the same instant
 (zmp_rms_error_m) and at the plant step's start (zmp_rms_error_step_aligned_m), CoM RMS
@@ -21,19 +24,28 @@ from drake_walk.apps.walk import run_walk
 from drake_walk.robots import bundled_robots
 from drake_walk.scenario import default_scenario
 
-COMBINATIONS = {  # name -> (multibody_compensation, sole_sink_compensation)
-    "neither": (False, False),
-    "multibody": (True, False),
-    "sole sink": (False, True),
-    "both": (True, True),
+# name -> (multibody_compensation, sole_sink_compensation, sole_tilt_compensation,
+#          foot force difference control)
+COMBINATIONS = {
+    "neither": (False, False, False, False),
+    "multibody": (True, False, False, False),
+    "sole sink": (False, True, False, False),
+    "multibody + sole sink": (True, True, False, False),
+    "ground (sink, tilt, force)": (False, True, True, True),
+    "all": (True, True, True, True),
 }
+FOOT_FORCE_DIFFERENCE_GAIN = 1e-4  # [m/(N s)], when the force control is on
 
 
 def run_one(robot: str, combination: str, out: Path, steps: int | None = None) -> dict:
     scenario = default_scenario(robot)  # the robot's own gait and servo gains
-    scenario.planner.multibody_compensation, scenario.robot.sole_sink_compensation = (
-        COMBINATIONS[combination])
-    folder = out / f"{robot}-{combination.replace(' ', '_')}"
+    multibody, sink, tilt, force = COMBINATIONS[combination]
+    scenario.planner.multibody_compensation = multibody
+    scenario.robot.sole_sink_compensation = sink
+    scenario.robot.sole_tilt_compensation = tilt
+    scenario.controller.foot_force_difference_gain = (
+        FOOT_FORCE_DIFFERENCE_GAIN if force else 0.0)
+    folder = out / f"{robot}-{combination.split(' (')[0].replace(' + ', '_').replace(' ', '_')}"
     if not (folder / "metrics.json").exists():
         run_walk(scenario, folder, steps=steps, replay=False)
     return json.loads((folder / "metrics.json").read_text())

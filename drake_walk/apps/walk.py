@@ -137,12 +137,15 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         initial_base=int(first_support), gains=scenario.resolver,
         actuated_v_indices=sim.actuated_v_indices(),
         sole_sink=measure_sole_sink(scenario) if scenario.robot.sole_sink_compensation
-        else 0.0))
+        else 0.0, sole_tilt=scenario.robot.sole_tilt_compensation,
+        foot_force_gain=gains.foot_force_difference_gain,
+        foot_force_time_constant=gains.foot_force_difference_time_constant))
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
     com_estimator = builder.AddNamedSystem("com_estimator", blocks.com_estimator(
-        model, plant.num_positions(), plant.num_velocities()))
+        model, plant.num_positions(), plant.num_velocities(),
+        sole_tilt=scenario.robot.sole_tilt_compensation))
     feet = sim.robot.foot_body_names()
     sensors = scenario.sensors
     zmp_estimator = builder.AddNamedSystem("zmp_estimator", blocks.zmp_estimator(
@@ -152,6 +155,10 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
     # through the same filter so the controller compares like with like: its ZMP term
     # acts on the filtered error and perfect tracking leaves no lag-induced error.
+    for port, source in (("base_sole_tilt", com_estimator),
+                         ("foot_normal_forces", zmp_estimator)):
+        if resolver.HasInputPort(port):
+            builder.Connect(source.GetOutputPort(port), resolver.GetInputPort(port))
     zmp_filters = {
         name: builder.AddNamedSystem(f"{name}_filter", blocks.zmp_filter(
             f"{name}_filter", gains.zmp_filter_time_constant, scenario.control_period,

@@ -16,11 +16,9 @@ class FastComEstimator(ComEstimator):
     kinematics for the estimate."""
 
     def _calc_com(self, context, output):
-        plant, model = self._plant, self._context
-        plant.SetPositions(model, self._state_port.Eval(context)[:self._nq])
-        com = plant.CalcCenterOfMassPositionInWorld(model)
-        base = int(round(self._base_port.Eval(context)[0]))
-        X_WS = self._sole_frames[base].CalcPoseInWorld(model).GetAsMatrix34()
+        base = self._set_measured(context)
+        com = self._plant.CalcCenterOfMassPositionInWorld(self._context)
+        X_WS = self._sole_frames[base].CalcPoseInWorld(self._context).GetAsMatrix34()
         com_in_sole = X_WS[:, :3].T @ (com - X_WS[:, 3])
-        X_anchor = self._anchor_port.Eval(context).GetAsMatrix34()
+        X_anchor = self._anchor(context, base).GetAsMatrix34()
         output.SetFromVector(X_anchor[:, :3] @ com_in_sole + X_anchor[:, 3])

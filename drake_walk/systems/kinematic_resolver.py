@@ -15,12 +15,14 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from drake_walk.control.foot_force_difference import height_difference_update
 from drake_walk.gait.footsteps import SupportPhase
 from drake_walk.gait.load_share import load_share_left
 from drake_walk.kinematics.com_jacobian import contiguous_index
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.kinematics.rotations import rotation_error_fast
+from drake_walk.kinematics.sole_tilt import held_tilt, target_for_tilted_base
 
 
 class KinematicResolver(LeafSystem):
@@ -37,6 +39,17 @@ class KinematicResolver(LeafSystem):
     robot, so the swing foot lands when planned and double support shares the load as
     planned (issue 14).
 
+    With `sole_tilt` the other sole's target allows for the base sole's measured tilt
+    (`base_sole_tilt`, from ComEstimator's IMU): in single support the swing target is
+    rotated back about the anchor by the tilt (`kinematics.sole_tilt`), so the real
+    swing foot lands where and when planned although the loaded sole rolls on the
+    compliant ground; in double support the tilt held from touchdown shrinks with the
+    base sole's planned load (`held_tilt`).
+
+    With `foot_force_gain` > 0 the soles' height difference is fed back from the
+    measured normal forces (`foot_normal_forces`) to the planned load share
+    (`control.foot_force_difference`, time constant `foot_force_time_constant`).
+
     .. pydrake_system::
 
         name: KinematicResolver
@@ -52,7 +65,9 @@ class KinematicResolver(LeafSystem):
         - support_phase                 # 0 double, 1 left, 2 right
         - hand_pose_desired             # (with a hand task) RigidTransform, world
         - hand_velocity_desired         # (with a hand task) (omega; v), world
-        - zmp_desired                   # (with sole_sink > 0) [m], (x, y)
+        - zmp_desired                   # (with a sink, sole_tilt or a force gain) [m]
+        - base_sole_tilt                # (with sole_tilt) [rad], rotation vector
+        - foot_normal_forces            # (with foot_force_gain) [N], (left, right)
         output_ports:
         - q_desired                     # the commanded model's configuration (nq)
         - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
@@ -66,7 +81,9 @@ class KinematicResolver(LeafSystem):
     def __init__(self, robot, initial_q: np.ndarray, control_period: float,
                  com_height: float, initial_base: int = 1,
                  gains: ResolverGains | None = None, actuated_v_indices=None,
-                 hand_task_arm: int | None = None, sole_sink: float = 0.0):
+                 hand_task_arm: int | None = None, sole_sink: float = 0.0,
+                 sole_tilt: bool = False, foot_force_gain: float = 0.0,
+                 foot_force_time_constant: float = 0.1):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
@@ -75,9 +92,15 @@ class KinematicResolver(LeafSystem):
         (RigidTransform, world) and `hand_velocity_desired` ((omega; v), world) as an
         end-point motion, and its arm_positions/velocities_desired become the
         null-space pull of a redundant arm (the foot gains feed the hand's error
-        back). `sole_sink` [m] (class docstring)."""
+        back). `sole_sink` [m], `sole_tilt`, `foot_force_gain` [m/(N s)] and
+        `foot_force_time_constant` [s]: class docstring."""
         super().__init__()
         self._sole_sink = float(sole_sink)
+        self._sole_tilt = bool(sole_tilt)
+        self._force_gain = float(foot_force_gain)
+        self._force_time_constant = float(foot_force_time_constant)
+        # The planned load share: the sink, the force feedback and the held tilt use it.
+        self._shares_load = self._sole_sink > 0 or self._force_gain > 0 or self._sole_tilt
         self._plant = robot.plant
         self._context = self._plant.CreateDefaultContext()
         self._dt = control_period
@@ -119,6 +142,11 @@ class KinematicResolver(LeafSystem):
         self._anchor_index = self.DeclareDiscreteState(_pose_to_vector(anchor))
         self._damping_index = self.DeclareDiscreteState(1)
         self._update_time_index = self.DeclareDiscreteState(1)
+        if self._force_gain > 0:
+            self._height_difference_index = self.DeclareDiscreteState(1)  # [m]
+        if self._sole_tilt:
+            # (tilt at touchdown [rad] (3), the base's planned share then; 0: not yet)
+            self._held_tilt_index = self.DeclareDiscreteState(4)
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
 
         self._com_port = self.DeclareVectorInputPort("com_velocity_command", 2)
@@ -134,8 +162,12 @@ class KinematicResolver(LeafSystem):
         self._arm_v_port = self.DeclareVectorInputPort("arm_velocities_desired",
                                                        len(arm_q))
         self._support_port = self.DeclareVectorInputPort("support_phase", 1)
-        if self._sole_sink > 0:
+        if self._shares_load:
             self._zmp_port = self.DeclareVectorInputPort("zmp_desired", 2)
+        if self._sole_tilt:
+            self._tilt_port = self.DeclareVectorInputPort("base_sole_tilt", 3)
+        if self._force_gain > 0:
+            self._forces_port = self.DeclareVectorInputPort("foot_normal_forces", 2)
         if self._hand_task:
             self._hand_pose_port = self.DeclareAbstractInputPort(
                 "hand_pose_desired", AbstractValue.Make(RigidTransform()))
@@ -196,9 +228,10 @@ class KinematicResolver(LeafSystem):
             anchor_vector = _pose_to_vector(kin.sole_pose[base])
         else:
             anchor_vector = context.get_discrete_state(self._anchor_index).value()
-        sinks = (0.0, 0.0)
-        if self._sole_sink > 0:
-            sinks = self._sinks(context, support)
+        sinks, share_left = (0.0, 0.0), 0.5
+        if self._shares_load:
+            share_left = self._share_left(context, support)
+            sinks = self._sinks(context, share_left, discrete_state)
             anchor_vector = anchor_vector.copy()
             # The anchor's height: every planned sole rests on z = 0 (gait.swing).
             anchor_vector[11] = -sinks[base]
@@ -217,6 +250,10 @@ class KinematicResolver(LeafSystem):
         if sinks[other] != 0.0:
             X_desired = X_desired.copy()
             X_desired[2, 3] -= sinks[other]
+        if self._sole_tilt:
+            X_desired = target_for_tilted_base(
+                X_desired, self._base_tilt(context, support, base, share_left,
+                                           discrete_state), anchor.translation())
         V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
         swing_velocity = self._swing_velocity
         swing_velocity[:3] = V_desired[3:] + gains.foot_position * (
@@ -250,18 +287,49 @@ class KinematicResolver(LeafSystem):
         write(self._servo_v_index, v[self._actuated_v])
         if base_changed:
             write(self._base_index, [float(base)])
-        if base_changed or self._sole_sink > 0:
+        if base_changed or self._shares_load:
             write(self._anchor_index, anchor_vector)
         write(self._damping_index, [max(kin.damping.values())])
         write(self._update_time_index, [context.get_time()])
 
-    def _sinks(self, context, support: int) -> tuple[float, float]:
-        """How far [m] below its planned height each sole is commanded: sole_sink times
-        its planned share of the weight."""
+    def _share_left(self, context, support: int) -> float:
+        """The left sole's planned share of the weight, from the desired ZMP."""
         left, right = (port.Eval(context).translation()[:2]
                        for port in self._sole_pose_ports)
-        share_left = load_share_left(self._zmp_port.Eval(context), left, right, support)
-        return self._sole_sink * share_left, self._sole_sink * (1.0 - share_left)
+        return load_share_left(self._zmp_port.Eval(context), left, right, support)
+
+    def _sinks(self, context, share_left: float, discrete_state) -> tuple[float, float]:
+        """How far [m] below its planned height each sole is commanded: sole_sink times
+        its planned share of the weight, less (left) or plus (right) half the height
+        difference of the force feedback, which this tick updates."""
+        sink_left = self._sole_sink * share_left
+        sink_right = self._sole_sink * (1.0 - share_left)
+        if self._force_gain > 0:
+            z = context.get_discrete_state(self._height_difference_index).value()[0]
+            force_left, force_right = self._forces_port.Eval(context).tolist()
+            z = height_difference_update(
+                z, share_left, force_left, force_right, self._force_gain,
+                self._force_time_constant, self._dt)
+            discrete_state.set_value(self._height_difference_index, [z])
+            sink_left -= 0.5 * z
+            sink_right += 0.5 * z
+        return sink_left, sink_right
+
+    def _base_tilt(self, context, support: int, base: int, share_left: float,
+                   discrete_state) -> np.ndarray:
+        """The base sole's tilt [rad] the other sole's target allows for: measured in
+        single support; in double support held from touchdown, shrinking with the base
+        sole's planned share (`held_tilt`)."""
+        if support != SupportPhase.DOUBLE:
+            tilt = self._tilt_port.Eval(context)
+            discrete_state.set_value(self._held_tilt_index, [*tilt, 0.0])
+            return tilt
+        held = context.get_discrete_state(self._held_tilt_index).value()
+        base_share = share_left if base == 0 else 1.0 - share_left
+        if held[3] == 0.0:  # the first tick of this double support
+            held = np.r_[held[:3], max(base_share, 1e-3)]
+            discrete_state.set_value(self._held_tilt_index, held)
+        return held_tilt(held[:3], base_share, held[3])
 
     def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
         """The anchor state as a RigidTransform, rebuilt only when it changes."""

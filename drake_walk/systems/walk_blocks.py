@@ -69,6 +69,7 @@ class WalkBlocks:
     def zmp_estimator(self, plant, sole_body_names):
         return (FastZmpEstimator if self.fast else ZmpEstimator)(plant, sole_body_names)
 
-    def com_estimator(self, robot, plant_num_positions: int, plant_num_velocities: int):
+    def com_estimator(self, robot, plant_num_positions: int, plant_num_velocities: int,
+                      sole_tilt: bool = False):
         return (FastComEstimator if self.fast else ComEstimator)(
-            robot, plant_num_positions, plant_num_velocities)
+            robot, plant_num_positions, plant_num_velocities, sole_tilt=sole_tilt)

@@ -1,0 +1,70 @@
+"""A stance sole's tilt on compliant ground, and the swing target that allows for it.
+
+The resolver's rigid model plants its base sole flat at its anchor. On the compliant
+contact of a real robot (or of the point-contact plant) the loaded sole rolls and
+pitches by a few milliradians whenever its centre of pressure is off its centre
+(2-6 mrad on G1's 5 cm wide sole, issue 14), and everything the model commands moves
+with it: a swing foot 0.16 m to the side lands ~1 mm lower than planned, so it
+touches the ground tens of milliseconds early. An IMU (the body orientation against
+gravity) composed with the joint encoders gives the sole's actual normal; these plain
+functions turn it into a tilt and move the model's targets so that the real foot goes
+where it was planned. Tilt only: yaw (which an IMU does not hold without drift) is left
+to the anchor.
+"""
+
+import math
+
+import numpy as np
+
+
+def tilt_vector(R_anchor: np.ndarray, up_in_sole: np.ndarray) -> np.ndarray:
+    """The base sole's tilt [rad]: the rotation vector (world frame, angle times axis)
+    of the smallest rotation by which the real sole is turned from its anchor R_anchor.
+
+    `up_in_sole` is the world's up direction in the measured sole frame, what an IMU
+    (gravity in the body frame) and the joint encoders (body to sole) tell without any
+    yaw: the row R_WS[2, :] of the measured sole orientation. The real sole is
+    R_tilt R_anchor with R_tilt the smallest rotation taking R_anchor up_in_sole to up.
+    """
+    v = np.asarray(R_anchor) @ np.asarray(up_in_sole, dtype=float)
+    axis = np.cross(v, (0.0, 0.0, 1.0))
+    sin_angle = float(np.linalg.norm(axis))
+    if sin_angle < 1e-15:
+        return np.zeros(3)
+    return axis * (math.atan2(sin_angle, float(v[2])) / sin_angle)
+
+
+def rotation_from_vector(theta: np.ndarray) -> np.ndarray:
+    """The rotation matrix of a rotation vector (Rodrigues' formula)."""
+    theta = np.asarray(theta, dtype=float)
+    angle = float(np.linalg.norm(theta))
+    if angle < 1e-15:
+        return np.eye(3)
+    kx, ky, kz = theta / angle
+    K = np.array([[0.0, -kz, ky], [kz, 0.0, -kx], [-ky, kx, 0.0]])
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
+
+
+def target_for_tilted_base(X_desired: np.ndarray, theta: np.ndarray,
+                           pivot: np.ndarray) -> np.ndarray:
+    """The pose (3 x 4 [R | p], world) the rigid model must give a limb so that the real
+    limb reaches X_desired while the real base sole is the model's tilted by `theta`
+    about `pivot` (the base sole's anchor): X_desired rotated by -theta about pivot."""
+    R_back = rotation_from_vector(theta).T
+    X = np.empty((3, 4))
+    X[:, :3] = R_back @ X_desired[:, :3]
+    X[:, 3] = pivot + R_back @ (X_desired[:, 3] - pivot)
+    return X
+
+
+def held_tilt(tilt_at_touchdown: np.ndarray, base_share: float,
+              base_share_at_touchdown: float) -> np.ndarray:
+    """The base sole's tilt [rad] assumed in a double support: the tilt it had when the
+    other foot touched down, shrinking with the base sole's planned share of the weight
+    (the tilt of a compliant contact is proportional to its load at a given centre of
+    pressure). The measured tilt is not used there: with both feet down, moving the
+    other sole's target with it would shift load that tilts the base sole further."""
+    if base_share_at_touchdown <= 0.0:
+        return np.zeros(3)
+    scale = min(max(base_share / base_share_at_touchdown, 0.0), 1.0)
+    return np.asarray(tilt_at_touchdown, dtype=float) * scale
