@@ -17,6 +17,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from drake_walk.apps.resolved_plan import resolve_plan
 from drake_walk.apps.simulation import connect_planned_limb_motions
 from drake_walk.gait import FootstepPlan, Side, ZmpComPlan, natural_frequency
 from drake_walk.gait.zmp_compensation import CompensationResult, compensate_multibody_zmp
@@ -56,20 +57,38 @@ def phase_boundaries(footsteps: FootstepPlan) -> np.ndarray:
 
 
 def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
-                   model: Robot | None = None, com_gain: float = COM_GAIN
-                   ) -> PlannedMotion:
+                   model: Robot | None = None, com_gain: float = COM_GAIN,
+                   simulator: bool = False) -> PlannedMotion:
     """The multibody motion of `plan` (a ZmpComPlan or a compensated one): the kinematic
     resolver fed the plan (module docstring), on a kinematic model of the scenario's
     robot.
 
     Samples are the resolver's configuration once per control period at the logger's
     times: the logger at t_k reads the state before the update at t_k, i.e. the
-    configuration integrated to t_k.
+    configuration integrated to t_k. By default the ticks run in a plain loop
+    (`drake_walk.apps.resolved_plan.resolve_plan`, the same q(t) to round-off, a
+    fraction of the cost); with `simulator` they run in the diagram of Drake systems
+    the walk uses (the reference the loop is tested against).
     """
     gait = scenario.gait
     if model is None:
         _, model = make_robot_plant(scenario.robot_description())
     q0 = nominal_posture(model, gait.com_height, gait.half_step_width)
+    if simulator:
+        t, q = _simulated_motion(scenario, footsteps, plan, model, q0, com_gain)
+    else:
+        t, q, _ = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
+                               gait.com_height, scenario.walk.step_height,
+                               scenario.resolver, com_gain)
+    v = velocities_from_positions(model.plant, t, q, phase_boundaries(footsteps))
+    return PlannedMotion(t=t, q=q, v=v)
+
+
+def _simulated_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
+                      model: Robot, q0: np.ndarray, com_gain: float):
+    """(t, q) of planned_motion from a Simulator of the planners, the controller and
+    the KinematicResolver."""
+    gait = scenario.gait
     dt = scenario.control_period
     builder = DiagramBuilder()
     zmp_planner = builder.AddSystem(FootstepZmpPlanner(plan))
@@ -101,35 +120,37 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
     log = logger.FindLog(simulator.get_context())
     sample_times = log.sample_times()
     keep = np.r_[True, np.diff(sample_times) > 0.5 * dt]  # one sample per time
-    t, q = sample_times[keep], log.data().T[keep]
-    v = velocities_from_positions(model.plant, t, q, phase_boundaries(footsteps))
-    return PlannedMotion(t=t, q=q, v=v)
+    return sample_times[keep], log.data().T[keep]
 
 
 def multibody_zmp_of_plan(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
-                          model: Robot | None = None, com_gain: float = COM_GAIN):
+                          model: Robot | None = None, com_gain: float = COM_GAIN,
+                          simulator: bool = False):
     """(t, multibody ZMP (N, 2) [m], the motion) of a plan: `planned_motion`, then the
     momentum ZMP of its samples (rates not differenced across phase boundaries)."""
     if model is None:
         _, model = make_robot_plant(scenario.robot_description())
-    motion = planned_motion(scenario, footsteps, plan, model=model, com_gain=com_gain)
+    motion = planned_motion(scenario, footsteps, plan, model=model, com_gain=com_gain,
+                            simulator=simulator)
     zmp = multibody_zmp_of_states(model.plant, motion.t, motion.q, motion.v,
                                   breaks=phase_boundaries(footsteps))
     return motion.t, zmp, motion
 
 
 def compensated_plan(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
-                     model: Robot | None = None, max_passes: int | None = None
-                     ) -> CompensationResult:
+                     model: Robot | None = None, max_passes: int | None = None,
+                     simulator: bool = False) -> CompensationResult:
     """`compensate_multibody_zmp` of `plan` with the multibody ZMP error of each
     candidate (`multibody_zmp_of_plan` minus its desired ZMP): a CompensationResult.
-    max_passes defaults to the scenario's planner.compensation_passes."""
+    max_passes defaults to the scenario's planner.compensation_passes; `simulator`
+    as in planned_motion."""
     if model is None:
         _, model = make_robot_plant(scenario.robot_description())
     passes = scenario.planner.compensation_passes if max_passes is None else max_passes
 
     def error(candidate):
-        t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, candidate, model=model)
+        t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, candidate, model=model,
+                                          simulator=simulator)
         return t, zmp - candidate.zmp(t)
 
     return compensate_multibody_zmp(plan, error, max_passes=passes)

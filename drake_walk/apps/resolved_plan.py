@@ -1,0 +1,131 @@
+"""The resolver's open-loop motion of a gait plan, in a plain loop (no Simulator).
+
+`drake_walk.apps.multibody_plan.planned_motion` builds the walking diagram's planners,
+a WalkingController with k_p = 0 and a KinematicResolver, and runs a Simulator: at
+every control tick t_k the resolver's discrete update reads the planners and the
+controller through the diagram (Python LeafSystems, port by port) and integrates its
+configuration. The compensation of issue 14 does that once per pass, and the ticks,
+not the kinematics, were most of its cost: framework calls, caches and port values
+around each tick's Drake kinematics.
+
+`resolve_plan` computes the same tick sequence directly: per tick one kinematics
+snapshot (`PlantedLegResolver`), the same feedback terms, the same `resolve`, the same
+forward Euler step and re-anchoring of the base sole, in the same order of floating-
+point operations, so that q(t) is the Simulator's to round-off (tests hold the two
+together at 1e-9 rad). It mirrors `KinematicResolver._update` for the case
+planned_motion runs (no sole sink, no hand task, arms held); if that update changes,
+the test against the Simulator path fails.
+
+It also returns each sample's CoM (the snapshot's, at the same q), which the momentum
+ZMP needs, so it need not be computed again.
+"""
+
+import numpy as np
+
+from drake_walk.gait import FootstepPlan, Side, ZmpComPlan
+from drake_walk.gait.footsteps import SupportPhase
+from drake_walk.gait.swing import SwingFootTrajectory
+from drake_walk.kinematics.com_jacobian import contiguous_index
+from drake_walk.kinematics.planted_leg import PlantedLegResolver
+from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.kinematics.rotations import rotation_error_fast
+from drake_walk.robots import Robot
+
+
+def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
+                 plan: ZmpComPlan, control_period: float, com_height: float,
+                 step_height: float, gains: ResolverGains, com_gain: float):
+    """(t (N,), q (N, nq), com (N, 3)) of the resolver fed `plan` open loop from q0.
+
+    Sample k is the configuration before the update at t_k = k * control_period (what
+    planned_motion's logger reads), for t_k up to plan.duration; com is its CoM.
+    The CoM velocity command is cdot^d + com_gain (c^d - c) (Eq. 31 with k_p = 0),
+    c the model's CoM; the soles and the body heading follow `footsteps` (swing arcs
+    of `step_height`), the arms are held at q0.
+    """
+    plant = model.plant
+    context = plant.CreateDefaultContext()
+    kin = PlantedLegResolver(model)
+    sole_frames = model.sole_frames()
+    body_frame, body_center = model.body_center_frame(), model.body_center()
+    leg_names = tuple(leg.name for leg in model.legs)
+    limb_v = np.concatenate([limb.v_indices for limb in model.limbs.values()])
+    limb_q, limb_v = contiguous_index(limb_v + 1), contiguous_index(limb_v)
+    arm_q = contiguous_index(model.arm_q_indices())
+    feet = [SwingFootTrajectory(footsteps, side, step_height)
+            for side in (Side.LEFT, Side.RIGHT)]
+    base_of_support = {SupportPhase.LEFT: 0, SupportPhase.RIGHT: 1}
+
+    dt = float(control_period)
+    count = int(np.floor(plan.duration / dt + 1e-9)) + 1
+    t_all = np.arange(count) * dt
+    q_all = np.empty((count, plant.num_positions()))
+    com_all = np.empty((count, 3))
+
+    # Every input of every tick at once (the planners' array methods: the scalar
+    # per-tick ones to round-off), as Python floats or rows for the loop.
+    com_desired = plan.com(t_all)[:, :2].tolist()
+    com_velocity_desired = plan.com_velocity(t_all)[:, :2].tolist()
+    support_phase = plan.support_phase(t_all).tolist()
+    soles = [foot.evaluate(t_all) for foot in feet]
+    sole_position = [sole.position for sole in soles]
+    sole_velocity = [sole.velocity for sole in soles]
+    sole_rate = [np.column_stack([np.zeros((count, 2)), sole.yaw_rate]) for sole in soles]
+    sole_rotation = [_z_rotations(sole.yaw) for sole in soles]
+    body_rotation = _z_rotations(0.5 * (soles[0].yaw + soles[1].yaw))
+
+    q = np.asarray(q0, dtype=float).copy()
+    arm_hold = q[arm_q].copy()  # arm positions desired; their velocities are zero
+    k_c = float(com_gain)
+    k_height, k_body = gains.com_height, gains.body_orientation
+    k_foot, k_foot_rotation, k_arm = (gains.foot_position, gains.foot_orientation,
+                                      gains.arm_joints)
+    first_support = footsteps.steps[0].side.other() if footsteps.steps else Side.RIGHT
+    base = int(first_support)
+    plant.SetPositions(context, q)
+    anchor = sole_frames[base].CalcPoseInWorld(context)
+    swing_velocity = np.zeros(6)
+    last = count - 1
+    for k in range(count):
+        # The context holds q (set above, or by the re-anchoring of the last tick).
+        kin.update(context)
+        q_all[k] = q
+        com = kin.com
+        com_all[k] = com
+        if k == last:
+            break
+        wanted_base = base_of_support.get(support_phase[k], base)
+        if wanted_base != base:  # the new base sole is anchored where the model has it
+            base = wanted_base
+            anchor = kin.sole_pose[base]
+        # u = cdot^d + k_c (c^d - c): the WalkingController's Eq. 31 with k_p = 0.
+        (cx, cy), (vx, vy) = com_desired[k], com_velocity_desired[k]
+        x, y, z = com.tolist()
+        com_velocity = np.array([vx + k_c * (cx - x), vy + k_c * (cy - y),
+                                 k_height * (com_height - z)])
+        body_angular_velocity = k_body * rotation_error_fast(body_rotation[k],
+                                                             kin.body_rotation)
+        # The other sole's embedded motion with its pose error fed back: [v; omega].
+        other = 1 - base
+        swing_velocity[:3] = sole_velocity[other][k] + k_foot * (
+            sole_position[other][k] - kin.sole_position(other))
+        swing_velocity[3:] = sole_rate[other][k] + k_foot_rotation * rotation_error_fast(
+            sole_rotation[other][k], kin.sole_rotation(other))
+        arm_qdot = k_arm * (arm_hold - q[arm_q])
+        v = kin.resolve(leg_names[base], com_velocity, body_angular_velocity,
+                        swing_velocity, arm_qdot)
+        q[limb_q] += dt * v[limb_v]  # the limb joints, forward Euler
+        # The floating base moved so that the base sole sits at its anchor.
+        plant.SetPositions(context, q)
+        X_SP = plant.CalcRelativeTransform(context, sole_frames[base], body_frame)
+        plant.SetFreeBodyPose(context, body_center, anchor @ X_SP)
+        q = plant.GetPositions(context)
+    return t_all, q_all, com_all
+
+
+def _z_rotations(yaw: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) rotations about world z by each yaw (RollPitchYaw(0, 0, yaw))."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    R = np.zeros((len(yaw), 3, 3))
+    R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1], R[:, 2, 2] = c, -s, s, c, 1.0
+    return R
