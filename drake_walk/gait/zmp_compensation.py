@@ -185,6 +185,18 @@ def plan_with_zmp_offset(base: ZmpComPlan, offset_t, offset) -> CompensatedPlan:
     return plan
 
 
+# The multibody error responds to a ZMP offset with the offset plus about 13% of it
+# (the resolved motion's angular momentum and CoM height follow the shifted CoM; a
+# per-axis secant fit between passes gives 0.10-0.18 on the four bundled robots), so a
+# pass that takes delta - e / 1.13 is close to Newton's step: one pass shrinks the error
+# ~30x instead of ~6x, and two land within ~0.03 mm (CoM) of what four plain passes
+# (relaxation 1) reach.
+RELAXATION = 1.0 / 1.13
+# A candidate whose CoM plan moves less than this from the last one [m] is not worth an
+# evaluation of its multibody motion: the plan is kept (with its evaluated error).
+COM_TOLERANCE = 5e-5
+
+
 @dataclass
 class CompensationResult:
     """The compensated plan and how the iteration went."""
@@ -194,44 +206,65 @@ class CompensationResult:
     t: np.ndarray  # sample times of the multibody motion [s]
     error_before: np.ndarray  # (N, 2) multibody ZMP - desired ZMP of the base plan [m]
     error_after: np.ndarray  # (N, 2) the same for `plan`
-    max_errors: list = field(default_factory=list)  # max |error| over both axes, per pass
+    max_errors: list = field(default_factory=list)  # max |error| over both axes, per
+    # evaluation: the base plan's, then each candidate's
     passes: int = 0  # compensation passes kept (0: none helped)
     seconds: float = 0.0  # wall time of the whole iteration
+    # max |CoM change| [m] of each candidate from the plan before it (over t)
+    com_steps: list = field(default_factory=list)
+    # why it stopped: "tolerance", "com_tolerance", "max_passes", "no_gain" (a pass
+    # did not shrink the error: dropped) or "slow" (shrank it by less than min_ratio)
+    stop_reason: str = "max_passes"
 
 
 def compensate_multibody_zmp(base: ZmpComPlan, multibody_error, max_passes: int = 4,
-                             tolerance: float = 2e-4, min_ratio: float = 0.7
-                             ) -> CompensationResult:
-    """Iterates delta_{n+1} = delta_n - e_n, e_n = multibody_error(plan_n) (an (t, (N, 2))
-    pair: the whole-robot ZMP of plan_n minus plan_n.zmp(t)), from delta_0 = 0.
+                             tolerance: float = 2e-4, min_ratio: float = 0.7,
+                             relaxation: float = RELAXATION,
+                             com_tolerance: float = COM_TOLERANCE) -> CompensationResult:
+    """Iterates delta_{n+1} = delta_n - relaxation e_n, e_n = multibody_error(plan_n) (an
+    (t, (N, 2)) pair: the whole-robot ZMP of plan_n minus plan_n.zmp(t)), from
+    delta_0 = 0.
 
-    Stops after max_passes passes, when max |e| < tolerance [m], or when a pass shrinks
-    max |e| by less than the factor min_ratio (a pass that does not shrink it at all is
-    dropped). The error is linear in delta only to first order (the resolved motion
-    changes with the CoM plan), so the passes converge geometrically down to the
-    resolution of the multibody error itself.
+    Stops after max_passes passes, when max |e| < tolerance [m], when the next
+    candidate's CoM plan would move less than com_tolerance [m] from the last one (it is
+    then not evaluated), or when a pass shrinks max |e| by less than the factor
+    min_ratio (a pass that does not shrink it at all is dropped). The error is linear
+    in delta only to first order (the resolved motion changes with the CoM plan), so
+    the passes converge geometrically down to the resolution of the multibody error
+    itself. relaxation = 1 and com_tolerance = 0 give the plain iteration.
     """
     start = time.perf_counter()
     t, e = multibody_error(base)
     before = e
     plan, delta = base, np.zeros_like(e)
     maxima = [float(np.abs(e).max())]
+    steps = []
     passes = 0
+    reason = "max_passes"
     for _ in range(max_passes):
         if maxima[-1] < tolerance:
+            reason = "tolerance"
             break
-        candidate_delta = delta - e
+        candidate_delta = delta - relaxation * e
         candidate = plan_with_zmp_offset(base, t, candidate_delta)
+        step = float(np.abs(candidate.com(t) - plan.com(t)).max())
+        steps.append(step)
+        if step < com_tolerance:
+            reason = "com_tolerance"
+            break
         t_new, e_new = multibody_error(candidate)
         m = float(np.abs(e_new).max())
         previous = maxima[-1]
         maxima.append(m)
         if not m < previous:
+            reason = "no_gain"
             break
         plan, delta, e, t = candidate, candidate_delta, e_new, t_new
         passes += 1
         if not m < min_ratio * previous:
+            reason = "slow"
             break
     return CompensationResult(plan=plan, base=base, t=t, error_before=before,
                               error_after=e, max_errors=maxima, passes=passes,
-                              seconds=time.perf_counter() - start)
+                              seconds=time.perf_counter() - start, com_steps=steps,
+                              stop_reason=reason)
