@@ -4,7 +4,12 @@ import numpy as np
 import pytest
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
 
-from drake_walk.apps.multibody_plan import compensated_plan, phase_boundaries
+from drake_walk.apps.multibody_plan import (
+    compensated_plan,
+    multibody_zmp_of_plan,
+    phase_boundaries,
+    planned_motion,
+)
 from drake_walk.apps.planning import make_gait_plan
 from drake_walk.gait import (
     GaitParameters,
@@ -20,7 +25,8 @@ from drake_walk.kinematics import (
     piecewise_gradient,
     zmp_from_momentum,
 )
-from drake_walk.scenario import Scenario
+from drake_walk.robots import make_robot_plant
+from drake_walk.scenario import Scenario, load_scenario
 from humanoid_model import make_humanoid_plant, nominal_posture
 
 
@@ -214,15 +220,71 @@ def test_compensation_puts_the_multibody_zmp_on_the_desired_zmp(humanoid, short_
     after = error_statistics(result.error_after)
     # The rolling-sphere plan is off by centimetres (the swing leg's momentum) ...
     assert max(before["max"]) > 0.015
-    # ... the compensated one by well under the 2 mm target, each pass ~6x better.
+    # ... the compensated one by well under the 2 mm target: the first (near-Newton)
+    # pass ~20x better, the second down to the error's floor (~0.6 mm).
     assert result.passes >= 2
     assert max(after["max"]) < 2e-3
-    assert all(b < 0.3 * a for a, b in zip(result.max_errors[:2], result.max_errors[1:3]))
+    assert result.max_errors[1] < 0.1 * result.max_errors[0]
+    assert result.max_errors[2] < result.max_errors[1]
     # The CoM plan moves by millimetres, not more, and still starts and stops at rest.
     t = result.t
     assert np.abs(result.plan.com(t) - base.com(t)).max() < 0.015
     for end in (0.0, base.duration):
         assert np.allclose(result.plan.com_velocity(end), 0.0, atol=1e-12)
+
+
+def _two_step_walk(robot: str, yaw_per_step: float = 0.0):
+    scenario = load_scenario(None, robot)
+    scenario.walk.steps = 2
+    scenario.walk.yaw_per_step = yaw_per_step
+    scenario.walk.initial_standing_time = scenario.walk.final_standing_time = 0.3
+    footsteps, plan = make_gait_plan(scenario)
+    _, model = make_robot_plant(scenario.robot_description())
+    return scenario, footsteps, plan, model
+
+
+@pytest.mark.parametrize("robot", ["humanoid", "g1"])
+def test_the_plain_loop_resolves_the_plan_as_the_simulator_does(robot):
+    """planned_motion's loop (resolved_plan) against the Simulator of the planners, the
+    controller and the KinematicResolver, on a turning 2-step walk of a compensated
+    plan: the same q(t), to round-off."""
+    scenario, footsteps, base, model = _two_step_walk(robot, yaw_per_step=0.15)
+    t = np.arange(0.0, base.duration, 0.005)
+    offset = 0.004 * np.column_stack([np.sin(3 * t), np.cos(5 * t)])
+    plan = plan_with_zmp_offset(base, t, offset)
+    loop = planned_motion(scenario, footsteps, plan, model=model)
+    reference = planned_motion(scenario, footsteps, plan, model=model, simulator=True)
+    assert np.array_equal(loop.t, reference.t)
+    assert np.abs(loop.q - reference.q).max() < 1e-9  # 6e-15 rad measured
+    assert np.abs(loop.v - reference.v).max() < 1e-6
+    # The walk does move (the comparison is not of a robot standing still).
+    assert np.abs(reference.q - reference.q[0]).max() > 0.25  # [rad], the knees bend
+
+
+def test_the_fast_compensation_gives_the_plain_iterations_plan():
+    """compensated_plan (the loop, under-relaxed passes, no evaluation of a candidate
+    that barely moves the CoM) against the plain iteration on the Simulator path
+    (relaxation 1, passes until they stop shrinking the error by 0.7): the same CoM
+    plan to 0.05 mm, in fewer resolver runs."""
+    from drake_walk.gait.zmp_compensation import compensate_multibody_zmp
+
+    scenario, footsteps, base, model = _two_step_walk("humanoid")
+    fast = compensated_plan(scenario, footsteps, base, model=model)
+
+    def simulated_error(candidate):
+        t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, candidate, model=model,
+                                          simulator=True)
+        return t, zmp - candidate.zmp(t)
+
+    plain = compensate_multibody_zmp(base, simulated_error, max_passes=4,
+                                     relaxation=1.0, com_tolerance=0.0)
+    t = plain.t
+    assert np.allclose(fast.error_before, plain.error_before, atol=1e-9)
+    assert np.abs(fast.plan.com(t) - plain.plan.com(t)).max() < 5e-5  # 0.03 mm measured
+    assert np.abs(fast.plan.com(t) - base.com(t)).max() > 2e-3  # it did compensate
+    assert max(np.abs(fast.error_after).max(axis=0)) < 2e-3
+    assert len(fast.max_errors) < len(plain.max_errors)  # fewer resolver runs
+    assert fast.stop_reason == "com_tolerance" and fast.com_steps[-1] < 5e-5
 
 
 @pytest.mark.slow
