@@ -22,8 +22,9 @@ from drake_walk.apps.simulation import connect_planned_limb_motions
 from drake_walk.gait import FootstepPlan, Side, ZmpComPlan, natural_frequency
 from drake_walk.gait.zmp_compensation import CompensationResult, compensate_multibody_zmp
 from drake_walk.kinematics.multibody_zmp import (
-    multibody_zmp_of_states,
-    velocities_from_positions,
+    MomentumSamples,
+    momentum_of_positions,
+    zmp_from_momentum,
 )
 from drake_walk.robots import Robot, make_robot_plant, nominal_posture
 from drake_walk.scenario import Scenario
@@ -48,6 +49,7 @@ class PlannedMotion:
     t: np.ndarray  # (N,) [s]
     q: np.ndarray  # (N, nq)
     v: np.ndarray  # (N, nv), differences of q (not across phase boundaries) mapped to v
+    momentum: MomentumSamples  # CoM and momenta at (q, v)
 
 
 def phase_boundaries(footsteps: FootstepPlan) -> np.ndarray:
@@ -76,12 +78,14 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
     q0 = nominal_posture(model, gait.com_height, gait.half_step_width)
     if simulator:
         t, q = _simulated_motion(scenario, footsteps, plan, model, q0, com_gain)
+        com = None
     else:
-        t, q, _ = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
-                               gait.com_height, scenario.walk.step_height,
-                               scenario.resolver, com_gain)
-    v = velocities_from_positions(model.plant, t, q, phase_boundaries(footsteps))
-    return PlannedMotion(t=t, q=q, v=v)
+        t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
+                                 gait.com_height, scenario.walk.step_height,
+                                 scenario.resolver, com_gain)
+    v, momentum = momentum_of_positions(model.plant, t, q, phase_boundaries(footsteps),
+                                        com=com)
+    return PlannedMotion(t=t, q=q, v=v, momentum=momentum)
 
 
 def _simulated_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
@@ -132,8 +136,7 @@ def multibody_zmp_of_plan(scenario: Scenario, footsteps: FootstepPlan, plan: Zmp
         _, model = make_robot_plant(scenario.robot_description())
     motion = planned_motion(scenario, footsteps, plan, model=model, com_gain=com_gain,
                             simulator=simulator)
-    zmp = multibody_zmp_of_states(model.plant, motion.t, motion.q, motion.v,
-                                  breaks=phase_boundaries(footsteps))
+    zmp = zmp_from_momentum(motion.momentum, breaks=phase_boundaries(footsteps))
     return motion.t, zmp, motion
 
 

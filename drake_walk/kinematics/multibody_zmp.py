@@ -106,6 +106,32 @@ def velocities_from_positions(plant, t, q, breaks=(), context=None) -> np.ndarra
     return v
 
 
+def momentum_of_positions(plant, t, q, breaks=(), com=None, context=None):
+    """(v (N, nv), MomentumSamples) of a motion sampled as positions only: v as
+    `velocities_from_positions` gives it, the momenta as `momentum_samples` at (q, v),
+    in one pass over the samples (one SetPositions per sample for both). `com` (N, 3):
+    the samples' CoM if the caller has it (it is then not computed again)."""
+    context = plant.CreateDefaultContext() if context is None else context
+    q = np.asarray(q, dtype=float)
+    qdot = piecewise_gradient(q, t, breaks)
+    n = len(t)
+    v = np.empty((n, plant.num_velocities()))
+    linear, angular = np.empty((n, 3)), np.empty((n, 3))
+    have_com = com is not None
+    com = np.array(com, dtype=float) if have_com else np.empty((n, 3))
+    origin = np.zeros(3)
+    for i in range(n):
+        plant.SetPositions(context, q[i])
+        v[i] = plant.MapQDotToVelocity(context, qdot[i])
+        plant.SetVelocities(context, v[i])
+        h = plant.CalcSpatialMomentumInWorldAboutPoint(context, origin)
+        angular[i], linear[i] = h.rotational(), h.translational()
+        if not have_com:
+            com[i] = plant.CalcCenterOfMassPositionInWorld(context)
+    mass = float(plant.CalcTotalMass(context))
+    return v, MomentumSamples(np.asarray(t, dtype=float), com, linear, angular, mass)
+
+
 def error_statistics(error: np.ndarray) -> dict:
     """Max |e| and RMS per axis (x, y) [m] of an (N, 2) ZMP error."""
     error = np.asarray(error, dtype=float)
