@@ -91,6 +91,20 @@ def test_planning_errors(quick_run):
         assert plan["errors"]["drake"]["com_path_max_distance_m"] < 0.2
 
 
+def test_the_compensated_planning_cost_is_reported(quick_run):
+    """Issue 14's row: the compensated plan's cost next to the plain plan's, with the
+    ratio, its target, and a compensation that did its job."""
+    out, result = quick_run
+    assert result["compensated_planning_ms"] > 0
+    assert result["compensated_to_plain_planning_ratio"] > 1
+    figures = result["planning"]["compensated"]
+    assert figures["evaluations"] >= 2 and figures["steps"] == 10
+    assert max(figures["error_after_max_m"]) < 2e-3 < max(figures["error_before_max_m"])
+    assert "| compensated plan (multibody ZMP), 10 steps" in (out / "bench.md").read_text()
+    (row,) = [t for t in result["targets"] if t["name"].startswith("compensated")]
+    assert row["bound"] == 10.0 and row["met"] in (True, False)
+
+
 def test_resolution_task_errors(quick_run):
     _, result = quick_run
     for key in ("resolver_task_error_max", "stacked_task_error_max",
@@ -113,7 +127,7 @@ def test_the_plant_replay_reproduces_the_walk(quick_run):
 def test_targets_are_reported(quick_run):
     _, result = quick_run
     names = [t["name"] for t in result["targets"]]
-    assert len(names) == 7  # planning 3, resolution 2, simulation 2
+    assert len(names) == 8  # planning 4, resolution 2, simulation 2
     for t in result["targets"]:
         assert t["met"] in (True, False, None)
 

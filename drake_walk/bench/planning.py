@@ -38,6 +38,7 @@ from drake_walk.bench.common import (
     summary,
     target,
 )
+from drake_walk.bench import compensated_planning
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
 from drake_walk.gait.footsteps import straight_walk
 from drake_walk.gait.parameters import GRAVITY, GaitParameters
@@ -193,8 +194,9 @@ def _time_samples(plan: ZmpComPlan, drake: ZmpPlanner, count: int, seed: int) ->
         vectorised_speedup=paired_ratio(vector_drake, vector_ours))
 
 
-def run_planning(settings) -> dict:
-    """Part 1: headline keys, targets, details, and its Markdown."""
+def run_planning(settings, scenario=None) -> dict:
+    """Part 1: headline keys, targets, details, and its Markdown. With a `scenario`,
+    also issue 14's compensated planning cost on its walk (`compensated_planning`)."""
     gait = GaitParameters()
     per_plan = {}
     for steps in PLAN_STEPS:
@@ -247,6 +249,14 @@ def run_planning(settings) -> dict:
                 plan_zmp_and_com(footsteps, gait)
 
         profile = profile_top(many_plans, count=10, per=repeats, per_label="plan")
+    compensated = None
+    if scenario is not None:
+        compensated = compensated_planning.time_compensated_planning(
+            scenario, settings.planning_compensation_repeats)
+        targets.append(compensated_planning.compensation_target(compensated))
+        headline.update(
+            compensated_planning_ms=compensated["compensated_ms"]["median"],
+            compensated_to_plain_planning_ratio=compensated["ratio"]["median"])
     details = dict(
         method=dict(
             ours="drake_walk.com_plan.plan_zmp_and_com(footsteps, gait) (sweep)",
@@ -261,10 +271,13 @@ def run_planning(settings) -> dict:
                    f"{VECTOR_SAMPLES}-sample call (ZmpComPlan.com vs "
                    "ExponentialPlusPiecewisePolynomial.vector_values)"),
         plans={str(k): v for k, v in per_plan.items()},
-        profile=profile)
+        profile=profile, compensated=compensated)
+    rows, lines = _summary_rows(per_plan, targets), _markdown(per_plan, profile)
+    if compensated is not None:
+        rows.append(compensated_planning.summary_row(compensated, targets[-1]["met"]))
+        lines += ["", *compensated_planning.markdown(compensated)]
     return dict(headline=headline, targets=targets, details=details,
-                summary_rows=_summary_rows(per_plan, targets),
-                markdown=_markdown(per_plan, profile))
+                summary_rows=rows, markdown=lines)
 
 
 def _summary_rows(per_plan: dict, targets) -> list[str]:

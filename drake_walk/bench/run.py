@@ -79,6 +79,7 @@ class BenchSettings:
     sim_repeats: int  # timed runs per diagram (alternating)
     sim_profile_duration: float  # simulated seconds of the profiled run [s]
     sim_whole_walk: bool = False  # also time the whole default walk
+    planning_compensation_repeats: int = 1  # compensated plans timed (issue 14)
 
 
 QUICK = BenchSettings(planning_repeats=10, planning_eval_samples=300,
@@ -87,7 +88,7 @@ QUICK = BenchSettings(planning_repeats=10, planning_eval_samples=300,
 FULL = BenchSettings(planning_repeats=200, planning_eval_samples=5000,
                      resolution_ticks=5000, resolution_profile_ticks=1000,
                      sim_duration=5.0, sim_repeats=3, sim_profile_duration=2.0,
-                     sim_whole_walk=True)
+                     sim_whole_walk=True, planning_compensation_repeats=3)
 
 
 # ----- statistics --------------------------------------------------------------------
@@ -134,7 +135,7 @@ def run_bench(quick: bool, out_dir, settings: BenchSettings | None = None,
         started = time.time()
         machine = machine_info()
         versions = package_versions()
-        planning = run_planning(settings)
+        planning = run_planning(settings, scenario)
         resolution = run_resolution(settings, scenario)
         simulation = run_simulation(settings, scenario)
         machine["load_average_at_end"] = machine_info()["load_average_1_5_15"]
