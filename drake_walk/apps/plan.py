@@ -77,6 +77,8 @@ def multibody_zmp_summary(result) -> dict:
         passes=result.passes,
         max_error_per_evaluation_m=maxima,
         reduction_per_pass=[b / a for a, b in zip(maxima, maxima[1:]) if a > 0],
+        com_step_per_candidate_m=result.com_steps,
+        stop_reason=result.stop_reason,
         seconds=result.seconds)
 
 
