@@ -26,6 +26,7 @@ from pydrake.planning import ZmpPlanner
 from pydrake.polynomial import Polynomial
 from pydrake.trajectories import PiecewisePolynomial
 
+from drake_walk.bench import compensated_planning
 from drake_walk.bench.common import (
     Stopwatch,
     fmt_number,
@@ -38,7 +39,6 @@ from drake_walk.bench.common import (
     summary,
     target,
 )
-from drake_walk.bench import compensated_planning
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
 from drake_walk.gait.footsteps import straight_walk
 from drake_walk.gait.parameters import GRAVITY, GaitParameters
