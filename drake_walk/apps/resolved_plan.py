@@ -4,15 +4,16 @@
 a WalkingController with k_p = 0 and a KinematicResolver, and runs a Simulator: at
 every control tick t_k the resolver's discrete update reads the planners and the
 controller through the diagram (Python LeafSystems, port by port) and integrates its
-configuration. The compensation of issue 14 does that once per pass, and the ticks,
-not the kinematics, were most of its cost: framework calls, caches and port values
-around each tick's Drake kinematics.
+configuration. The compensation of issue 14 does that once per evaluation, and the
+diagram's machinery around each tick's kinematics (port evaluations, caches, the
+planners' and the controller's Python callbacks) was over half of its cost.
 
 `resolve_plan` computes the same tick sequence directly: per tick one kinematics
 snapshot (`PlantedLegResolver`), the same feedback terms, the same `resolve`, the same
-forward Euler step and re-anchoring of the base sole, in the same order of floating-
-point operations, so that q(t) is the Simulator's to round-off (tests hold the two
-together at 1e-9 rad). It mirrors `KinematicResolver._update` for the case
+forward Euler step and re-anchoring of the base sole, with the same formulas; the
+planners' values come from their array methods for all ticks at once (the per-tick
+scalar path's to round-off), so q(t) is the Simulator's to ~1e-14 rad (tests hold the
+two together at 1e-9 rad). It mirrors `KinematicResolver._update` for the case
 planned_motion runs (no sole sink, no hand task, arms held); if that update changes,
 the test against the Simulator path fails.
 
