@@ -106,9 +106,11 @@ class PlannerConfig:
     rolling sphere leaves out), iterated up to compensation_passes times; see
     drake_walk.gait.zmp_compensation and drake_walk.apps.multibody_plan. It puts the
     plan's whole-body ZMP within 1 mm of the desired one on every bundled robot; the
-    closed-loop walk gains from it only with robot.sole_sink_compensation too, and not
-    on G1 (the README's table), so it is off by default. Fixed footstep plans only (a
-    steered walk is planned online).
+    closed-loop walk gains from it only together with the ground compensations
+    (robot.sole_sink_compensation, robot.sole_tilt_compensation,
+    controller.foot_force_difference_gain; all four: scenarios/compensated.yaml and
+    the README's table). Off by default: it costs ~1 s of planning a run. Fixed
+    footstep plans only (a steered walk is planned online).
     """
 
     multibody_compensation: bool = False

@@ -34,7 +34,7 @@ COMBINATIONS = {
     "ground (sink, tilt, force)": (False, True, True, True),
     "all": (True, True, True, True),
 }
-FOOT_FORCE_DIFFERENCE_GAIN = 1e-4  # [m/(N s)], when the force control is on
+FOOT_FORCE_DIFFERENCE_GAIN = 5e-5  # [m/(N s)], when the force control is on (compensated.yaml)
 
 
 def run_one(robot: str, combination: str, out: Path, steps: int | None = None) -> dict:
@@ -45,7 +45,8 @@ def run_one(robot: str, combination: str, out: Path, steps: int | None = None) -
     scenario.robot.sole_tilt_compensation = tilt
     scenario.controller.foot_force_difference_gain = (
         FOOT_FORCE_DIFFERENCE_GAIN if force else 0.0)
-    folder = out / f"{robot}-{combination.split(' (')[0].replace(' + ', '_').replace(' ', '_')}"
+    name = combination.split(" (")[0].replace(" + ", "_").replace(" ", "_")
+    folder = out / f"{robot}-{name}"
     if not (folder / "metrics.json").exists():
         run_walk(scenario, folder, steps=steps, replay=False)
     return json.loads((folder / "metrics.json").read_text())

@@ -9,6 +9,8 @@ The walks in CI are short (3 steps); the 10-step targets on every bundled robot 
 import numpy as np
 import pytest
 from humanoid_model import make_humanoid_plant, nominal_posture
+from resolver_rig import COM_HEIGHT, DT, resolver_rig
+from touchdowns import touchdown_lags
 from numpy.testing import assert_allclose
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.value import AbstractValue
@@ -27,16 +29,14 @@ from drake_walk.kinematics.sole_tilt import (
     target_for_tilted_base,
     tilt_vector,
 )
-from drake_walk.robots import bundled_robots, make_robot_plant
-from drake_walk.scenario import Scenario, default_scenario
+from drake_walk.paths import scenarios_dir
+from drake_walk.robots import bundled_robots
+from drake_walk.scenario import Scenario, default_scenario, load_scenario
 from drake_walk.systems import ComEstimator
 from drake_walk.systems.fast_com_estimator import FastComEstimator
-from drake_walk.systems.kinematic_resolver import KinematicResolver
 
-DT = 0.005
-COM_HEIGHT = 0.687
 TILT = np.array([0.004, -0.003, 0.0])  # [rad], roll and pitch as G1's soles show
-FORCE_GAIN = 1e-4  # [m/(N s)], the README table's
+FORCE_GAIN = 5e-5  # [m/(N s)], compensated.yaml's and the README table's
 
 
 # ----- plain math --------------------------------------------------------------------
@@ -81,6 +81,23 @@ def test_the_held_tilt_shrinks_with_the_base_soles_load():
     assert_allclose(held_tilt(TILT, 0.0, 0.6), np.zeros(3))
     assert_allclose(held_tilt(TILT, 0.9, 0.6), TILT)  # never beyond the touchdown tilt
     assert_allclose(held_tilt(TILT, 0.5, 0.0), np.zeros(3))
+
+
+@pytest.mark.parametrize("robot", sorted(bundled_robots()))
+def test_the_compensated_scenario_turns_every_compensation_on(robot):
+    scenario = load_scenario(scenarios_dir() / "compensated.yaml", robot=robot)
+    scenario.validate()
+    assert scenario.robot.description == robot
+    assert scenario.gait == default_scenario(robot).gait  # the robot's own gait
+    assert scenario.planner.multibody_compensation
+    assert scenario.robot.sole_sink_compensation and scenario.robot.sole_tilt_compensation
+    assert scenario.controller.foot_force_difference_gain == FORCE_GAIN
+    # Off by default (the README says why).
+    defaults = default_scenario(robot)
+    assert not (defaults.planner.multibody_compensation
+                or defaults.robot.sole_sink_compensation
+                or defaults.robot.sole_tilt_compensation)
+    assert defaults.controller.foot_force_difference_gain == 0.0
 
 
 def test_the_force_difference_law():
@@ -149,46 +166,8 @@ def test_the_imu_tilt_puts_the_com_estimate_on_the_true_com(estimator_class):
 
 # ----- the resolver ------------------------------------------------------------------
 
-def _resolver_rig(**options):
-    plant, humanoid = make_humanoid_plant()
-    q0 = nominal_posture(humanoid, COM_HEIGHT)
-    resolver = KinematicResolver(humanoid, q0, DT, COM_HEIGHT, initial_base=1, **options)
-    context = resolver.CreateDefaultContext()
-    plant_context = plant.CreateDefaultContext()
-    plant.SetPositions(plant_context, q0)
-    soles = humanoid.sole_frames()
-    planned = [frame.CalcPoseInWorld(plant_context) for frame in soles]
-    for name, value in {"com_velocity_command": np.zeros(2),
-                        "body_orientation_desired": np.zeros(3),
-                        "left_sole_velocity_desired": np.zeros(6),
-                        "right_sole_velocity_desired": np.zeros(6)}.items():
-        resolver.GetInputPort(name).FixValue(context, value)
-    for side, pose in zip(("left", "right"), planned):
-        resolver.GetInputPort(f"{side}_sole_pose_desired").FixValue(
-            context, AbstractValue.Make(pose))
-    arms = q0[humanoid.arm_q_indices()]
-    resolver.GetInputPort("arm_positions_desired").FixValue(context, arms)
-    resolver.GetInputPort("arm_velocities_desired").FixValue(context, np.zeros(len(arms)))
-
-    def run(support, zmp, ticks=200, tilt=None, forces=None):
-        resolver.GetInputPort("support_phase").FixValue(context, [float(support)])
-        resolver.GetInputPort("zmp_desired").FixValue(context, np.asarray(zmp))
-        if tilt is not None:
-            resolver.GetInputPort("base_sole_tilt").FixValue(context, tilt)
-        if forces is not None:
-            resolver.GetInputPort("foot_normal_forces").FixValue(context, forces)
-        for _ in range(ticks):
-            context.SetDiscreteState(resolver.EvalUniquePeriodicDiscreteUpdate(context))
-            context.SetTime(context.get_time() + DT)
-        plant.SetPositions(plant_context, resolver.GetOutputPort("q_desired").Eval(context))
-        return [frame.CalcPoseInWorld(plant_context) for frame in soles]
-
-    left, right = (pose.translation()[:2] for pose in planned)
-    return resolver, run, planned, left, right
-
-
 def test_the_swing_target_allows_for_the_measured_tilt_of_the_base_sole():
-    resolver, run, planned, left, right = _resolver_rig(sole_tilt=True)
+    resolver, run, planned, left, right = resolver_rig(sole_tilt=True)
     assert resolver.HasInputPort("base_sole_tilt")
     assert not resolver.HasInputPort("foot_normal_forces")
     # Right single support (base: the right sole, anchored where planned).
@@ -210,14 +189,14 @@ def test_the_swing_target_allows_for_the_measured_tilt_of_the_base_sole():
 
 
 def test_the_force_feedback_raises_the_overloaded_sole():
-    resolver, run, planned, left, right = _resolver_rig(foot_force_gain=FORCE_GAIN)
+    resolver, run, planned, left, right = resolver_rig(foot_force_gain=FORCE_GAIN)
     assert resolver.HasInputPort("foot_normal_forces")
     assert not resolver.HasInputPort("base_sole_tilt")
     middle = 0.5 * (left + right)
     planned_z = np.array([pose.translation()[2] for pose in planned])
     soles = run(support=0, zmp=middle, forces=[200.0, 200.0])
     assert_allclose([s.translation()[2] for s in soles], planned_z, atol=1e-9)
-    # The left sole carries 100 N more than half: in steady state z = K T 100 N = 1 mm,
+    # The left sole carries 100 N more than half: in steady state z = K T 100 N (0.5 mm),
     # the left half of it higher, the right half lower (about the right, the base).
     soles = run(support=0, zmp=middle, forces=[250.0, 150.0], ticks=400)
     z = FORCE_GAIN * 0.1 * 100.0
@@ -226,19 +205,6 @@ def test_the_force_feedback_raises_the_overloaded_sole():
 
 
 # ----- closed loop -------------------------------------------------------------------
-
-def _touchdown_lags(log):
-    """Time [s] from each planned touchdown to the swing sole's first 20 N."""
-    t, forces = log["t"], log["foot_normal_forces"]
-    support = np.round(log["support"][:, 0]).astype(int)
-    lags = []
-    for touchdown in log["touchdown_times"]:
-        before = np.searchsorted(t, touchdown - 0.2)
-        swing = 1 if support[before] == 1 else 0  # left support: the right foot swings
-        loaded = np.flatnonzero(forces[before:, swing] >= 20.0)
-        lags.append(t[before + loaded[0]] - touchdown)
-    return np.array(lags)
-
 
 def _scenario(robot, ground, multibody=False):
     scenario = default_scenario(robot)
@@ -258,7 +224,7 @@ def test_g1_lands_when_planned_with_the_ground_compensations(tmp_path):
         out = tmp_path / f"ground_{ground}"
         metrics = run_walk(_scenario("g1", ground), out, steps=3, replay=False)
         assert metrics["steps_completed"] == 3 and not metrics["fell"]
-        lags[ground] = _touchdown_lags(load_log(out))
+        lags[ground] = touchdown_lags(load_log(out))
     assert lags[False].min() <= -0.03, lags[False]  # measured -40, +10, -40 ms
     assert np.all(np.abs(lags[True]) <= 0.02), lags[True]  # measured +10 ms each
 
@@ -273,6 +239,6 @@ def test_all_compensations_meet_the_zmp_target(robot, tmp_path):
                          replay=False) for on in (False, True)}
     assert runs[True]["steps_completed"] == 10 and not runs[True]["fell"]
     aligned = np.asarray(runs[True]["zmp_rms_error_step_aligned_m"])
-    assert np.all(aligned <= 0.008)  # measured 0.43-0.69 x, 0.57-0.72 y (README)
+    assert np.all(aligned <= 0.008)  # measured 0.43-0.66 x, 0.54-0.74 y (README)
     assert np.all(np.asarray(runs[True]["com_rms_error_m"])
                   <= np.asarray(runs[False]["com_rms_error_m"]))

@@ -9,8 +9,8 @@ import copy
 
 import numpy as np
 import pytest
-from humanoid_model import make_humanoid_plant, nominal_posture
-from pydrake.common.value import AbstractValue
+from resolver_rig import resolver_rig
+from touchdowns import touchdown_lags
 
 from drake_walk.analysis.report import load_log
 from drake_walk.apps.planning import make_gait_plan
@@ -18,47 +18,16 @@ from drake_walk.apps.walk import run_walk
 from drake_walk.plant import measure_sole_sink
 from drake_walk.robots import make_robot_plant
 from drake_walk.scenario import Scenario
-from drake_walk.systems.kinematic_resolver import KinematicResolver
 
-DT = 0.005
-COM_HEIGHT = 0.687
 SINK = 1e-3  # [m], larger than any real one so the offsets stand out
 
 
 def _resolver_rig(sole_sink):
-    plant, humanoid = make_humanoid_plant()
-    q0 = nominal_posture(humanoid, COM_HEIGHT)
-    resolver = KinematicResolver(humanoid, q0, DT, COM_HEIGHT, initial_base=1,
-                                 sole_sink=sole_sink)
-    context = resolver.CreateDefaultContext()
-    plant_context = plant.CreateDefaultContext()
-    plant.SetPositions(plant_context, q0)
-    soles = humanoid.sole_frames()
-    planned = [frame.CalcPoseInWorld(plant_context) for frame in soles]
-    fixed = {"com_velocity_command": np.zeros(2), "body_orientation_desired": np.zeros(3),
-             "left_sole_velocity_desired": np.zeros(6),
-             "right_sole_velocity_desired": np.zeros(6)}
-    for name, value in fixed.items():
-        resolver.GetInputPort(name).FixValue(context, value)
-    for side, pose in zip(("left", "right"), planned):
-        resolver.GetInputPort(f"{side}_sole_pose_desired").FixValue(
-            context, AbstractValue.Make(pose))
-    arms = q0[humanoid.arm_q_indices()]
-    resolver.GetInputPort("arm_positions_desired").FixValue(context, arms)
-    resolver.GetInputPort("arm_velocities_desired").FixValue(context, np.zeros(len(arms)))
+    resolver, run, planned, left, right = resolver_rig(sole_sink=sole_sink)
 
     def soles_z(support, zmp, ticks=200):
-        resolver.GetInputPort("support_phase").FixValue(context, [float(support)])
-        if sole_sink > 0:
-            resolver.GetInputPort("zmp_desired").FixValue(context, np.asarray(zmp))
-        for _ in range(ticks):
-            context.SetDiscreteState(resolver.EvalUniquePeriodicDiscreteUpdate(context))
-            context.SetTime(context.get_time() + DT)
-        plant.SetPositions(plant_context, resolver.GetOutputPort("q_desired").Eval(context))
-        return np.array([frame.CalcPoseInWorld(plant_context).translation()[2]
-                         for frame in soles])
+        return np.array([pose.translation()[2] for pose in run(support, zmp, ticks)])
 
-    left, right = (pose.translation()[:2] for pose in planned)
     return resolver, soles_z, left, right, np.array([p.translation()[2] for p in planned])
 
 
@@ -92,20 +61,14 @@ def _stance_depth_and_touchdown_lag(log, robot):
     each planned touchdown to the swing sole's first 20 N (negative: early)."""
     plant, model = robot
     context = plant.CreateDefaultContext()
-    t, q, forces = log["t"], log["q"], log["foot_normal_forces"]
+    q = log["q"]
     support = np.round(log["support"][:, 0]).astype(int)
     depths = []
     for i in np.flatnonzero(support > 0)[::5]:
         plant.SetPositions(context, q[i])
         stance = model.sole_frames()[support[i] - 1]
         depths.append(-stance.CalcPoseInWorld(context).translation()[2])
-    lags = []
-    for touchdown in log["touchdown_times"]:
-        before = np.searchsorted(t, touchdown - 0.2)
-        swing = 1 if support[before] == 1 else 0  # left support: the right foot swings
-        loaded = np.flatnonzero(forces[before:, swing] >= 20.0)
-        lags.append(t[before + loaded[0]] - touchdown)
-    return float(np.mean(depths)), np.array(lags)
+    return float(np.mean(depths)), touchdown_lags(log)
 
 
 @pytest.fixture(scope="module")
