@@ -3,7 +3,7 @@
 # the compliant ground. With them the ZMP RMS error compared at each plant step's start
 # is 0.43-0.66 cm in x and 0.54-0.74 cm in y on every bundled robot (0.8 cm target),
 # against 1.23-1.61 and 1.05-1.43 cm without. They cost ~1 s of planning and
-# ~0.5-1.3 s of sink measurement per run and ~11 % of the simulation's speed, which is
+# 0.4-1.3 s of sink measurement per run and 7-15 % of the simulation's speed, which is
 # why they are not the defaults (README, "Multibody ZMP of the plan"). For a fixed
 # footstep plan: a steered walk refuses the plan's compensation (drop `planner`).
 #
