@@ -14,8 +14,9 @@ forward Euler step and re-anchoring of the base sole, with the same formulas; th
 planners' values come from their array methods for all ticks at once (the per-tick
 scalar path's to round-off), so q(t) is the Simulator's to ~1e-14 rad (tests hold the
 two together at 1e-9 rad). It mirrors `KinematicResolver._update` for the case
-planned_motion runs (no sole sink, no hand task, arms held); if that update changes,
-the test against the Simulator path fails.
+planned_motion runs (no sole sink, no hand task, arms held), sharing its per-tick
+pieces (`kinematics.task_feedback`); if that update changes, the test against the
+Simulator path fails.
 
 It also returns each sample's CoM (the snapshot's, at the same q), which the momentum
 ZMP needs, so it need not be computed again.
@@ -30,6 +31,7 @@ from drake_walk.kinematics.com_jacobian import contiguous_index
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.kinematics.rotations import rotation_error_fast
+from drake_walk.kinematics.task_feedback import anchor_floating_base, feedback_twist
 from drake_walk.robots import Robot
 
 
@@ -108,19 +110,16 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
                                                              kin.body_rotation)
         # The other sole's embedded motion with its pose error fed back: [v; omega].
         other = 1 - base
-        swing_velocity[:3] = sole_velocity[other][k] + k_foot * (
-            sole_position[other][k] - kin.sole_position(other))
-        swing_velocity[3:] = sole_rate[other][k] + k_foot_rotation * rotation_error_fast(
-            sole_rotation[other][k], kin.sole_rotation(other))
+        feedback_twist(swing_velocity, sole_velocity[other][k], sole_rate[other][k],
+                       sole_position[other][k], sole_rotation[other][k],
+                       kin.sole_position(other), kin.sole_rotation(other), k_foot,
+                       k_foot_rotation)
         arm_qdot = k_arm * (arm_hold - q[arm_q])
         v = kin.resolve(leg_names[base], com_velocity, body_angular_velocity,
                         swing_velocity, arm_qdot)
         q[limb_q] += dt * v[limb_v]  # the limb joints, forward Euler
-        # The floating base moved so that the base sole sits at its anchor.
-        plant.SetPositions(context, q)
-        X_SP = plant.CalcRelativeTransform(context, sole_frames[base], body_frame)
-        plant.SetFreeBodyPose(context, body_center, anchor @ X_SP)
-        q = plant.GetPositions(context)
+        q = anchor_floating_base(plant, context, q, sole_frames[base], body_frame,
+                                 body_center, anchor)
     return t_all, q_all, com_all
 
 

@@ -152,13 +152,13 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         plant, feet) if sensors.contact_force_noise == 0 else
         perturbations.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
                                           scenario.control_period, sensors.seed))
-    # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
-    # through the same filter so the controller compares like with like: its ZMP term
-    # acts on the filtered error and perfect tracking leaves no lag-induced error.
     for port, source in (("base_sole_tilt", com_estimator),
                          ("foot_normal_forces", zmp_estimator)):
         if resolver.HasInputPort(port):
             builder.Connect(source.GetOutputPort(port), resolver.GetInputPort(port))
+    # The measured ZMP must be band-limited (see ZmpFilter); the desired ZMP passes
+    # through the same filter so the controller compares like with like: its ZMP term
+    # acts on the filtered error and perfect tracking leaves no lag-induced error.
     zmp_filters = {
         name: builder.AddNamedSystem(f"{name}_filter", blocks.zmp_filter(
             f"{name}_filter", gains.zmp_filter_time_constant, scenario.control_period,

@@ -13,6 +13,10 @@
 - `rotations`: `rotation_error` (world-frame rotation vectors).
 - `resolver_gains`: `ResolverGains`, the closed-loop kinematics gains (a scenario
   section).
+- `task_feedback`: one tick of closed-loop kinematics, shared by the resolver system
+  and the plan's open-loop resolution (`feedback_twist`, `anchor_floating_base`).
+- `sole_tilt`: a stance sole's tilt from the IMU and the swing target that allows for
+  it (`tilt_vector`, `target_for_tilted_base`, `held_tilt`).
 - `multibody_zmp`: the flat-ground ZMP of a sampled whole-body motion from Drake's
   spatial momentum (`multibody_zmp_of_states`, `momentum_samples`,
   `zmp_from_momentum`, `velocities_from_positions`, `error_statistics`).

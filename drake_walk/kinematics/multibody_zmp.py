@@ -38,18 +38,34 @@ class MomentumSamples:
 
 def momentum_samples(plant, t, q, v, context=None) -> MomentumSamples:
     """CoM, P and L_O of `plant` at each row of q, v (Drake's spatial momentum about O)."""
+    return _momentum_pass(plant, t, q, v=v, context=context)[1]
+
+
+def _momentum_pass(plant, t, q, v=None, qdot=None, com=None, context=None):
+    """(v, MomentumSamples) in one pass over the samples (one SetPositions each): v
+    given, or mapped from `qdot` at each q; the CoM given (N, 3), or computed."""
     context = plant.CreateDefaultContext() if context is None else context
     n = len(t)
-    com, linear, angular = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    if v is None:
+        v = np.empty((n, plant.num_velocities()))
+        map_velocities = True
+    else:
+        map_velocities = False
+    linear, angular = np.empty((n, 3)), np.empty((n, 3))
+    have_com = com is not None
+    com = np.array(com, dtype=float) if have_com else np.empty((n, 3))
     origin = np.zeros(3)
     for i in range(n):
         plant.SetPositions(context, q[i])
+        if map_velocities:
+            v[i] = plant.MapQDotToVelocity(context, qdot[i])
         plant.SetVelocities(context, v[i])
         h = plant.CalcSpatialMomentumInWorldAboutPoint(context, origin)
         angular[i], linear[i] = h.rotational(), h.translational()
-        com[i] = plant.CalcCenterOfMassPositionInWorld(context)
-    mass = plant.CalcTotalMass(context)
-    return MomentumSamples(np.asarray(t, dtype=float), com, linear, angular, float(mass))
+        if not have_com:
+            com[i] = plant.CalcCenterOfMassPositionInWorld(context)
+    mass = float(plant.CalcTotalMass(context))
+    return v, MomentumSamples(np.asarray(t, dtype=float), com, linear, angular, mass)
 
 
 def piecewise_gradient(values: np.ndarray, t: np.ndarray, breaks=()) -> np.ndarray:
@@ -111,25 +127,9 @@ def momentum_of_positions(plant, t, q, breaks=(), com=None, context=None):
     `velocities_from_positions` gives it, the momenta as `momentum_samples` at (q, v),
     in one pass over the samples (one SetPositions per sample for both). `com` (N, 3):
     the samples' CoM if the caller has it (it is then not computed again)."""
-    context = plant.CreateDefaultContext() if context is None else context
     q = np.asarray(q, dtype=float)
-    qdot = piecewise_gradient(q, t, breaks)
-    n = len(t)
-    v = np.empty((n, plant.num_velocities()))
-    linear, angular = np.empty((n, 3)), np.empty((n, 3))
-    have_com = com is not None
-    com = np.array(com, dtype=float) if have_com else np.empty((n, 3))
-    origin = np.zeros(3)
-    for i in range(n):
-        plant.SetPositions(context, q[i])
-        v[i] = plant.MapQDotToVelocity(context, qdot[i])
-        plant.SetVelocities(context, v[i])
-        h = plant.CalcSpatialMomentumInWorldAboutPoint(context, origin)
-        angular[i], linear[i] = h.rotational(), h.translational()
-        if not have_com:
-            com[i] = plant.CalcCenterOfMassPositionInWorld(context)
-    mass = float(plant.CalcTotalMass(context))
-    return v, MomentumSamples(np.asarray(t, dtype=float), com, linear, angular, mass)
+    return _momentum_pass(plant, t, q, qdot=piecewise_gradient(q, t, breaks), com=com,
+                          context=context)
 
 
 def error_statistics(error: np.ndarray) -> dict:

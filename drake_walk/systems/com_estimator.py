@@ -66,22 +66,24 @@ class ComEstimator(LeafSystem):
         self._plant.SetPositions(self._context, self._state_port.Eval(context)[:self._nq])
         return int(round(self._base_port.Eval(context)[0]))
 
-    def _anchor(self, context, base: int) -> RigidTransform:
+    def _anchor(self, context, base: int, R_WS=None) -> RigidTransform:
         """The base sole's anchor, tilted as measured with sole_tilt (model at the
-        measured q)."""
+        measured q; R_WS: the measured base sole's rotation, if the caller has it)."""
         anchor = self._anchor_port.Eval(context)
         if not self._sole_tilt:
             return anchor
         R = anchor.rotation().matrix()
-        tilt = tilt_vector(R, self._up_in_sole(base))
+        tilt = tilt_vector(R, self._up_in_sole(base, R_WS))
         return RigidTransform(RotationMatrix(rotation_from_vector(tilt) @ R),
                               anchor.translation())
 
-    def _up_in_sole(self, base: int):
+    def _up_in_sole(self, base: int, R_WS=None):
         """The world's up in the base sole's frame (model at the measured q): the IMU's
         gravity through the encoders' body-to-sole rotation, yaw-free."""
-        return self._sole_frames[base].CalcPoseInWorld(
-            self._context).rotation().matrix()[2, :]
+        if R_WS is None:
+            R_WS = self._sole_frames[base].CalcPoseInWorld(
+                self._context).rotation().matrix()
+        return R_WS[2, :]
 
     def _calc_com(self, context, output):
         plant = self._plant

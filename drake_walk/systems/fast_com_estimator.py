@@ -20,5 +20,5 @@ class FastComEstimator(ComEstimator):
         com = self._plant.CalcCenterOfMassPositionInWorld(self._context)
         X_WS = self._sole_frames[base].CalcPoseInWorld(self._context).GetAsMatrix34()
         com_in_sole = X_WS[:, :3].T @ (com - X_WS[:, 3])
-        X_anchor = self._anchor(context, base).GetAsMatrix34()
+        X_anchor = self._anchor(context, base, X_WS[:, :3]).GetAsMatrix34()
         output.SetFromVector(X_anchor[:, :3] @ com_in_sole + X_anchor[:, 3])

@@ -23,6 +23,7 @@ from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.kinematics.rotations import rotation_error_fast
 from drake_walk.kinematics.sole_tilt import held_tilt, target_for_tilted_base
+from drake_walk.kinematics.task_feedback import anchor_floating_base, feedback_twist
 
 
 class KinematicResolver(LeafSystem):
@@ -255,11 +256,10 @@ class KinematicResolver(LeafSystem):
                 X_desired, self._base_tilt(context, support, base, share_left,
                                            discrete_state), anchor.translation())
         V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
-        swing_velocity = self._swing_velocity
-        swing_velocity[:3] = V_desired[3:] + gains.foot_position * (
-            X_desired[:, 3] - kin.sole_position(other))
-        swing_velocity[3:] = V_desired[:3] + gains.foot_orientation * rotation_error_fast(
-            X_desired[:, :3], kin.sole_rotation(other))
+        swing_velocity = feedback_twist(
+            self._swing_velocity, V_desired[3:], V_desired[:3], X_desired[:, 3],
+            X_desired[:, :3], kin.sole_position(other), kin.sole_rotation(other),
+            gains.foot_position, gains.foot_orientation)
         # The arms' joint-space motions, with their joint errors fed back.
         arm_qdot = self._arm_v_port.Eval(context) + gains.arm_joints * (
             self._arm_q_port.Eval(context) - q[self._arm_q])
@@ -268,15 +268,15 @@ class KinematicResolver(LeafSystem):
         if self._hand_task:  # the hand's pose error fed back, as the swing sole's
             X_hand = self._hand_pose_port.Eval(context).GetAsMatrix34()
             V_hand = self._hand_velocity_port.Eval(context)  # (omega; v)
-            hand_velocity = self._hand_velocity
-            hand_velocity[:3] = V_hand[3:] + gains.foot_position * (
-                X_hand[:, 3] - kin.hand_pose.translation())
-            hand_velocity[3:] = V_hand[:3] + gains.foot_orientation * rotation_error_fast(
-                X_hand[:, :3], kin.hand_pose.rotation().matrix())
+            hand_velocity = feedback_twist(
+                self._hand_velocity, V_hand[3:], V_hand[:3], X_hand[:, 3], X_hand[:, :3],
+                kin.hand_pose.translation(), kin.hand_pose.rotation().matrix(),
+                gains.foot_position, gains.foot_orientation)
         v = kin.resolve(self._leg_names[base], com_velocity, body_angular_velocity,
                         swing_velocity, arm_qdot, hand_velocity=hand_velocity)
         q[self._limb_q] += self._dt * v[self._limb_v]  # the limb joints, forward Euler
-        q = self._anchored(q, base, anchor)
+        q = anchor_floating_base(self._plant, self._context, q, self._sole_frames[base],
+                                 self._body_frame, self._body_center, anchor)
 
         # One call per group written (set_value); Drake hands the update the current
         # state, so the base and its anchor are written only when they change (the
@@ -337,19 +337,6 @@ class KinematicResolver(LeafSystem):
         if key != self._anchor_cache[0]:
             self._anchor_cache = (key, _vector_to_pose(anchor_vector))
         return self._anchor_cache[1]
-
-    def _anchored(self, q: np.ndarray, base: int, anchor: RigidTransform) -> np.ndarray:
-        """q with its floating base moved so that the base sole sits at `anchor`.
-
-        Needed: the integrated q moves the base sole by O(dt^2) per tick, and this puts
-        it back exactly. One forward kinematics at the new q (the sole-to-body-center
-        transform depends on the new leg joints), about 4 us.
-        """
-        self._plant.SetPositions(self._context, q)
-        X_SP = self._plant.CalcRelativeTransform(
-            self._context, self._sole_frames[base], self._body_frame)
-        self._plant.SetFreeBodyPose(self._context, self._body_center, anchor @ X_SP)
-        return self._plant.GetPositions(self._context)
 
 
 def _pose_to_vector(pose: RigidTransform) -> np.ndarray:
