@@ -12,7 +12,7 @@ import math
 import signal
 import sys
 
-from drake_walk.errors import InputError, SimulationFailed
+from drake_walk.common.errors import InputError, SimulationFailed
 
 EXIT_FAILED = 1
 EXIT_USAGE = 2
@@ -76,7 +76,7 @@ def _disturbance(text: str) -> float:
 
 
 def _step_count(text: str) -> int:
-    from drake_walk.limits import MAX_STEPS
+    from drake_walk.config.limits import MAX_STEPS
 
     try:
         value = int(text)
@@ -92,7 +92,7 @@ def _load(args):
     """The scenario of --scenario, with --steps applied, checked for what a run of
     this command needs (drake_walk.apps.preflight) before any work."""
     from drake_walk.apps.preflight import check_runnable
-    from drake_walk.scenario import load_scenario
+    from drake_walk.config.scenario import load_scenario
 
     scenario = load_scenario(args.scenario, getattr(args, "robot", None))
     check_runnable(scenario, args.command, steps=getattr(args, "steps", None),
@@ -163,7 +163,7 @@ def _run_walk(args) -> None:
 
 def _run_steer(args) -> None:
     from drake_walk.apps.steer import run_steer
-    from drake_walk.scenario import load_scenario
+    from drake_walk.config.scenario import load_scenario
 
     metrics = run_steer(load_scenario(args.scenario), out_dir=args.out,
                         duration=args.duration)
@@ -344,7 +344,7 @@ def _make_parser() -> argparse.ArgumentParser:
     sweep = commands.add_parser(
         "sweep", help="run a campaign of walks over scenario fields on Dask (a local "
                       "cluster or --scheduler); resumable")
-    sweep.add_argument("campaign", help="campaign YAML file (see drake_walk/campaigns/)")
+    sweep.add_argument("campaign", help="campaign YAML file (see drake_walk/config/campaigns/)")
     sweep.add_argument("--out", required=True,
                        help="sweep folder: finished trials are kept there and a rerun "
                             "runs only the missing ones")

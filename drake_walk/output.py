@@ -21,7 +21,7 @@ import signal
 import tempfile
 from pathlib import Path
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 # Every output folder holds this file, so that only our own folders are ever replaced.
 MARKER_NAME = ".drake-walk-output"

@@ -22,7 +22,7 @@ from pathlib import Path
 
 from drake_walk.apps.walk import run_walk
 from drake_walk.robots import bundled_robots
-from drake_walk.scenario import default_scenario
+from drake_walk.config.scenario import default_scenario
 
 # name -> (multibody_compensation, sole_sink_compensation, sole_tilt_compensation,
 #          foot force difference control)

@@ -23,7 +23,7 @@ from pydrake.systems.primitives import (
 from drake_walk.analysis import plot_zmp_com_against_time
 from drake_walk.plant import add_simulated_robot
 from drake_walk.robots import make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     ArmDanceSource,
     ComEstimator,

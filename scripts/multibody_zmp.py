@@ -23,7 +23,7 @@ from drake_walk.apps.planning import make_footstep_plan
 from drake_walk.gait import plan_zmp_and_com
 from drake_walk.kinematics import error_statistics, multibody_zmp_of_states
 from drake_walk.robots import make_robot_plant
-from drake_walk.scenario import load_scenario
+from drake_walk.config.scenario import load_scenario
 
 
 def plain_planning_seconds(scenario, repeats: int = 200) -> float:

@@ -28,8 +28,8 @@ from drake_walk.gait import (
     replan_zmp_and_com,
     steps_ahead,
 )
-from drake_walk.paths import scenarios_dir
-from drake_walk.scenario import load_scenario
+from drake_walk.common.paths import scenarios_dir
+from drake_walk.config.scenario import load_scenario
 
 DT = 0.005  # [s], the control period
 

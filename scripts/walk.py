@@ -27,7 +27,7 @@ from drake_walk.plant import (
     add_simulated_robot,
 )
 from drake_walk.robots import make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     ComEstimator,
     ComPlanner,

@@ -24,7 +24,7 @@ from drake_walk.bench.resolution import (
 )
 from drake_walk.bench.run import HEADLINE_KEYS, QUICK, run_bench
 from drake_walk.bench.simulation import run_simulation
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.robots import load_robot_description, make_robot_plant
 from drake_walk.robots import nominal_posture as robot_nominal_posture
 from drake_walk.gait.com_plan import plan_zmp_and_com

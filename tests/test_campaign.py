@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from drake_walk.errors import InputError
-from drake_walk.paths import scenarios_dir
+from drake_walk.common.errors import InputError
+from drake_walk.common.paths import scenarios_dir
 from drake_walk.sweep.campaign import expand_trials, load_campaign, trial_id
 from drake_walk.sweep.engine import BisectionCell, make_cells
 
@@ -150,7 +150,7 @@ bisect: {field: walk.push.force, low: 0.0, high: 400.0, tolerance: 5.0}
     assert cell.result()["censored_at_high"] and cell.trials_left() == 0
 
 
-SHIPPED = sorted((Path(__file__).resolve().parent.parent / "drake_walk" / "campaigns"
+SHIPPED = sorted((Path(__file__).resolve().parent.parent / "drake_walk" / "config" / "campaigns"
                   ).glob("*.yaml"))
 
 

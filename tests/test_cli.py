@@ -19,7 +19,7 @@ from drake_walk.apps.planning import make_gait_plan
 from drake_walk.cli import main
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -24,9 +24,10 @@ from numpy.testing import assert_allclose
 
 from drake_walk.apps.dance import run_dance
 from drake_walk.cli import main
-from drake_walk.dance.arm_waves import ArmJointWave, DanceConfig, arm_motion, envelope
-from drake_walk.errors import InputError
-from drake_walk.scenario import Scenario
+from drake_walk.config.dance import DanceConfig
+from drake_walk.dance.arm_waves import ArmJointWave, arm_motion, envelope
+from drake_walk.common.errors import InputError
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems.arm_dance_source import ArmDanceSource
 
 NOMINAL_ARMS = np.concatenate([[0.1, 0.12, 0.0, -0.5, 0.0, 0.0],

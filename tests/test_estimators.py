@@ -15,7 +15,7 @@ from pydrake.systems.analysis import Simulator
 
 from drake_walk.apps.dance import build_dance_diagram
 from drake_walk.gait.parameters import GRAVITY
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems.com_estimator import ComEstimator
 from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE, zmp_on_ground
 

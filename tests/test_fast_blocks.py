@@ -27,7 +27,7 @@ from drake_walk.apps.planning import make_gait_plan
 from drake_walk.apps.walk import build_walk_diagram
 from drake_walk.gait import natural_frequency
 from drake_walk.robots import make_robot_plant
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     ComEstimator,
     ComPlanner,

@@ -8,7 +8,7 @@ import pytest
 from drake_walk.apps import diagrams as graph_export
 from drake_walk.apps.diagrams import project_diagrams
 from drake_walk.cli import main
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 HAVE_DOT = shutil.which("dot") is not None
 

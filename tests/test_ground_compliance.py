@@ -22,16 +22,16 @@ from drake_walk.control.foot_force_difference import (
     HEIGHT_DIFFERENCE_LIMIT,
     height_difference_update,
 )
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.kinematics.sole_tilt import (
     held_tilt,
     rotation_from_vector,
     target_for_tilted_base,
     tilt_vector,
 )
-from drake_walk.paths import scenarios_dir
+from drake_walk.common.paths import scenarios_dir
 from drake_walk.robots import bundled_robots
-from drake_walk.scenario import Scenario, default_scenario, load_scenario
+from drake_walk.config.scenario import Scenario, default_scenario, load_scenario
 from drake_walk.systems import ComEstimator
 from drake_walk.systems.fast_com_estimator import FastComEstimator
 

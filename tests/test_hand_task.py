@@ -9,8 +9,9 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
-from drake_walk.dance import DanceConfig, HandTask, envelope, hand_motion
-from drake_walk.errors import InputError
+from drake_walk.config.dance import DanceConfig
+from drake_walk.dance import HandTask, envelope, hand_motion
+from drake_walk.common.errors import InputError
 from drake_walk.robots import load_robot_description, make_robot_plant, nominal_posture
 from drake_walk.systems import ArmDanceSource, HandPoseSource, KinematicResolver
 

@@ -34,15 +34,15 @@ from drake_walk.analysis.report import LOG_NAME, compute_metrics, load_log
 from drake_walk.analysis.strict_json import dumps, non_finite_paths
 from drake_walk.analysis.verdict import run_failures
 from drake_walk.apps.preflight import check_runnable, rectangles_overlap
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.output import (
     MARKER_NAME,
     atomic_output_dir,
     check_output_dir,
     remove_stale_staging,
 )
-from drake_walk.scenario import MAX_STEPS, Scenario, load_scenario
-from drake_walk.yaml_schema import load_yaml_file
+from drake_walk.config.scenario import MAX_STEPS, Scenario, load_scenario
+from drake_walk.common.yaml_files import load_yaml_file
 
 REPO = Path(__file__).resolve().parent.parent
 # Derandomized (the same examples on every CI run) and without an example database (no

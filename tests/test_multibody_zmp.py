@@ -26,7 +26,7 @@ from drake_walk.kinematics import (
     zmp_from_momentum,
 )
 from drake_walk.robots import make_robot_plant
-from drake_walk.scenario import Scenario, load_scenario
+from drake_walk.config.scenario import Scenario, load_scenario
 from humanoid_model import make_humanoid_plant, nominal_posture
 
 
@@ -322,8 +322,8 @@ def test_multibody_zmp_of_the_true_state_matches_the_contact_force_zmp():
 
 
 def test_the_planner_section_is_off_by_default_and_loads_from_yaml(tmp_path):
-    from drake_walk.errors import InputError
-    from drake_walk.scenario import load_scenario
+    from drake_walk.common.errors import InputError
+    from drake_walk.config.scenario import load_scenario
 
     assert Scenario().planner.multibody_compensation is False
     path = tmp_path / "compensated.yaml"

@@ -4,7 +4,7 @@ import os
 
 import pytest
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.output import MARKER_NAME, atomic_output_dir
 
 

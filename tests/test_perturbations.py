@@ -9,8 +9,8 @@ from numpy.testing import assert_allclose
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.apps.planning import make_footstep_plan
-from drake_walk.errors import InputError
-from drake_walk.perturbations import GroundConfig, ModelErrorConfig
+from drake_walk.common.errors import InputError
+from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig
 from drake_walk.plant import add_simulated_robot
 from drake_walk.plant.perturbations import (
     JointEncoderNoise,
@@ -19,7 +19,7 @@ from drake_walk.plant.perturbations import (
     push_start_time,
     unevenness_tiles,
 )
-from drake_walk.scenario import PushConfig, Scenario
+from drake_walk.config.scenario import PushConfig, Scenario
 
 
 def test_a_push_along_a_direction_and_the_default_along_y():
@@ -160,7 +160,7 @@ def test_gains_outside_the_exact_region_run_only_when_allowed():
 def test_the_ground_height_is_that_of_the_tilted_plane():
     from pydrake.math import RollPitchYaw, RotationMatrix
 
-    from drake_walk.perturbations import ground_height
+    from drake_walk.config.perturbations import ground_height
     for tilt in ([2.0, 0.0], [0.0, -2.0], [1.5, 3.0]):
         R = RotationMatrix(RollPitchYaw(*np.radians(tilt), 0.0)).matrix()
         for u, v in [(1.0, 0.3), (-0.5, 2.0)]:

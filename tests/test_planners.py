@@ -16,7 +16,7 @@ from pydrake.systems.framework import PortDataType
 from drake_walk.apps.plan import build_planning_diagram, sample_plan
 from drake_walk.apps.planning import make_gait_plan
 from drake_walk.gait.footsteps import Side
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems.com_planner import ComPlanner
 from drake_walk.systems.footstep_zmp_planner import FootstepZmpPlanner
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner

@@ -20,7 +20,7 @@ from drake_walk.bench.plant_replay import (
     record_plant_inputs,
     replay_deviation,
 )
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 REPLAY_TOLERANCE = 1e-9  # [m], as drake_walk.bench.simulation.REPLAY_TOLERANCE
 # [s] through the first single support (from 1.5 s) and the first touchdown (2.3 s)

@@ -29,7 +29,7 @@ from pydrake.multibody.tree import (
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_walk.paths import models_dir
+from drake_walk.common.paths import models_dir
 from drake_walk.robots import add_robot, make_robot
 
 PAPER_MASS = 67.68       # [kg]

@@ -10,7 +10,7 @@ from humanoid_model import HUMANOID
 from pydrake.common.yaml import yaml_dump_typed
 
 from drake_walk.cli import main
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.robots import (
     bundled_robots,
     description_from_yaml,
@@ -18,7 +18,7 @@ from drake_walk.robots import (
     load_robot_description,
     make_robot_plant,
 )
-from drake_walk.scenario import default_scenario, load_scenario
+from drake_walk.config.scenario import default_scenario, load_scenario
 
 
 def _write(tmp_path, description, name="robot.yaml"):
@@ -122,7 +122,7 @@ def test_robots_lists_every_bundled_robot():
 
 def test_the_readme_shows_the_g1_description_as_it_is():
     """The README's example description is G1's bundled file, verbatim."""
-    from drake_walk.paths import models_dir
+    from drake_walk.common.paths import models_dir
 
     readme = (models_dir().parent / "README.md").read_text()
     g1_file = (models_dir() / "g1" / "robot.yaml").read_text()

@@ -11,7 +11,7 @@ import pytest
 from drake_walk.apps.dance import run_dance
 from drake_walk.apps.walk import run_walk
 from drake_walk.robots import load_robot_description
-from drake_walk.scenario import default_scenario, load_scenario
+from drake_walk.config.scenario import default_scenario, load_scenario
 
 NEW_ROBOTS = ("g1", "talos", "jvrc1")
 HAND_TASK_DANCE = "models/talos/hand_task_dance.yaml"
@@ -78,7 +78,7 @@ def test_the_dance_keeps_the_com_and_compensation_is_what_keeps_it(tmp_path, rob
 def test_a_hand_pose_task_on_a_7_dof_arm(tmp_path):
     """Talos's left hand draws a 12 cm circle, orientation held; its hand (true state)
     stays within 5 mm of the task while the CoM is kept."""
-    from drake_walk.paths import models_dir
+    from drake_walk.common.paths import models_dir
 
     scenario = load_scenario(models_dir().parent / HAND_TASK_DANCE, robot="talos")
     metrics = run_dance(scenario, tmp_path / "dance", replay=False)

@@ -7,10 +7,10 @@ from humanoid_model import DANCE_WAVES
 
 from drake_walk.apps.planning import make_footstep_plan
 from drake_walk.apps.simulation import scenario_text
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import natural_frequency
-from drake_walk.paths import scenarios_dir
-from drake_walk.scenario import Scenario, load_scenario
+from drake_walk.common.paths import scenarios_dir
+from drake_walk.config.scenario import Scenario, load_scenario
 
 # The paper's Sec. VI values (NOTES.md, "The paper's experiment").
 PAPER_GAIT = dict(step_period=1.0, double_support_change_time=0.1, half_step_width=0.09,

@@ -10,7 +10,7 @@ from pydrake.systems.framework import DiagramBuilder
 from drake_walk.plant import add_simulated_robot
 from drake_walk.robots import make_robot_plant, nominal_posture
 from drake_walk.robots.robot import SOLE_SPHERE_PREFIX, sole_corner_positions
-from drake_walk.scenario import default_scenario
+from drake_walk.config.scenario import default_scenario
 
 
 def _build(robot_name):

@@ -17,7 +17,7 @@ from drake_walk.apps.planning import make_gait_plan
 from drake_walk.apps.walk import run_walk
 from drake_walk.plant import measure_sole_sink
 from drake_walk.robots import make_robot_plant
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 SINK = 1e-3  # [m], larger than any real one so the offsets stand out
 
@@ -119,8 +119,8 @@ def test_the_step_start_desired_zmp_is_the_plan_one_plant_step_earlier(walks):
 
 
 def test_a_steered_walk_refuses_the_plan_compensation(tmp_path):
-    from drake_walk.errors import InputError
-    from drake_walk.scenario import load_scenario
+    from drake_walk.common.errors import InputError
+    from drake_walk.config.scenario import load_scenario
 
     path = tmp_path / "steered.yaml"
     path.write_text("walk:\n  commands:\n    - {time: 1.0, forward: 0.2}\n"

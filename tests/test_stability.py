@@ -12,7 +12,7 @@ from drake_walk.apps.iss import (
     run_iss_map,
     simulate_iss,
 )
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference
 

@@ -11,7 +11,7 @@ from pydrake.systems.analysis import Simulator
 from drake_walk.analysis.report import load_log
 from drake_walk.apps.steer import run_steer
 from drake_walk.cli import main
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems.meshcat_walk_command import STOP_BUTTON, MeshcatWalkCommand
 
 FORWARD, LATERAL, YAW = "forward [m/s]", "lateral [m/s]", "yaw rate [rad/s]"

@@ -188,7 +188,7 @@ def test_a_walk_that_raises_inside_the_trial_is_an_error_row():
     # Footsteps whose yaw jumps by 3 rad: the footstep plan refuses them at build time.
     from pydrake.common.yaml import yaml_dump_typed, yaml_load
 
-    from drake_walk.scenario import Scenario
+    from drake_walk.config.scenario import Scenario
     scenario = yaml_load(data=yaml_dump_typed(Scenario()))
     scenario["walk"]["footsteps"] = [{"side": "left", "x": 0.1, "y": 0.09, "yaw": 3.0}]
     row = run_trial(scenario, False)
@@ -327,7 +327,7 @@ def test_an_unreachable_scheduler_is_one_line_and_exit_2_and_writes_nothing(
 @pytest.mark.slow
 def test_the_shipped_friction_campaign_meets_its_target(tmp_path):
     # The target: friction 0.5 survives (0.3 did too when measured).
-    campaign = REPO / "drake_walk" / "campaigns" / "friction.yaml"
+    campaign = REPO / "drake_walk" / "config" / "campaigns" / "friction.yaml"
     run_sweep(campaign, tmp_path / "friction", workers=2, announce=_quiet)
     results = pd.read_parquet(tmp_path / "friction" / "results.parquet")
     assert results.set_index("ground.friction").loc[0.5, "survived"]

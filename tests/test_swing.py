@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import (
     Side,
     footstep_plan_from_list,

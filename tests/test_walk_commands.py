@@ -15,10 +15,10 @@ from drake_walk.analysis.report import load_log
 from drake_walk.apps.commanded_walk import add_commanded_planner, step_limits
 from drake_walk.apps.walk import run_walk
 from drake_walk.cli import main
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait import Side
-from drake_walk.paths import scenarios_dir
-from drake_walk.scenario import Scenario, WalkCommand, load_scenario
+from drake_walk.common.paths import scenarios_dir
+from drake_walk.config.scenario import Scenario, WalkCommand, load_scenario
 
 
 def _run_main(argv, capfd):

@@ -12,7 +12,7 @@ import pytest
 
 from drake_walk.analysis.report import load_log, report_folder
 from drake_walk.apps.walk import build_walk_diagram, run_walk
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 LOG_KEYS = ("t", "q", "v", "position_names", "com_desired", "com_measured",
             "zmp_desired", "zmp_measured", "support")

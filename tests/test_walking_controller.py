@@ -19,7 +19,7 @@ from drake_walk.control.gains import (
     remark1_conditions_hold,
     theorem_conditions_hold,
 )
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.walking_controller import WalkingController
 

@@ -7,7 +7,7 @@ not fit, so that the report fails with one line instead of deep inside a figure.
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 # name -> (kind, shape); kind: "number" (bool, int or float), "integer", "text";
 # shape: a tuple of "N" (the sample count, len(t)), "M" (footprints), "K" (arm joints),

@@ -28,7 +28,7 @@ from drake_walk.analysis.walk_metrics import (  # noqa: E402
     walk_metrics,
     write_walk_plots,
 )
-from drake_walk.errors import InputError  # noqa: E402
+from drake_walk.common.errors import InputError  # noqa: E402
 from drake_walk.output import atomic_output_dir  # noqa: E402
 from drake_walk.robots import (  # noqa: E402
     DEFAULT_ROBOT,

@@ -11,7 +11,7 @@ from pydrake.common.yaml import yaml_load
 
 from drake_walk.analysis.command_metrics import command_metrics
 from drake_walk.gait.footsteps import SupportPhase
-from drake_walk.perturbations import ground_height
+from drake_walk.config.perturbations import ground_height
 from drake_walk.robots import make_robot_plant
 from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE
 

@@ -15,7 +15,7 @@ import numpy as np
 from drake_walk.gait import FootstepPlan, ZmpComPlan
 from drake_walk.gait.online_footsteps import StepLimits
 from drake_walk.robots import SoleSize
-from drake_walk.scenario import Scenario, WalkCommand
+from drake_walk.config.scenario import Scenario, WalkCommand
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 

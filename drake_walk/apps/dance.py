@@ -26,7 +26,7 @@ from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.dance import ArmLayout
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.apps.simulation import (
     actuation_log,
     add_loggers,
@@ -39,7 +39,7 @@ from drake_walk.apps.walk import fall_monitor
 from drake_walk.output import atomic_output_dir
 from drake_walk.plant import SimulatedRobot, add_servo_command_hold, add_simulated_robot
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     ArmDanceSource,
     ComEstimator,

@@ -9,9 +9,9 @@ from drake_walk.apps.iss import build_iss_diagram
 from drake_walk.apps.plan import build_planning_diagram
 from drake_walk.apps.simulation import write_diagram_graph
 from drake_walk.apps.walk import build_walk_diagram
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.output import atomic_output_dir
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 
 def project_diagrams(scenario: Scenario) -> dict:

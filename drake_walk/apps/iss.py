@@ -29,7 +29,7 @@ from drake_walk.control.gains import (
     remark1_conditions_hold,
     theorem_conditions_hold,
 )
-from drake_walk.errors import InputError, SimulationFailed
+from drake_walk.common.errors import InputError, SimulationFailed
 from drake_walk.gait.parameters import GRAVITY, GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference
 from drake_walk.output import atomic_output_dir

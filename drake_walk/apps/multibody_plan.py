@@ -27,7 +27,7 @@ from drake_walk.kinematics.multibody_zmp import (
     zmp_from_momentum,
 )
 from drake_walk.robots import Robot, make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     ComPlanner,
     FootstepZmpPlanner,

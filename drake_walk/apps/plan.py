@@ -13,7 +13,7 @@ from drake_walk.analysis.plots import (
     plot_zmp_com_against_time,
 )
 from drake_walk.apps.planning import make_footstep_plan, make_gait_plan
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.com_plan import plan_zmp_and_com
 from drake_walk.gait.footsteps import footstep_array
 from drake_walk.kinematics.multibody_zmp import error_statistics
@@ -21,7 +21,7 @@ from drake_walk.gait.parameters import natural_frequency
 from drake_walk.gait.periodic import periodic_footsteps, periodic_reference
 from drake_walk.output import atomic_output_dir
 from drake_walk.robots import SoleSize
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import ComPlanner, FootstepZmpPlanner, SwingFootPlanner
 
 MAX_SAMPLES = 10_000_000

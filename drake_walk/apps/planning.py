@@ -10,7 +10,7 @@ from drake_walk.gait.footsteps import (
     straight_walk,
     turning_walk,
 )
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 
 def make_footstep_plan(scenario: Scenario, steps: int | None = None) -> FootstepPlan:

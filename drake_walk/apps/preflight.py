@@ -28,10 +28,10 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.apps.planning import make_gait_plan
 from drake_walk.dance.arm_waves import arm_motion
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
 from drake_walk.robots import make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 # The longest run, in simulated time: a bound on the time a command can take (a walk
 # of the most steps, 1000 at T = 1 s, fits).

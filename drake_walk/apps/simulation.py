@@ -9,9 +9,9 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-from drake_walk.errors import SimulationFailed
+from drake_walk.common.errors import SimulationFailed
 from drake_walk.plant import make_simulator
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 
 def add_loggers(builder, period: float, ports: dict) -> dict:

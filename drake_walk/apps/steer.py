@@ -18,7 +18,7 @@ from drake_walk.apps.simulation import collect_run, write_replay
 from drake_walk.apps.walk import build_walk_diagram, fall_monitor, walk_log
 from drake_walk.output import atomic_output_dir
 from drake_walk.plant import make_simulator
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 
 # The simulator advances in slices this long, so Ctrl-C and the end of a --duration

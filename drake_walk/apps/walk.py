@@ -36,7 +36,7 @@ from drake_walk.gait import (
     natural_frequency,
 )
 from drake_walk.output import atomic_output_dir
-from drake_walk.perturbations import ground_height
+from drake_walk.config.perturbations import ground_height
 from drake_walk.plant import perturbations
 from drake_walk.plant import (
     ServoFeedforward,
@@ -46,7 +46,7 @@ from drake_walk.plant import (
     measure_sole_sink,
 )
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     GroundContactMonitor,
     KinematicResolver,

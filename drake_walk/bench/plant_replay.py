@@ -26,7 +26,7 @@ from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_walk.plant import add_simulated_robot, make_simulator
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 
 @dataclass

@@ -53,7 +53,7 @@ from drake_walk.bench.common import (
 from drake_walk.kinematics.com_jacobian import body_kinematics
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.robots import make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 TASKS = ("com", "body_orientation", "base_sole", "swing_sole", "arm_joints")
 JOINT_PERTURBATION = 0.2  # [rad], uniform, about the nominal posture

@@ -42,9 +42,9 @@ from drake_walk.bench.common import (
 from drake_walk.bench.planning import run_planning
 from drake_walk.bench.resolution import run_resolution
 from drake_walk.bench.simulation import run_simulation
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.robots import DEFAULT_ROBOT
-from drake_walk.scenario import load_scenario
+from drake_walk.config.scenario import load_scenario
 from drake_walk.output import atomic_output_dir
 
 SCHEMA = "drake-walk-bench/1"

@@ -58,7 +58,7 @@ from drake_walk.bench.plant_replay import (
 )
 from drake_walk.bench.tick_profile import run_tick_profile
 from drake_walk.plant import build_standing_plant, make_simulator
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 RATIO_TARGET = 0.6
 REAL_TIME_TARGET = 4.0  # the whole default walk, on one core (issue 13)

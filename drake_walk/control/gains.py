@@ -37,7 +37,7 @@ import math
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 AXES = ("x", "y")
 

@@ -7,13 +7,11 @@ them is drake_walk.systems.ArmDanceSource.
 """
 
 import math
-import typing
 from dataclasses import dataclass
 
 import numpy as np
 
-from drake_walk.dance.hand_task import HandTask
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 @dataclass
@@ -25,50 +23,6 @@ class ArmJointWave:
     amplitude: float = 0.0  # [rad]
     period: float = 2.0  # [s]
     phase: float = 0.0  # [rad]
-
-
-@dataclass
-class DanceConfig:
-    """The dance of the paper's first experiment (Sec. VI, Figs. 5 and 6)."""
-
-    # The robot first settles onto its servos from the nominal posture; the arms start
-    # moving, and the metrics start counting, at start_time.
-    start_time: float = 1.0  # [s]
-    duration: float = 12.0  # [s], of the dance itself, after start_time
-    ramp_time: float = 1.0  # [s], ease in at the start and out at the end
-    com_gain: float = 1.0  # [1/s], CoM regulation on the encoder estimate
-    # The arm motions; unset (null): the robot's own dance (its description's
-    # `dance`); an empty list: no arm motion.
-    waves: typing.Optional[list[ArmJointWave]] = None
-    # One arm's hand follows a pose trajectory instead of its waves (resolved as an
-    # end-point motion; a 7-DOF arm's null space pulls it to its nominal posture).
-    hand_task: typing.Optional[HandTask] = None
-
-    def waves_for(self, robot_dance: list[ArmJointWave]) -> list[ArmJointWave]:
-        """The waves to dance: these, or the robot's own dance when none are set."""
-        return robot_dance if self.waves is None else self.waves
-
-    def validate(self) -> None:
-        if not (math.isfinite(self.start_time) and self.start_time >= 0):
-            raise InputError(f"dance.start_time = {self.start_time!r}: must be >= 0 s")
-        if not (math.isfinite(self.duration) and self.duration > 0):
-            raise InputError(f"dance.duration = {self.duration!r}: must be > 0 s")
-        if not (math.isfinite(self.ramp_time) and 0 < self.ramp_time
-                <= self.duration / 2):
-            raise InputError(
-                f"dance.ramp_time = {self.ramp_time!r}: must be in (0, duration/2] = "
-                f"(0, {self.duration / 2:g}] s")
-        if not (math.isfinite(self.com_gain) and self.com_gain >= 0):
-            raise InputError(f"dance.com_gain = {self.com_gain!r}: must be >= 0 1/s")
-        if self.hand_task is not None:
-            self.hand_task.validate()
-        for i, wave in enumerate(self.waves or []):
-            if not (math.isfinite(wave.period) and wave.period > 0):
-                raise InputError(
-                    f"dance.waves[{i}].period = {wave.period!r}: must be > 0 s")
-            for name in ("offset", "amplitude", "phase"):
-                if not math.isfinite(getattr(wave, name)):
-                    raise InputError(f"dance.waves[{i}].{name} must be finite")
 
 
 def envelope(t: np.ndarray, duration: float, ramp_time: float):
@@ -112,10 +66,12 @@ class ArmLayout:
                     f"{', '.join(self.labels) or '(this robot has no arm joint labels)'}")
 
 
-def arm_motion(config: DanceConfig, waves: list[ArmJointWave], layout: ArmLayout,
+def arm_motion(config, waves: list[ArmJointWave], layout: ArmLayout,
                nominal_arms: np.ndarray, t: np.ndarray):
     """Arm joint positions and velocities (N, layout.size): arm after arm, each in its
-    chain order, for simulation times t (N,); at rest before config.start_time."""
+    chain order, for simulation times t (N,); at rest before config.start_time.
+    `config` gives the timing: start_time, duration and ramp_time [s] (a
+    drake_walk.config.DanceConfig)."""
     t = np.atleast_1d(np.asarray(t, dtype=float)) - config.start_time
     s, ds = envelope(t, config.duration, config.ramp_time)
     positions = np.tile(np.asarray(nominal_arms, dtype=float), (len(t), 1))

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 @dataclass

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import GaitParameters
 
 MAX_FOOT_YAW_CHANGE = math.pi / 2

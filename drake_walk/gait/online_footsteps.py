@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE, Footstep, Side
 from drake_walk.gait.parameters import GaitParameters
 

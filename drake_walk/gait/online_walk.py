@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
 from drake_walk.gait.footsteps import Footstep, FootstepPlan, Side
 from drake_walk.gait.online_footsteps import (

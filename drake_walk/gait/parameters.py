@@ -6,7 +6,7 @@ Pure functions, no simulator (paper Sec. II-III, Eq. 1-13).
 import math
 from dataclasses import dataclass
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 @dataclass

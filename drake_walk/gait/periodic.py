@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 
 

@@ -50,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.com_plan import (
     _DS,
     _FS,

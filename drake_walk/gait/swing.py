@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import FootstepPlan, Side
 
 DEFAULT_STEP_HEIGHT = 0.05

@@ -4,7 +4,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 @dataclass

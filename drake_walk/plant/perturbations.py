@@ -1,7 +1,7 @@
 """Perturbing the simulated world: pushes, model error, sensor noise and delay, ground.
 
 The scenario says what (`walk.push`, `model_error`, `sensors`, `ground`; see
-drake_walk.perturbations); these functions put it into the walking diagram. Only the
+drake_walk.config.perturbations); these functions put it into the walking diagram. Only the
 simulated plant and what the estimators read are perturbed: the controller, planners
 and resolver keep the nominal robot model and the exact plan. With the defaults every
 function here leaves the diagram as it was without it.
@@ -18,7 +18,7 @@ from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import LeafSystem
 from pydrake.systems.primitives import DiscreteTimeDelay
 
-from drake_walk.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
+from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.systems import BodyPush
 
 GROUND_DEPTH = 1.0  # [m], thickness of the ground box under z = 0
@@ -60,7 +60,7 @@ def add_push(builder, push, sim, footsteps):
 
 
 def check_pushed_body(push, plant, model_instance) -> None:
-    from drake_walk.errors import InputError
+    from drake_walk.common.errors import InputError
 
     if push.body and not plant.HasBodyNamed(push.body, model_instance):
         names = sorted(plant.get_body(i).name()

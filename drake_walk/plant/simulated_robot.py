@@ -20,7 +20,7 @@ from drake_walk.robots import (
     apply_contact_filters,
     make_robot,
 )
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 GROUND_FRICTION = 1.0
 
@@ -66,10 +66,10 @@ class SimulatedRobot:
 def add_ground(plant: MultibodyPlant, ground=None, footsteps=None,
                sole_sizes=None) -> None:
     """The ground (flat, friction GROUND_FRICTION, unless `ground`, a
-    drake_walk.perturbations.GroundConfig, says otherwise: see
+    drake_walk.config.perturbations.GroundConfig, says otherwise: see
     drake_walk.plant.perturbations.add_ground)."""
     from drake_walk.plant.perturbations import add_ground as add_perturbed_ground
-    from drake_walk.perturbations import GroundConfig
+    from drake_walk.config.perturbations import GroundConfig
 
     add_perturbed_ground(plant, ground or GroundConfig(friction=GROUND_FRICTION),
                          footsteps, sole_sizes)

@@ -13,11 +13,11 @@ plant, once per robot and plant configuration.
 
 import copy
 
-from drake_walk.perturbations import GroundConfig
+from drake_walk.config.perturbations import GroundConfig
 from drake_walk.plant.simulated_robot import make_simulator
 from drake_walk.plant.standing import build_standing_plant
 from drake_walk.robots import RobotDescription, description_yaml
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 # Long enough for the standing robot's contact transient to die out (it settles within
 # about 0.2 s on the bundled robots).

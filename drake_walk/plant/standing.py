@@ -12,7 +12,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_walk.plant.simulated_robot import SimulatedRobot, add_simulated_robot
 from drake_walk.robots import RobotDescription, make_robot_plant, nominal_posture
-from drake_walk.scenario import Scenario
+from drake_walk.config.scenario import Scenario
 
 
 @dataclass

@@ -9,10 +9,10 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from drake_walk.errors import InputError
-from drake_walk.paths import models_dir
+from drake_walk.common.errors import InputError
+from drake_walk.common.paths import models_dir
 from drake_walk.robots.description import RobotDescription
-from drake_walk.yaml_schema import load_yaml_file
+from drake_walk.common.yaml_files import load_yaml_file
 
 DEFAULT_ROBOT = "humanoid"
 DESCRIPTION_FILE_NAME = "robot.yaml"

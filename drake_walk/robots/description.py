@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 
 from drake_walk.dance.arm_waves import ArmJointWave
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import GaitParameters
 from drake_walk.robots.model_loading import PackageSpec
 

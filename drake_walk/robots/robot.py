@@ -18,8 +18,8 @@ from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import Body, FixedOffsetFrame, Frame, ModelInstanceIndex
 
 from drake_walk.dance.arm_waves import ArmLayout
-from drake_walk.errors import InputError
-from drake_walk.paths import MODELS_PACKAGE_NAME, models_dir
+from drake_walk.common.errors import InputError
+from drake_walk.common.paths import MODELS_PACKAGE_NAME, models_dir
 from drake_walk.robots.description import FrameDescription, RobotDescription
 from drake_walk.robots.model_loading import (
     load_model,

@@ -1,7 +1,7 @@
 """Campaign files: a base scenario and axes over its fields, expanded into trials.
 
 A campaign is a dataclass loaded like a scenario (every key checked by
-`drake_walk.yaml_schema`, then `yaml_load_typed`). Its trials are plain mappings of the
+`drake_walk.common.yaml_files`, then `yaml_load_typed`). Its trials are plain mappings of the
 whole scenario (the defaults, the base scenario file, the inline `scenario` overrides,
 then each axis's value at its dotted path), each checked and validated as a scenario
 before any trial runs. A trial's identity is the hash of that mapping and its run mode,
@@ -18,14 +18,16 @@ import math
 import re
 import typing
 from dataclasses import dataclass, field
+
 from pathlib import Path
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 
-from drake_walk.errors import InputError
-from drake_walk.scenario import Scenario
-from drake_walk.yaml_schema import check_keys, check_value, load_yaml_file
+from drake_walk.common.errors import InputError
+from drake_walk.config.scenario import Scenario
+from drake_walk.common.yaml_files import check_keys, check_value, load_yaml_file
+from drake_walk.common.paths import scenarios_dir
 
 # The pseudo-field of the run mode: the controller's feedback on, or feed-forward only.
 FEEDFORWARD_ONLY = "feedforward_only"
@@ -266,7 +268,7 @@ class LoadedCampaign:
 
 
 def _bundled_scenario(name: str) -> Path | None:
-    path = Path(__file__).resolve().parent.parent / "scenarios" / f"{name}.yaml"
+    path = scenarios_dir() / f"{name}.yaml"
     return path if path.is_file() else None
 
 

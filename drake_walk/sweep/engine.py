@@ -18,7 +18,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.sweep.campaign import (
     FEEDFORWARD_ONLY,
     Bisection,

@@ -3,7 +3,7 @@
 import shutil
 import time
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.sweep.campaign import load_campaign
 from drake_walk.sweep.engine import Progress, SweepStats, connect, make_cells, run_cells
 from drake_walk.sweep.report import write_consolidation

@@ -3,7 +3,8 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_walk.dance.arm_waves import ArmJointWave, ArmLayout, DanceConfig, arm_motion
+from drake_walk.config.dance import DanceConfig
+from drake_walk.dance.arm_waves import ArmJointWave, ArmLayout, arm_motion
 
 
 class ArmDanceSource(LeafSystem):

@@ -14,7 +14,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
 from drake_walk.gait.online_footsteps import StepLimits
 from drake_walk.gait.online_walk import (

@@ -5,7 +5,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem
 
-from drake_walk.dance.arm_waves import DanceConfig, envelope
+from drake_walk.config.dance import DanceConfig
+from drake_walk.dance.arm_waves import envelope
 from drake_walk.dance.hand_task import HandTask, hand_motion
 
 

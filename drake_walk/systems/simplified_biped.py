@@ -39,7 +39,7 @@ import math
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 class SimplifiedBipedPlant(LeafSystem):

@@ -16,7 +16,7 @@ from drake_walk.control.gains import (
     per_axis,
     require_omega,
 )
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 # ---------------------------------------------------------------------------------------
 # Pure functions.

@@ -18,22 +18,22 @@ from typing import Optional
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from drake_walk.config_checks import check_plant_config, check_simulator_config
+from drake_walk.config.drake_checks import check_plant_config, check_simulator_config
 from drake_walk.control.gains import check_gains
-from drake_walk.dance.arm_waves import DanceConfig
-from drake_walk.errors import InputError
+from drake_walk.config.dance import DanceConfig
+from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.kinematics.resolver_gains import ResolverGains
-from drake_walk.limits import MAX_STEPS
-from drake_walk.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
+from drake_walk.config.limits import MAX_STEPS
+from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.robots import (
     DEFAULT_ROBOT,
     RobotDescription,
     ServoGains,
     load_robot_description,
 )
-from drake_walk.yaml_schema import load_yaml_file, read_yaml_mapping, show
+from drake_walk.common.yaml_files import load_yaml_file, read_yaml_mapping, show
 
 # A sideways step longer than this is a leap (the footstep generator's own bound).
 MAX_SIDEWAYS_STEP = 0.5  # [m]
@@ -330,7 +330,7 @@ class Scenario:
     log_period: float = 0.01  # logger sampling period [s]
     plant: MultibodyPlantConfig = field(default_factory=_default_plant_config)
     simulator: SimulatorConfig = field(default_factory=_default_simulator_config)
-    # Perturbations of the simulated world (drake_walk.perturbations); none by default.
+    # Perturbations of the simulated world (drake_walk.config.perturbations); none by default.
     model_error: ModelErrorConfig = field(default_factory=ModelErrorConfig)
     sensors: SensorConfig = field(default_factory=SensorConfig)
     ground: GroundConfig = field(default_factory=GroundConfig)

@@ -7,8 +7,8 @@
 # why they are not the defaults (README, "Multibody ZMP of the plan"). For a fixed
 # footstep plan: a steered walk refuses the plan's compensation (drop `planner`).
 #
-#   drake-walk walk --scenario drake_walk/scenarios/compensated.yaml --out runs/walk_c
-#   drake-walk walk --scenario drake_walk/scenarios/compensated.yaml --robot g1 --out ...
+#   drake-walk walk --scenario drake_walk/config/scenarios/compensated.yaml --out runs/walk_c
+#   drake-walk walk --scenario drake_walk/config/scenarios/compensated.yaml --robot g1 --out ...
 planner:
   multibody_compensation: true         # drake_walk.gait.zmp_compensation
 robot:

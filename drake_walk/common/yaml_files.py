@@ -20,7 +20,7 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_load, yaml_load_typed
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 def check_keys(data, schema, where: str, what: str = "scenario") -> None:

@@ -2,7 +2,7 @@
 
 Plain dataclasses (the scenario's fields `model_error`, `sensors`, `ground`); the
 simulated plant applies them (`drake_walk.plant.perturbations`). The defaults perturb
-nothing. Pushes are `walk.push` (drake_walk.scenario.PushConfig).
+nothing. Pushes are `walk.push` (drake_walk.config.scenario.PushConfig).
 """
 
 import math
@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 
 def _finite(name: str, value, minimum: float | None = None) -> None:

@@ -6,7 +6,7 @@ import math
 
 from pydrake.systems.analysis import GetIntegrationSchemes
 
-from drake_walk.errors import InputError
+from drake_walk.common.errors import InputError
 
 # MultibodyPlantConfig's text fields and what Drake 1.x accepts in them.
 CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")

@@ -1,10 +1,10 @@
-"""Where the package's data lives: robot descriptions and bundled scenarios."""
+"""Where the package's data lives: robot descriptions, bundled scenarios and campaigns."""
 
 from pathlib import Path
 
 MODELS_PACKAGE_NAME = "drake_walk_models"
 
-_PACKAGE_DIR = Path(__file__).resolve().parent
+_PACKAGE_DIR = Path(__file__).resolve().parent.parent  # drake_walk/
 
 
 def models_dir() -> Path:
@@ -23,4 +23,9 @@ def models_dir() -> Path:
 
 def scenarios_dir() -> Path:
     """The folder of the bundled scenario files."""
-    return _PACKAGE_DIR / "scenarios"
+    return _PACKAGE_DIR / "config" / "scenarios"
+
+
+def campaigns_dir() -> Path:
+    """The folder of the bundled campaign files."""
+    return _PACKAGE_DIR / "config" / "campaigns"
