@@ -51,7 +51,8 @@ def main():
     builder = DiagramBuilder()
     # The "real robot" (Sec. V): a MultibodyPlant on the ground with joint servos.
     description = scenario.robot_description()
-    sim = add_simulated_robot(builder, scenario, description)
+    sim = add_simulated_robot(builder, description, scenario.servo_gains(),
+                              scenario.plant, scenario.ground)
     plant = sim.plant
     # The controller's own kinematic model of the robot (same q layout, no dynamics).
     _, model = make_robot_plant(description)

@@ -53,7 +53,8 @@ def main():
     builder = DiagramBuilder()
     # The "real robot": the robot, ground contact, PD joint servos (Drake actuators).
     description = scenario.robot_description()
-    robot = add_simulated_robot(builder, scenario, description)
+    robot = add_simulated_robot(builder, description, scenario.servo_gains(),
+                                scenario.plant, scenario.ground)
     plant = robot.plant
     # The resolver and the CoM estimator work on a kinematic model of their own.
     _, model = make_robot_plant(description)

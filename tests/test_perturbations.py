@@ -12,13 +12,13 @@ from drake_walk.apps.planning import make_footstep_plan
 from drake_walk.common.errors import InputError
 from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig
 from drake_walk.plant import add_simulated_robot
-from drake_walk.plant.perturbations import (
+from drake_walk.plant.disturbances import (
     JointEncoderNoise,
     perturbed_inertias,
     push_force_vector,
     push_start_time,
-    unevenness_tiles,
 )
+from drake_walk.plant.ground import unevenness_tiles
 from drake_walk.config.scenario import PushConfig, Scenario
 
 
@@ -67,7 +67,8 @@ def test_bad_perturbation_fields_are_named(group, name, value):
 
 def _simulated(scenario, footsteps=None):
     builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, scenario, scenario.robot_description(),
+    sim = add_simulated_robot(builder, scenario.robot_description(),
+                              scenario.servo_gains(), scenario.plant, scenario.ground,
                               footsteps)
     return sim
 

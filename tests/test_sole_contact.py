@@ -16,7 +16,8 @@ from drake_walk.config.scenario import default_scenario
 def _build(robot_name):
     scenario = default_scenario(robot_name)
     builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, scenario, scenario.robot_description())
+    sim = add_simulated_robot(builder, scenario.robot_description(),
+                              scenario.servo_gains(), scenario.plant, scenario.ground)
     diagram = builder.Build()
     return scenario, sim, diagram
 

@@ -14,8 +14,7 @@ from touchdowns import touchdown_lags
 
 from drake_walk.analysis.report import load_log
 from drake_walk.apps.planning import make_gait_plan
-from drake_walk.apps.walk import run_walk
-from drake_walk.plant import measure_sole_sink
+from drake_walk.apps.walk import run_walk, scenario_sole_sink
 from drake_walk.robots import make_robot_plant
 from drake_walk.config.scenario import Scenario
 
@@ -80,7 +79,7 @@ def walks(tmp_path_factory):
 def test_the_measured_sink_is_the_stance_soles_depth(walks):
     scenario, log, _ = walks[True]
     robot = make_robot_plant(scenario.robot_description())
-    sink = measure_sole_sink(scenario)
+    sink = scenario_sole_sink(scenario)
     assert 1e-4 < sink < 3e-3
     depth, _ = _stance_depth_and_touchdown_lag(log, robot)
     # The standing measure misses the stance leg's own servo sag (about 0.04 mm here).

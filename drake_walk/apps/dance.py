@@ -71,7 +71,8 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     """The dance diagram; with `compensate` False, the legs stay at the nominal posture."""
     description = scenario.robot_description()
     builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, scenario, description)
+    sim = add_simulated_robot(builder, description, scenario.servo_gains(),
+                              scenario.plant, scenario.ground)
     plant = sim.plant
     sim.plant.set_name("plant")
     _, model = make_robot_plant(description)

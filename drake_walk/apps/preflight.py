@@ -103,7 +103,8 @@ def _check_contact_model(scenario: Scenario, description) -> None:
 
     from drake_walk.plant import add_simulated_robot
 
-    sim = add_simulated_robot(DiagramBuilder(), scenario, description)
+    sim = add_simulated_robot(DiagramBuilder(), description, scenario.servo_gains(),
+                              scenario.plant, scenario.ground)
     inspector = sim.scene_graph.model_inspector()
     for geometry in inspector.GetAllGeometryIds(Role.kProximity):
         properties = inspector.GetProximityProperties(geometry)

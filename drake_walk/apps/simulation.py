@@ -55,7 +55,7 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
     runs before the simulation starts (e.g. to perturb the plant's parameters). The
     wall time counts AdvanceTo only.
     """
-    simulator = make_simulator(diagram, plant, initial_q, scenario)
+    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator)
     root = simulator.get_mutable_context()
     if setup is not None:
         setup(root)

@@ -49,7 +49,7 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
     (a test sets the sliders there)."""
     meshcat = meshcat if meshcat is not None else StartMeshcat()
     walk, command = build_steer_diagram(scenario, meshcat)
-    simulator = make_simulator(walk.diagram, walk.plant, walk.initial_q, scenario)
+    simulator = make_simulator(walk.diagram, walk.plant, walk.initial_q, scenario.simulator)
     simulator.set_target_realtime_rate(realtime_rate)
     root = simulator.get_mutable_context()
     simulator.set_monitor(fall_monitor(walk))

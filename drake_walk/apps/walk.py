@@ -37,7 +37,7 @@ from drake_walk.gait import (
 )
 from drake_walk.output import atomic_output_dir
 from drake_walk.config.perturbations import ground_height
-from drake_walk.plant import perturbations
+from drake_walk.plant import disturbances
 from drake_walk.plant import (
     ServoFeedforward,
     SimulatedRobot,
@@ -90,6 +90,15 @@ def _step_start_zmp_desired(builder, zmp_planner, plant):
     return hold.get_output_port()
 
 
+def scenario_sole_sink(scenario: Scenario) -> float:
+    """The depth [m] the scenario's robot sinks into flat ground of its friction under
+    its whole weight (drake_walk.plant.measure_sole_sink)."""
+    return measure_sole_sink(
+        scenario.robot_description(), scenario.servo_gains(), scenario.plant,
+        scenario.simulator, scenario.gait.com_height, scenario.gait.half_step_width,
+        scenario.ground.friction)
+
+
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                        feedforward_only: bool = False, meshcat=None,
                        walk_command_source=None, fast_blocks: bool = True
@@ -112,7 +121,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     else:
         footsteps, plan = make_gait_plan(scenario, steps)
     description = scenario.robot_description()
-    sim = add_simulated_robot(builder, scenario, description, footsteps)
+    sim = add_simulated_robot(builder, description, scenario.servo_gains(),
+                              scenario.plant, scenario.ground, footsteps)
     plant = sim.plant
     plant.set_name("plant")
     _, model = make_robot_plant(description)
@@ -136,7 +146,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         model, q0, scenario.control_period, gait.com_height,
         initial_base=int(first_support), gains=scenario.resolver,
         actuated_v_indices=sim.actuated_v_indices(),
-        sole_sink=measure_sole_sink(scenario) if scenario.robot.sole_sink_compensation
+        sole_sink=scenario_sole_sink(scenario) if scenario.robot.sole_sink_compensation
         else 0.0, sole_tilt=scenario.robot.sole_tilt_compensation,
         foot_force_gain=gains.foot_force_difference_gain,
         foot_force_time_constant=gains.foot_force_difference_time_constant))
@@ -150,7 +160,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     sensors = scenario.sensors
     zmp_estimator = builder.AddNamedSystem("zmp_estimator", blocks.zmp_estimator(
         plant, feet) if sensors.contact_force_noise == 0 else
-        perturbations.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
+        disturbances.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
                                           scenario.control_period, sensors.seed))
     for port, source in (("base_sole_tilt", com_estimator),
                          ("foot_normal_forces", zmp_estimator)):
@@ -202,7 +212,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                 plant.get_actuation_input_port(sim.robot.model_instance))
     # What the estimators read: the plant's state and contacts, or through the
     # scenario's sensor noise and delay.
-    measured_state, measured_contacts, sensors_setup = perturbations.add_sensors(
+    measured_state, measured_contacts, sensors_setup = disturbances.add_sensors(
         builder, sensors, plant, sim.robot, scenario.control_period)
     connect(measured_state, com_estimator.GetInputPort("plant_state"))
     for port in ("base_sole_pose", "base_limb"):
@@ -211,8 +221,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     connect(plant.get_contact_results_output_port(),
             contact_monitor.GetInputPort("contact_results"))
 
-    perturbations.check_pushed_body(scenario.walk.push, plant, sim.robot.model_instance)
-    perturbations.add_push(builder, scenario.walk.push, sim, footsteps)
+    disturbances.check_pushed_body(scenario.walk.push, plant, sim.robot.model_instance)
+    disturbances.add_push(builder, scenario.walk.push, sim, footsteps)
 
     loggers = add_loggers(builder, scenario.log_period, {
         "plant_state": plant.get_state_output_port(),
@@ -235,8 +245,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
                        duration=commanded.duration if commanded else plan.duration,
                        commanded=commanded,
-                       setup=perturbations.combine_setups(
-                           perturbations.model_error_setup(
+                       setup=disturbances.combine_setups(
+                           disturbances.model_error_setup(
                                plant, sim.robot, scenario.model_error), sensors_setup),
                        ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
 

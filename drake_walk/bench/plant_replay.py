@@ -85,7 +85,7 @@ class _StepSampler:
 def _sampled_run(diagram, plant, initial_q, duration: float, scenario: Scenario,
                  setup=None) -> PlantInputRecording:
     step = plant.time_step()
-    simulator = make_simulator(diagram, plant, initial_q, scenario)
+    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator)
     if setup is not None:
         setup(simulator.get_mutable_context())
     sampler = _StepSampler(plant, step)
@@ -123,7 +123,8 @@ def build_plant_replay(scenario: Scenario, recording: PlantInputRecording):
     ground and servos), its inputs the recording's, through TrajectorySources."""
     description = scenario.robot_description()
     builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, scenario, description)
+    sim = add_simulated_robot(builder, description, scenario.servo_gains(),
+                              scenario.plant, scenario.ground)
     sim.plant.set_name("plant")
     desired = builder.AddNamedSystem("replayed_servo_command", TrajectorySource(
         _held(recording.times, recording.desired_state, recording.step)))

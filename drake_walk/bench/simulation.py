@@ -74,7 +74,9 @@ CHUNK = 0.1
 def build_plant_only(scenario: Scenario):
     """(diagram, plant, initial_q): the simulated robot with its servos holding the
     nominal posture (`drake_walk.plant.build_standing_plant`)."""
-    standing = build_standing_plant(scenario)
+    standing = build_standing_plant(
+        scenario.robot_description(), scenario.servo_gains(), scenario.plant,
+        scenario.gait.com_height, scenario.gait.half_step_width, scenario.ground)
     return standing.diagram, standing.sim.plant, standing.initial_q
 
 
@@ -104,7 +106,7 @@ def build_stand_in(scenario: Scenario, reason: str) -> dict:
 
 
 def _simulator(diagram, plant, q0, scenario: Scenario) -> Simulator:
-    simulator = make_simulator(diagram, plant, q0, scenario)
+    simulator = make_simulator(diagram, plant, q0, scenario.simulator)
     simulator.Initialize()
     return simulator
 

@@ -138,7 +138,7 @@ def event_bias(repeats: int = 20000) -> float:
 def run_tick_profile(diagram, plant, initial_q, duration: float, scenario) -> dict:
     """Simulates `duration` s of `diagram` under the tracer; per-system costs per
     control tick [us], split into Drake, numpy and Python, and the run's wall time."""
-    simulator = make_simulator(diagram, plant, initial_q, scenario)
+    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator)
     simulator.Initialize()
     bias = event_bias()
     tracer = _Tracer()

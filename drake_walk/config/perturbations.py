@@ -1,7 +1,7 @@
 """Perturbation settings of a scenario: model error, sensor noise and delay, ground.
 
 Plain dataclasses (the scenario's fields `model_error`, `sensors`, `ground`); the
-simulated plant applies them (`drake_walk.plant.perturbations`). The defaults perturb
+simulated plant applies them (`drake_walk.plant.ground`, `drake_walk.plant.disturbances`). The defaults perturb
 nothing. Pushes are `walk.push` (drake_walk.config.scenario.PushConfig).
 """
 

@@ -1,16 +1,16 @@
 """The simulated robot: a MultibodyPlant on the ground, with joint servos.
 
 The paper's "real robot" (Sec. V) has local joint servos; here every joint actuator is
-one of Drake's PD-controlled actuators (gains from the scenario, effort limits from the
+one of Drake's PD-controlled actuators (the given servo gains, effort limits from the
 model), fed through the plant's desired-state input port.
 """
 
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import JointActuatorIndex, PdControllerGains
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.robots import (
@@ -20,10 +20,9 @@ from drake_walk.robots import (
     apply_contact_filters,
     make_robot,
 )
-from drake_walk.config.scenario import Scenario
-
-GROUND_FRICTION = 1.0
-
+from drake_walk.robots import ServoGains
+from drake_walk.config.perturbations import GroundConfig
+from drake_walk.plant.ground import add_ground
 
 @dataclass
 class SimulatedRobot:
@@ -63,28 +62,17 @@ class SimulatedRobot:
         return self.plant.get_desired_state_input_port(self.robot.model_instance)
 
 
-def add_ground(plant: MultibodyPlant, ground=None, footsteps=None,
-               sole_sizes=None) -> None:
-    """The ground (flat, friction GROUND_FRICTION, unless `ground`, a
-    drake_walk.config.perturbations.GroundConfig, says otherwise: see
-    drake_walk.plant.perturbations.add_ground)."""
-    from drake_walk.plant.perturbations import add_ground as add_perturbed_ground
-    from drake_walk.config.perturbations import GroundConfig
-
-    add_perturbed_ground(plant, ground or GroundConfig(friction=GROUND_FRICTION),
-                         footsteps, sole_sizes)
-
-
-def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
-                        description: RobotDescription, footsteps=None) -> SimulatedRobot:
-    """Adds the plant (scenario.plant config), the ground (scenario.ground; with
+def add_simulated_robot(builder: DiagramBuilder, description: RobotDescription,
+                        servos: ServoGains, plant_config: MultibodyPlantConfig,
+                        ground: GroundConfig | None = None,
+                        footsteps=None) -> SimulatedRobot:
+    """Adds the plant (`plant_config`), the ground (`ground`, flat by default; with
     `footsteps`, its unevenness tiles lie under them) and the servoed robot.
 
     Leg joints get the leg servo gains, arm joints the arm gains, every other actuated
-    joint (waist, neck, fingers) the held-joint gains: the scenario's robot.servos, or
-    the robot description's."""
-    plant, scene_graph = AddMultibodyPlant(scenario.plant, builder)
-    add_ground(plant, scenario.ground, footsteps,
+    joint (waist, neck, fingers) the held-joint gains."""
+    plant, scene_graph = AddMultibodyPlant(plant_config, builder)
+    add_ground(plant, ground, footsteps,
                [(leg.sole.length, leg.sole.width) for leg in description.legs])
     model_instance, model_file = add_robot(plant, description)
     plant.Finalize()
@@ -92,7 +80,6 @@ def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
     apply_contact_filters(plant, scene_graph, robot)  # the soles' corner spheres
     leg_joints = {name for leg in robot.legs for name in leg.joint_names}
     arm_joints = {name for arm in robot.arms for name in arm.joint_names}
-    servos = scenario.servo_gains()
     for index in plant.GetJointActuatorIndices(model_instance):
         actuator = plant.get_joint_actuator(JointActuatorIndex(int(index)))
         joint = actuator.joint().name()
@@ -106,12 +93,13 @@ def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
     return SimulatedRobot(plant=plant, scene_graph=scene_graph, robot=robot)
 
 
-def make_simulator(diagram, plant, initial_q: np.ndarray, scenario: Scenario) -> Simulator:
-    """A Simulator of `diagram` under the scenario's SimulatorConfig, the plant at
+def make_simulator(diagram, plant, initial_q: np.ndarray,
+                   simulator_config: SimulatorConfig) -> Simulator:
+    """A Simulator of `diagram` under `simulator_config`, the plant at
     `initial_q` (at rest); not yet initialized (a caller may set up the context or a
     monitor first)."""
     simulator = Simulator(diagram)
-    ApplySimulatorConfig(scenario.simulator, simulator)
+    ApplySimulatorConfig(simulator_config, simulator)
     plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
                        initial_q)
     return simulator

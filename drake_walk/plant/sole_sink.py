@@ -11,47 +11,47 @@ The resolver commands each sole lower by the sink of its planned share of the we
 plant, once per robot and plant configuration.
 """
 
-import copy
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
 
 from drake_walk.config.perturbations import GroundConfig
 from drake_walk.plant.simulated_robot import make_simulator
 from drake_walk.plant.standing import build_standing_plant
 from drake_walk.robots import RobotDescription, description_yaml
-from drake_walk.config.scenario import Scenario
+from drake_walk.robots import ServoGains
 
 # Long enough for the standing robot's contact transient to die out (it settles within
 # about 0.2 s on the bundled robots).
 SETTLE_TIME = 0.5  # [s]
 
 
-def measure_sole_sink(scenario: Scenario, settle_time: float = SETTLE_TIME) -> float:
+def measure_sole_sink(description: RobotDescription, servos: ServoGains,
+                      plant_config: MultibodyPlantConfig,
+                      simulator_config: SimulatorConfig, com_height: float,
+                      half_step_width: float, friction: float,
+                      settle_time: float = SETTLE_TIME) -> float:
     """The depth [m] a sole sinks into flat ground carrying the robot's whole weight.
 
-    The scenario's robot and plant (time step, contact model, servos) stand on flat
-    ground with the scenario's friction, servos holding the nominal posture, for
-    `settle_time`; point contact is linear in depth, so the two soles' depths under
-    their shares of the weight add up to the depth of one sole under all of it."""
-    description = scenario.robot_description()
-    key = (description_yaml(description), repr(scenario.plant), repr(scenario.robot),
-           scenario.gait.com_height, scenario.gait.half_step_width,
-           scenario.ground.friction, float(settle_time))
+    The robot on its plant (time step, contact model) and servos stands on flat ground
+    of the given friction, servos holding the nominal posture for `com_height` [m]
+    and `half_step_width` [m], for `settle_time` [s]; point contact is linear in depth,
+    so the two soles' depths under their shares of the weight add up to the depth of
+    one sole under all of it."""
+    key = (description_yaml(description), repr(servos), repr(plant_config),
+           repr(simulator_config), com_height, half_step_width, friction,
+           float(settle_time))
     if key not in _MEASURED:
-        _MEASURED[key] = _measured(scenario, description, settle_time)
+        standing = build_standing_plant(description, servos, plant_config, com_height,
+                                        half_step_width, GroundConfig(friction=friction))
+        plant = standing.sim.plant
+        simulator = make_simulator(standing.diagram, plant, standing.initial_q,
+                                   simulator_config)
+        simulator.AdvanceTo(settle_time)
+        plant_context = plant.GetMyContextFromRoot(simulator.get_context())
+        heights = [frame.CalcPoseInWorld(plant_context).translation()[2]
+                   for frame in standing.sim.robot.sole_frames()]
+        _MEASURED[key] = float(max(0.0, -sum(heights)))
     return _MEASURED[key]
 
 
 _MEASURED = {}  # measure_sole_sink's key -> depth [m]: one settling run per process
-
-
-def _measured(scenario: Scenario, description: RobotDescription,
-              settle_time: float) -> float:
-    flat = copy.copy(scenario)
-    flat.ground = GroundConfig(friction=scenario.ground.friction)
-    standing = build_standing_plant(flat, description)
-    plant = standing.sim.plant
-    simulator = make_simulator(standing.diagram, plant, standing.initial_q, flat)
-    simulator.AdvanceTo(settle_time)
-    plant_context = plant.GetMyContextFromRoot(simulator.get_context())
-    heights = [frame.CalcPoseInWorld(plant_context).translation()[2]
-               for frame in standing.sim.robot.sole_frames()]
-    return float(max(0.0, -sum(heights)))

@@ -7,12 +7,14 @@ times the walking diagram against, and what `measure_sole_sink` lets settle.
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_walk.plant.simulated_robot import SimulatedRobot, add_simulated_robot
+from drake_walk.config.perturbations import GroundConfig
 from drake_walk.robots import RobotDescription, make_robot_plant, nominal_posture
-from drake_walk.config.scenario import Scenario
+from drake_walk.robots import ServoGains
 
 
 @dataclass
@@ -22,17 +24,18 @@ class StandingPlant:
     initial_q: np.ndarray  # the nominal posture, also the servos' command
 
 
-def build_standing_plant(scenario: Scenario,
-                         description: RobotDescription | None = None) -> StandingPlant:
-    """The scenario's plant, ground and servoed robot (`description`, default the
-    scenario's), the servos' desired state fixed at the nominal posture."""
-    if description is None:
-        description = scenario.robot_description()
+def build_standing_plant(description: RobotDescription, servos: ServoGains,
+                         plant_config: MultibodyPlantConfig, com_height: float,
+                         half_step_width: float,
+                         ground: GroundConfig | None = None) -> StandingPlant:
+    """The plant, ground and servoed robot, the servos' desired state fixed at the
+    nominal posture for `com_height` [m] with the feet `half_step_width` [m] either
+    side of the centre."""
     builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, scenario, description)
+    sim = add_simulated_robot(builder, description, servos, plant_config, ground)
     sim.plant.set_name("plant")
     _, model = make_robot_plant(description)
-    q0 = nominal_posture(model, scenario.gait.com_height, scenario.gait.half_step_width)
+    q0 = nominal_posture(model, com_height, half_step_width)
     actuated = sim.actuated_v_indices()
     # Revolute joints: a joint's position index is its velocity index + 1 (quaternion).
     desired = np.concatenate([q0[actuated + 1], np.zeros(len(actuated))])

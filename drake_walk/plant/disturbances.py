@@ -1,7 +1,7 @@
-"""Perturbing the simulated world: pushes, model error, sensor noise and delay, ground.
+"""Disturbing the simulated world: pushes, model error, sensor noise and delay.
 
-The scenario says what (`walk.push`, `model_error`, `sensors`, `ground`; see
-drake_walk.config.perturbations); these functions put it into the walking diagram. Only the
+The scenario says what (`walk.push`, `model_error`, `sensors`; see
+drake_walk.config.perturbations; the ground is drake_walk.plant.ground); these functions put it into the walking diagram. Only the
 simulated plant and what the estimators read are perturbed: the controller, planners
 and resolver keep the nominal robot model and the exact plan. With the defaults every
 function here leaves the diagram as it was without it.
@@ -18,13 +18,9 @@ from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import LeafSystem
 from pydrake.systems.primitives import DiscreteTimeDelay
 
-from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
+from drake_walk.config.perturbations import ModelErrorConfig, SensorConfig
 from drake_walk.systems import BodyPush
 
-GROUND_DEPTH = 1.0  # [m], thickness of the ground box under z = 0
-# Unevenness tiles reach this far beyond the sole on every side [m], so that a foot
-# landing a little off its footprint still lands on its tile.
-TILE_MARGIN = 0.03
 
 
 # ----- pushes ----------------------------------------------------------------------------
@@ -67,58 +63,6 @@ def check_pushed_body(push, plant, model_instance) -> None:
                        for i in plant.GetBodyIndices(model_instance))
         raise InputError(f"walk.push.body = {push.body!r}: no such body in the robot; "
                          f"its bodies are {', '.join(names)}")
-
-
-# ----- ground ----------------------------------------------------------------------------
-
-def ground_pose(ground: GroundConfig) -> RigidTransform:
-    """The tilted ground's frame (z up from its surface) in world."""
-    about_x, about_y = (math.radians(a) for a in ground.tilt_degrees)
-    return RigidTransform(RotationMatrix(RollPitchYaw(about_x, about_y, 0.0)),
-                          np.zeros(3))
-
-
-def unevenness_tiles(ground: GroundConfig, footsteps, sole_sizes) -> list:
-    """(pose (x, y, yaw), length, width, height) of a tile under each planned
-    footstep (`sole_sizes`: (length, width) per side, left then right): heights
-    uniform in [0, unevenness] from the seed."""
-    if ground.unevenness == 0.0 or footsteps is None:
-        return []
-    rng = np.random.default_rng(ground.seed)
-    tiles = []
-    for step in footsteps.steps:
-        length, width = sole_sizes[int(step.side)]
-        tiles.append(((step.x, step.y, step.yaw), length + 2 * TILE_MARGIN,
-                      width + 2 * TILE_MARGIN,
-                      float(rng.uniform(0.0, ground.unevenness))))
-    return tiles
-
-
-def add_ground(plant, ground: GroundConfig, footsteps=None, sole_sizes=None) -> None:
-    """The ground: a box with its top at z = 0 (tilted about the origin by
-    `tilt_degrees`), the friction coefficient, the unevenness tiles; and a slab to
-    see. A large box rather than a HalfSpace: the same contact for the soles'
-    spheres, without Drake's warning that half spaces take no part in deformable
-    contact."""
-    friction = CoulombFriction(ground.friction, ground.friction)
-    world = plant.world_body()
-    X_WG = ground_pose(ground)
-    plant.RegisterCollisionGeometry(
-        world, X_WG @ RigidTransform([0.0, 0.0, -GROUND_DEPTH / 2]),
-        Box(200.0, 200.0, GROUND_DEPTH), "ground", friction)
-    plant.RegisterVisualGeometry(world, X_WG @ RigidTransform([0.0, 0.0, -0.01]),
-                                 Box(8.0, 4.0, 0.02), "ground_visual",
-                                 np.array([0.75, 0.75, 0.72, 1.0]))
-    for i, ((x, y, yaw), length, width, height) in enumerate(
-            unevenness_tiles(ground, footsteps, sole_sizes)):
-        # The tile's top at `height` above the ground; it reaches down into the ground.
-        X_GT = RigidTransform(RotationMatrix.MakeZRotation(yaw),
-                              [x, y, height - GROUND_DEPTH / 2])
-        shape = Box(length, width, GROUND_DEPTH)
-        plant.RegisterCollisionGeometry(world, X_WG @ X_GT, shape,
-                                        f"ground_tile_{i}", friction)
-        plant.RegisterVisualGeometry(world, X_WG @ X_GT, shape, f"ground_tile_{i}",
-                                     np.array([0.6, 0.55, 0.5, 1.0]))
 
 
 # ----- model error -----------------------------------------------------------------------
