@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_walk.apps.multibody_plan import compensated_plan
-from drake_walk.apps.planning import make_footstep_plan
+from drake_walk.planning.multibody_plan import compensated_plan
+from drake_walk.planning.gait_plan import make_footstep_plan
 from drake_walk.gait import plan_zmp_and_com
 from drake_walk.kinematics import error_statistics, multibody_zmp_of_states
 from drake_walk.robots import make_robot_plant

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from drake_walk.apps.planning import make_gait_plan
+from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.cli import main
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference

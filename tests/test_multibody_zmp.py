@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
 
-from drake_walk.apps.multibody_plan import (
+from drake_walk.planning.multibody_plan import (
     compensated_plan,
     multibody_zmp_of_plan,
     phase_boundaries,
     planned_motion,
 )
-from drake_walk.apps.planning import make_gait_plan
+from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.gait import (
     GaitParameters,
     plan_zmp_and_com,

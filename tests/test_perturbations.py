@@ -8,7 +8,7 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_walk.apps.planning import make_footstep_plan
+from drake_walk.planning.gait_plan import make_footstep_plan
 from drake_walk.common.errors import InputError
 from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig
 from drake_walk.plant import add_simulated_robot

@@ -14,7 +14,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import PortDataType
 
 from drake_walk.apps.plan import build_planning_diagram, sample_plan
-from drake_walk.apps.planning import make_gait_plan
+from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.gait.footsteps import Side
 from drake_walk.config.scenario import Scenario
 from drake_walk.systems.com_planner import ComPlanner

@@ -5,7 +5,7 @@ import copy
 import pytest
 from humanoid_model import DANCE_WAVES
 
-from drake_walk.apps.planning import make_footstep_plan
+from drake_walk.planning.gait_plan import make_footstep_plan
 from drake_walk.apps.simulation import scenario_text
 from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import natural_frequency

@@ -13,7 +13,7 @@ from resolver_rig import resolver_rig
 from touchdowns import touchdown_lags
 
 from drake_walk.analysis.report import load_log
-from drake_walk.apps.planning import make_gait_plan
+from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.apps.walk import run_walk, scenario_sole_sink
 from drake_walk.robots import make_robot_plant
 from drake_walk.config.scenario import Scenario

@@ -15,8 +15,6 @@
 """
 
 from drake_walk.apps.dance import build_dance_diagram, run_dance
-from drake_walk.apps.planning import make_footstep_plan, make_gait_plan
 from drake_walk.apps.walk import build_walk_diagram, run_walk
 
-__all__ = ["build_dance_diagram", "run_dance", "make_footstep_plan", "make_gait_plan",
-           "build_walk_diagram", "run_walk"]
+__all__ = ["build_dance_diagram", "run_dance", "build_walk_diagram", "run_walk"]

@@ -12,7 +12,7 @@ from drake_walk.analysis.plots import (
     plot_top_view,
     plot_zmp_com_against_time,
 )
-from drake_walk.apps.planning import make_footstep_plan, make_gait_plan
+from drake_walk.planning.gait_plan import make_footstep_plan, make_gait_plan
 from drake_walk.common.errors import InputError
 from drake_walk.gait.com_plan import plan_zmp_and_com
 from drake_walk.gait.footsteps import footstep_array
@@ -102,7 +102,7 @@ def write_plan(scenario: Scenario, out_dir: str | Path, steps: int | None = None
     """
     summary, result, gait_plan = None, None, None
     if not periodic and (multibody or scenario.planner.multibody_compensation):
-        from drake_walk.apps.multibody_plan import compensated_plan
+        from drake_walk.planning.multibody_plan import compensated_plan
 
         footsteps = make_footstep_plan(scenario, steps)
         base = plan_zmp_and_com(footsteps, scenario.gait)

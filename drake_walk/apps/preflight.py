@@ -26,7 +26,7 @@ import math
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_walk.apps.planning import make_gait_plan
+from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side

@@ -17,10 +17,9 @@ from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.apps.commanded_walk import add_commanded_planner, commanded_log
-from drake_walk.apps.planning import make_gait_plan
+from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.apps.simulation import (
     actuation_log,
-    connect_planned_limb_motions,
     add_loggers,
     add_replay_visualization,
     scenario_text,
@@ -47,6 +46,7 @@ from drake_walk.plant import (
 )
 from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
 from drake_walk.config.scenario import Scenario
+from drake_walk.systems.kinematic_resolver import connect_planned_limb_motions
 from drake_walk.systems import (
     GroundContactMonitor,
     KinematicResolver,

@@ -1,6 +1,6 @@
 """Part 1 of `drake-walk bench`, issue 14's row: the cost of the compensated plan.
 
-The plan compensated for the multibody ZMP (`apps.multibody_plan.compensated_plan`:
+The plan compensated for the multibody ZMP (`planning.multibody_plan.compensated_plan`:
 the robot's kinematic model built, then the resolver run over the plan once per
 evaluation of the multibody ZMP) against the plain closed-form plan of the same
 footsteps (`com_plan.plan_zmp_and_com`), on the scenario's walk (the default: 10 steps
@@ -14,9 +14,9 @@ the seconds go.
 
 import numpy as np
 
-from drake_walk.apps.multibody_plan import COM_GAIN, compensated_plan, phase_boundaries
-from drake_walk.apps.planning import make_footstep_plan
-from drake_walk.apps.resolved_plan import resolve_plan
+from drake_walk.planning.multibody_plan import COM_GAIN, compensated_plan, phase_boundaries
+from drake_walk.planning.gait_plan import make_footstep_plan
+from drake_walk.planning.resolved_plan import resolve_plan
 from drake_walk.bench.common import (
     Stopwatch,
     fmt_number,

@@ -104,7 +104,7 @@ class PlannerConfig:
     With multibody_compensation the CoM is planned for the desired ZMP minus the
     multibody ZMP error of the plan (the swing leg's and arms' momentum, which the
     rolling sphere leaves out), iterated up to compensation_passes times; see
-    drake_walk.gait.zmp_compensation and drake_walk.apps.multibody_plan. It puts the
+    drake_walk.gait.zmp_compensation and drake_walk.planning.multibody_plan. It puts the
     plan's whole-body ZMP within 1 mm of the desired one on every bundled robot; the
     closed-loop walk gains from it only together with the ground compensations
     (robot.sole_sink_compensation, robot.sole_tilt_compensation,

@@ -14,7 +14,7 @@ whose x and y rows give
 For a rolling sphere (L about the CoM zero, c_z constant) this is p = c - c_z cddot/g,
 the CoM planner's own relation (paper Eq. 1-2), so the difference between this ZMP and
 a plan's is the multibody error: the centroidal angular momentum rate and any CoM
-height motion. Plain functions over a plant; `drake_walk.apps.multibody_plan` applies
+height motion. Plain functions over a plant; `drake_walk.planning.multibody_plan` applies
 them to the resolved motion of a gait plan.
 """
 

@@ -3,7 +3,7 @@ velocity, and the floating base put back under the planted sole (NOTES.md: integ
 joint velocities drift; feeding the task errors back keeps them on their targets).
 
 Shared by the walking diagram's KinematicResolver and the plain loop that resolves a
-whole plan (`drake_walk.apps.resolved_plan`), so that both compute the same tick.
+whole plan (`drake_walk.planning.resolved_plan`), so that both compute the same tick.
 """
 
 import numpy as np

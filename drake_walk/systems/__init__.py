@@ -42,7 +42,10 @@ from drake_walk.systems.fixed_legs_command import FixedLegsCommand
 from drake_walk.systems.footstep_zmp_planner import FootstepZmpPlanner
 from drake_walk.systems.ground_contact_monitor import GroundContactMonitor
 from drake_walk.systems.hand_pose_source import HandPoseSource
-from drake_walk.systems.kinematic_resolver import KinematicResolver
+from drake_walk.systems.kinematic_resolver import (
+    KinematicResolver,
+    connect_planned_limb_motions,
+)
 from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
@@ -59,7 +62,7 @@ from drake_walk.systems.zmp_filter import ZmpFilter
 __all__ = [
     "ArmDanceSource", "BodyPush", "ComEstimator", "ComPlanner", "ComRegulator",
     "FixedLegsCommand", "FootstepZmpPlanner", "GroundContactMonitor", "HandPoseSource",
-    "KinematicResolver", "SimplifiedBipedPlant", "SwingFootPlanner",
+    "KinematicResolver", "connect_planned_limb_motions", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
     "ZmpFilter", "CommandedFootstepPlanner", "MeshcatWalkCommand", "ScriptedWalkCommand",
     "WalkBlocks",

@@ -14,6 +14,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.primitives import ConstantVectorSource
 
 from drake_walk.control.foot_force_difference import height_difference_update
 from drake_walk.gait.footsteps import SupportPhase
@@ -345,3 +346,19 @@ def _pose_to_vector(pose: RigidTransform) -> np.ndarray:
 
 def _vector_to_pose(vector: np.ndarray) -> RigidTransform:
     return RigidTransform(RotationMatrix(vector[:9].reshape(3, 3)), vector[9:])
+
+
+def connect_planned_limb_motions(builder, resolver, foot_planner, support_phase_port,
+                                 arm_positions: np.ndarray) -> None:
+    """Feeds the resolver the planned embedded motions of a walk: both soles' poses and
+    velocities and the body orientation (from `foot_planner`), the support phase, and
+    the arms held at `arm_positions` [rad] (sources named for their ports)."""
+    for port in ("left_sole_pose_desired", "left_sole_velocity_desired",
+                 "right_sole_pose_desired", "right_sole_velocity_desired",
+                 "body_orientation_desired"):
+        builder.Connect(foot_planner.GetOutputPort(port), resolver.GetInputPort(port))
+    builder.Connect(support_phase_port, resolver.GetInputPort("support_phase"))
+    for name, value in (("arm_positions_desired", arm_positions),
+                        ("arm_velocities_desired", np.zeros(len(arm_positions)))):
+        source = builder.AddNamedSystem(name, ConstantVectorSource(value))
+        builder.Connect(source.get_output_port(), resolver.GetInputPort(name))

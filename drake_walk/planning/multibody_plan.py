@@ -17,8 +17,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from drake_walk.apps.resolved_plan import resolve_plan
-from drake_walk.apps.simulation import connect_planned_limb_motions
+from drake_walk.planning.resolved_plan import resolve_plan
 from drake_walk.gait import FootstepPlan, Side, ZmpComPlan, natural_frequency
 from drake_walk.gait.zmp_compensation import CompensationResult, compensate_multibody_zmp
 from drake_walk.kinematics.multibody_zmp import (
@@ -28,6 +27,7 @@ from drake_walk.kinematics.multibody_zmp import (
 )
 from drake_walk.robots import Robot, make_robot_plant, nominal_posture
 from drake_walk.config.scenario import Scenario
+from drake_walk.systems.kinematic_resolver import connect_planned_limb_motions
 from drake_walk.systems import (
     ComPlanner,
     FootstepZmpPlanner,
@@ -68,7 +68,7 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
     Samples are the resolver's configuration once per control period at the logger's
     times: the logger at t_k reads the state before the update at t_k, i.e. the
     configuration integrated to t_k. By default the ticks run in a plain loop
-    (`drake_walk.apps.resolved_plan.resolve_plan`, the same q(t) to round-off, a
+    (`drake_walk.planning.resolved_plan.resolve_plan`, the same q(t) to round-off, a
     fraction of the cost); with `simulator` they run in the diagram of Drake systems
     the walk uses (the reference the loop is tested against).
     """

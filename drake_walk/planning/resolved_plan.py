@@ -1,6 +1,6 @@
 """The resolver's open-loop motion of a gait plan, in a plain loop (no Simulator).
 
-`drake_walk.apps.multibody_plan.planned_motion` builds the walking diagram's planners,
+`drake_walk.planning.multibody_plan.planned_motion` builds the walking diagram's planners,
 a WalkingController with k_p = 0 and a KinematicResolver, and runs a Simulator: at
 every control tick t_k the resolver's discrete update reads the planners and the
 controller through the diagram (Python LeafSystems, port by port) and integrates its

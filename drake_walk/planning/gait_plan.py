@@ -37,11 +37,11 @@ def make_gait_plan(scenario: Scenario, steps: int | None = None
                    ) -> tuple[FootstepPlan, ZmpComPlan]:
     """The footstep plan and its exact ZMP/CoM plan; with planner.multibody_compensation
     the CoM plan is compensated for the multibody ZMP error (a CompensatedPlan, see
-    `drake_walk.apps.multibody_plan.compensated_plan`; it costs seconds, not ms)."""
+    `drake_walk.planning.multibody_plan.compensated_plan`; it costs seconds, not ms)."""
     footsteps = make_footstep_plan(scenario, steps)
     plan = plan_zmp_and_com(footsteps, scenario.gait)
     if scenario.planner.multibody_compensation:
-        from drake_walk.apps.multibody_plan import compensated_plan
+        from drake_walk.planning.multibody_plan import compensated_plan
 
         plan = compensated_plan(scenario, footsteps, plan).plan
     return footsteps, plan
