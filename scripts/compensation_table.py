@@ -1,5 +1,5 @@
 """The closed-loop walk on each bundled robot with and without the compensations of
-issue 14: the multibody ZMP compensation of the plan (planner.multibody_compensation),
+the multibody ZMP compensation of the plan (planner.multibody_compensation),
 and three for the compliant ground: the sole-sink compensation of the resolver
 (robot.sole_sink_compensation), the stance sole's tilt read from the IMU
 (robot.sole_tilt_compensation) and the foot force difference control
@@ -20,7 +20,7 @@ import json
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from drake_walk.apps.walk import run_walk
+from drake_walk.runs.walk import run_walk
 from drake_walk.robots import bundled_robots
 from drake_walk.config.scenario import default_scenario
 

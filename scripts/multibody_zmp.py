@@ -1,4 +1,4 @@
-"""Measure the multibody ZMP error of a gait plan and its exact compensation (issue 14).
+"""Measure the multibody ZMP error of a gait plan and its exact compensation.
 
     python scripts/multibody_zmp.py [--scenario FILE] [--steps N] [--walk] [--sole-sink]
                                     [--out DIR] [--quick]
@@ -83,7 +83,7 @@ def closed_loop(scenario, compensate: bool, out: Path) -> dict:
     """The walk's metrics, planned with or without planner.multibody_compensation (and
     with the scenario's robot.sole_sink_compensation, which --sole-sink sets)."""
     from drake_walk.analysis import load_log
-    from drake_walk.apps.walk import run_walk
+    from drake_walk.runs.walk import run_walk
 
     scenario = copy.deepcopy(scenario)
     scenario.planner.multibody_compensation = compensate

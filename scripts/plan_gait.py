@@ -15,7 +15,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from drake_walk.analysis import plot_top_view, plot_zmp_com_against_time
-from drake_walk.apps import make_gait_plan
+from drake_walk.planning import make_gait_plan
 from drake_walk.gait import footstep_array
 from drake_walk.robots import SoleSize
 from drake_walk.config.scenario import Scenario

@@ -1,4 +1,4 @@
-"""Time the exact replans of an online walk (issue 11): the bundled steered tour,
+"""Time the exact replans of an online walk: the bundled steered tour,
 planned without a simulator, every liftoff timed.
 
     python scripts/replan_timing.py [--out DIR] [--quick]

@@ -6,7 +6,7 @@ ZMP planner and CoM planner -> walking controller (Eq. 31) -> kinematic resolver
 (CoM Jacobian with embedded motion, Eq. 14-27) -> the humanoid in a MultibodyPlant
 with joint servos -> ZMP estimator (contact forces) and CoM estimator (encoders)
 -> back to the controller. Every robot-specific name comes from the scenario's robot
-description (`drake_walk.robots`). `drake_walk.apps.build_walk_diagram` builds the same
+description (`drake_walk.robots`). `drake_walk.build_walk_diagram` builds the same
 diagram for `drake-walk walk`; this script spells it out so you can change it.
 """
 
@@ -19,7 +19,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from drake_walk.analysis import plot_zmp_com_against_time
-from drake_walk.apps import make_gait_plan
+from drake_walk.planning import make_gait_plan
 from drake_walk.gait import natural_frequency
 from drake_walk.plant import (
     ServoFeedforward,

@@ -1,5 +1,5 @@
 """A kinematic resolver of the humanoid alone, its inputs fixed, run tick by tick: the
-rig of the resolver tests of issue 14 (sole sink, sole tilt, foot force feedback)."""
+rig of the resolver tests of the compliant ground (sole sink, sole tilt, foot force feedback)."""
 
 import numpy as np
 from humanoid_model import make_humanoid_plant, nominal_posture

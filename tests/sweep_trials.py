@@ -1,6 +1,6 @@
 """Trial functions for the sweep tests, importable by Dask worker processes."""
 
-from drake_walk.sweep.trial import run_trial
+from drake_walk.studies.sweep.trial import run_trial
 
 FRAGILE_STEP_PERIOD = 0.9
 

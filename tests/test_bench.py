@@ -14,16 +14,16 @@ import pytest
 from humanoid_model import make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 
-from drake_walk.bench.planning import drake_zmp_trajectory
-from drake_walk.bench.resolution import (
+from drake_walk.studies.bench.planning import drake_zmp_trajectory
+from drake_walk.studies.bench.resolution import (
     DifferentialIkTick,
     EmbeddedMotionTick,
     StackedLeastSquaresTick,
     TaskReferee,
     make_ticks,
 )
-from drake_walk.bench.run import HEADLINE_KEYS, QUICK, run_bench
-from drake_walk.bench.simulation import run_simulation
+from drake_walk.studies.bench.run import HEADLINE_KEYS, QUICK, run_bench
+from drake_walk.studies.bench.simulation import run_simulation
 from drake_walk.common.errors import InputError
 from drake_walk.robots import load_robot_description, make_robot_plant
 from drake_walk.robots import nominal_posture as robot_nominal_posture
@@ -92,7 +92,7 @@ def test_planning_errors(quick_run):
 
 
 def test_the_compensated_planning_cost_is_reported(quick_run):
-    """Issue 14's row: the compensated plan's cost next to the plain plan's, with the
+    """The multibody compensation's row: the compensated plan's cost next to the plain plan's, with the
     ratio, its target, and a compensation that did its job."""
     out, result = quick_run
     assert result["compensated_planning_ms"] > 0
@@ -183,12 +183,12 @@ def test_the_three_resolutions_agree_on_every_robot(name):
 
 
 def test_a_walking_diagram_that_does_not_build_gives_way_to_the_dance(monkeypatch):
-    import drake_walk.bench.simulation
+    import drake_walk.studies.bench.simulation
 
     def broken(*args, **kwargs):
         raise RuntimeError("under construction")
 
-    monkeypatch.setattr(drake_walk.bench.simulation, "build_walk_diagram", broken)
+    monkeypatch.setattr(drake_walk.studies.bench.simulation, "build_walk_diagram", broken)
     settings = dataclasses.replace(QUICK, sim_duration=0.05, sim_repeats=1,
                                    sim_profile_duration=0.02)
     result = run_simulation(settings)

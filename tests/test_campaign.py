@@ -6,8 +6,8 @@ import pytest
 
 from drake_walk.common.errors import InputError
 from drake_walk.common.paths import scenarios_dir
-from drake_walk.sweep.campaign import expand_trials, load_campaign, trial_id
-from drake_walk.sweep.engine import BisectionCell, make_cells
+from drake_walk.studies.sweep.campaign import expand_trials, load_campaign, trial_id
+from drake_walk.studies.sweep.engine import BisectionCell, make_cells
 
 
 def _load(tmp_path, text):

@@ -162,7 +162,7 @@ def _plan_out_is_a_foreign_folder(tmp):
 
 def _earlier_output(tmp):
     """tmp/out as an earlier drake-walk run left it."""
-    from drake_walk.output import atomic_output_dir
+    from drake_walk.runs.output_folder import atomic_output_dir
     with atomic_output_dir(tmp / "out") as staging:
         (staging / "plan.npz").write_bytes(b"an earlier run's bytes")
 
@@ -366,7 +366,7 @@ def test_plan_replaces_its_earlier_output(tmp_path, capfd):
     (out / "plan.npz").rename(out / "stale.npz")
     # As if the earlier run had written stale.npz (its marker lists what it wrote; a
     # file it did not write is the user's, and the next run refuses to delete it).
-    from drake_walk.output import MARKER_NAME
+    from drake_walk.runs.output_folder import MARKER_NAME
     with open(out / MARKER_NAME, "a") as marker:
         marker.write("stale.npz\n")
     assert run_main(["plan", "--steps", "1", "--dt", "0.05", "--out", out], capfd)[0] == 0

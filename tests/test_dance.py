@@ -22,7 +22,7 @@ from humanoid_model import (
 )
 from numpy.testing import assert_allclose
 
-from drake_walk.apps.dance import run_dance
+from drake_walk.runs.dance import run_dance
 from drake_walk.cli import main
 from drake_walk.config.dance import DanceConfig
 from drake_walk.dance.arm_waves import ArmJointWave, arm_motion, envelope

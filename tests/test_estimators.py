@@ -13,7 +13,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 
-from drake_walk.apps.dance import build_dance_diagram
+from drake_walk.builders.dance import build_dance_diagram
 from drake_walk.gait.parameters import GRAVITY
 from drake_walk.config.scenario import Scenario
 from drake_walk.systems.com_estimator import ComEstimator

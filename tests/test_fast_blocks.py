@@ -24,7 +24,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import EventStatus
 
 from drake_walk.planning.gait_plan import make_gait_plan
-from drake_walk.apps.walk import build_walk_diagram
+from drake_walk.builders.walk import build_walk_diagram
 from drake_walk.gait import natural_frequency
 from drake_walk.robots import make_robot_plant
 from drake_walk.config.scenario import Scenario

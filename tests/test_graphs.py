@@ -5,8 +5,8 @@ import xml.etree.ElementTree as ElementTree
 
 import pytest
 
-from drake_walk.apps import diagrams as graph_export
-from drake_walk.apps.diagrams import project_diagrams
+from drake_walk.runs import diagrams as graph_export
+from drake_walk.runs.diagrams import project_diagrams
 from drake_walk.cli import main
 from drake_walk.config.scenario import Scenario
 

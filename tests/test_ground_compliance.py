@@ -1,5 +1,5 @@
 """The stance sole's tilt read from the IMU and the foot force difference control
-(issue 14): their plain math, the estimator and resolver that use them, and what they do
+their plain math, the estimator and resolver that use them, and what they do
 to G1's touchdowns (its 5 cm wide sole rolls on the compliant ground).
 
 The walks in CI are short (3 steps); the 10-step targets on every bundled robot are
@@ -17,7 +17,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from drake_walk.analysis.report import load_log
-from drake_walk.apps.walk import run_walk
+from drake_walk.runs.walk import run_walk
 from drake_walk.control.foot_force_difference import (
     HEIGHT_DIFFERENCE_LIMIT,
     height_difference_update,
@@ -232,7 +232,7 @@ def test_g1_lands_when_planned_with_the_ground_compensations(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("robot", sorted(bundled_robots()))
 def test_all_compensations_meet_the_zmp_target(robot, tmp_path):
-    """Issue 14, 10 steps of each robot's gait with the paper's gains: with the plan,
+    """10 steps of each robot's gait with the paper's gains: with the plan,
     the sink, the tilt and the force difference all compensated, step-aligned ZMP RMS
     <= 0.8 cm per axis and the CoM RMS no worse than without any."""
     runs = {on: run_walk(_scenario(robot, on, multibody=on), tmp_path / f"all_{on}",

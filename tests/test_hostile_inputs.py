@@ -1,4 +1,4 @@
-"""Every input gets a clean answer (issue 12): one test group per class of hostile input.
+"""Every input gets a clean answer: one test group per class of hostile input.
 
 1. the output location, checked before any work;  2. interruptions and stale staging
 folders;  3. `report` on a damaged log;  4. fields checked when the scenario loads, for
@@ -20,8 +20,8 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
-import typing
 from pathlib import Path
 
 import numpy as np
@@ -33,9 +33,9 @@ from drake_walk import cli
 from drake_walk.analysis.report import LOG_NAME, compute_metrics, load_log
 from drake_walk.analysis.strict_json import dumps, non_finite_paths
 from drake_walk.analysis.verdict import run_failures
-from drake_walk.apps.preflight import check_runnable, rectangles_overlap
+from drake_walk.runs.preflight import check_runnable, rectangles_overlap
 from drake_walk.common.errors import InputError
-from drake_walk.output import (
+from drake_walk.runs.output_folder import (
     MARKER_NAME,
     atomic_output_dir,
     check_output_dir,
@@ -101,7 +101,7 @@ def test_a_parent_that_is_a_file(tmp_path, capfd):
 
 
 def test_the_location_is_checked_before_simulating(tmp_path, capfd, monkeypatch):
-    import drake_walk.apps.walk as walk
+    import drake_walk.runs.walk as walk
 
     def must_not_run(*args, **kwargs):
         raise AssertionError("walk simulated before its output location was checked")
@@ -149,20 +149,49 @@ def test_a_file_the_user_added_to_an_earlier_output_is_not_deleted(tmp_path, cap
     assert scenario.is_file()
 
 
+AS_NOBODY = ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups"]
+
+
+def _nobody_can_run_the_package() -> str | None:
+    """Why the package cannot run as 'nobody' here, or None if it can: a clone or a
+    virtual environment in a folder only its owner may enter (root's home) is out of
+    that user's reach, wherever the test's own folders lie."""
+    probe = subprocess.run([*AS_NOBODY, sys.executable, "-c", "import drake_walk.cli"],
+                           capture_output=True, text=True, timeout=120,
+                           env=subprocess_env(), cwd="/")
+    if probe.returncode == 0:
+        return None
+    return (f"'nobody' cannot import drake_walk from {sys.executable} "
+            f"({probe.stderr.strip().splitlines()[-1] if probe.stderr.strip() else probe.returncode})")
+
+
 @pytest.mark.skipif(os.getuid() != 0 or shutil.which("setpriv") is None,
                     reason="runs the command as 'nobody' (needs root and setpriv)")
-def test_an_unwritable_parent_as_an_ordinary_user(tmp_path):
-    os.chmod(tmp_path, 0o755)
-    locked = tmp_path / "locked"
-    locked.mkdir(mode=0o555)
-    os.chmod(locked, 0o555)
-    result = subprocess.run(
-        ["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", sys.executable,
-         "-m", "drake_walk.cli", "plan", "--out", str(locked / "out")],
-        capture_output=True, text=True, timeout=120,
-        env={**subprocess_env(), "MPLCONFIGDIR": str(tmp_path)}, cwd=tmp_path)
-    one_line_error(result.returncode, result.stderr, "locked")
-    assert list(locked.iterdir()) == []
+def test_an_unwritable_parent_as_an_ordinary_user():
+    reason = _nobody_can_run_the_package()
+    if reason is not None:
+        pytest.skip(reason)
+    # pytest's own tmp_path lies in a folder only root may enter: 'nobody' needs a
+    # folder of its own to stand in.
+    home = Path(tempfile.mkdtemp(prefix="drake-walk-nobody-"))
+    try:
+        os.chmod(home, 0o755)
+        locked = home / "locked"
+        locked.mkdir(mode=0o555)
+        os.chmod(locked, 0o555)
+        cache = home / "matplotlib"  # matplotlib's cache, where 'nobody' may write
+        cache.mkdir()
+        os.chown(cache, 65534, 65534)
+        result = subprocess.run(
+            [*AS_NOBODY, sys.executable, "-m", "drake_walk.cli", "plan", "--out",
+             str(locked / "out")],
+            capture_output=True, text=True, timeout=120,
+            env={**subprocess_env(), "MPLCONFIGDIR": str(cache)}, cwd=home)
+        one_line_error(result.returncode, result.stderr, "locked")
+        assert list(locked.iterdir()) == []
+    finally:
+        os.chmod(home / "locked", 0o755)
+        shutil.rmtree(home)
 
 
 path_part = st.text(st.characters(blacklist_categories=("Cs",), blacklist_characters="\0/"),
@@ -190,7 +219,7 @@ def test_any_output_path_is_accepted_or_refused_in_one_line(tmp_path, parts):
     (KeyboardInterrupt, 130, "interrupted"), ("SIGTERM", 143, "terminated")])
 def test_interrupts_are_one_line_and_leave_no_staging(tmp_path, capfd, monkeypatch,
                                                       interrupt, status, says):
-    import drake_walk.apps.plan as plan
+    import drake_walk.runs.plan as plan
 
     def interrupted(scenario, out_dir, **kwargs):
         with atomic_output_dir(out_dir) as staging:

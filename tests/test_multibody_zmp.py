@@ -292,8 +292,9 @@ def test_multibody_zmp_of_the_true_state_matches_the_contact_force_zmp():
     """Independent check on a simulated walk: the momentum ZMP of the plant's true state
     and the ZMP of the sole contact forces (ZmpEstimator) agree to a few millimetres
     once both are averaged over 50 ms (contact impacts are not resolved at 10 ms)."""
-    from drake_walk.apps.simulation import simulate
-    from drake_walk.apps.walk import build_walk_diagram, fall_monitor
+    from drake_walk.builders.simulation import simulate
+    from drake_walk.builders.walk import build_walk_diagram
+    from drake_walk.builders.fall_monitor import fall_monitor
 
     scenario = Scenario()
     scenario.walk.steps = 3
@@ -374,7 +375,8 @@ def test_drake_walk_plan_reports_and_writes_the_multibody_zmp_error(tmp_path, ca
 def test_a_walk_with_the_compensated_plan_completes(tmp_path):
     """planner.multibody_compensation reaches the walking diagram: its planners replay
     the compensated plan, and a 3-step walk on it lands every step."""
-    from drake_walk.apps.walk import build_walk_diagram, run_walk
+    from drake_walk.builders.walk import build_walk_diagram
+    from drake_walk.runs.walk import run_walk
     from drake_walk.gait import CompensatedPlan
 
     scenario = Scenario()

@@ -1,4 +1,4 @@
-"""Pure math: exact replanning, footsteps from a walk command, an online walk (issue 11)."""
+"""Pure math: exact replanning, footsteps from a walk command, an online walk."""
 
 import math
 

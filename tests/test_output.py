@@ -5,7 +5,7 @@ import os
 import pytest
 
 from drake_walk.common.errors import InputError
-from drake_walk.output import MARKER_NAME, atomic_output_dir
+from drake_walk.runs.output_folder import MARKER_NAME, atomic_output_dir
 
 
 def _snapshot(folder):

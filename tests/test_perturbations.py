@@ -128,7 +128,7 @@ def test_unevenness_tiles_lie_under_the_footsteps_within_the_height():
 
 
 def test_a_short_walk_through_every_perturbation_at_once_lands_its_steps():
-    from drake_walk.sweep.trial import walk_row
+    from drake_walk.studies.sweep.trial import walk_row
 
     scenario = Scenario()
     scenario.walk.steps = 2
@@ -147,7 +147,7 @@ def test_a_short_walk_through_every_perturbation_at_once_lands_its_steps():
 
 
 def test_gains_outside_the_exact_region_run_only_when_allowed():
-    from drake_walk.apps.walk import build_walk_diagram
+    from drake_walk.builders.walk import build_walk_diagram
 
     scenario = Scenario()
     scenario.walk.steps = 1

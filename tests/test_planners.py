@@ -13,7 +13,8 @@ from pydrake.math import RigidTransform
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import PortDataType
 
-from drake_walk.apps.plan import build_planning_diagram, sample_plan
+from drake_walk.runs.plan import sample_plan
+from drake_walk.builders.plan_diagram import build_planning_diagram
 from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.gait.footsteps import Side
 from drake_walk.config.scenario import Scenario

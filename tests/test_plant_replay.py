@@ -1,4 +1,4 @@
-"""The bench's "plant alone, replaying the walk" (drake_walk.bench.plant_replay) repeats
+"""The bench's "plant alone, replaying the walk" (drake_walk.studies.bench.plant_replay) repeats
 the walk: the same plant fed, by C++ TrajectorySources, the servo command and
 feed-forward torques recorded at every plant step of a walking diagram's run.
 
@@ -14,15 +14,15 @@ import dataclasses
 import numpy as np
 import pytest
 
-from drake_walk.apps.walk import build_walk_diagram
-from drake_walk.bench.plant_replay import (
+from drake_walk.builders.walk import build_walk_diagram
+from drake_walk.studies.bench.plant_replay import (
     build_plant_replay,
     record_plant_inputs,
     replay_deviation,
 )
 from drake_walk.config.scenario import Scenario
 
-REPLAY_TOLERANCE = 1e-9  # [m], as drake_walk.bench.simulation.REPLAY_TOLERANCE
+REPLAY_TOLERANCE = 1e-9  # [m], as drake_walk.studies.bench.simulation.REPLAY_TOLERANCE
 # [s] through the first single support (from 1.5 s) and the first touchdown (2.3 s)
 # of a 2-step walk.
 DURATION = 2.5

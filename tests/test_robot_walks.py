@@ -1,4 +1,4 @@
-"""The bundled robots walk and dance, closed loop in Drake (issue 9's targets).
+"""The bundled robots walk and dance, closed loop in Drake.
 
 A short walk of the G1 (2 steps) runs in CI; the 10-step walks, the turning walks, the
 dances and the hand pose task of every new robot are slow. Each robot walks with its
@@ -8,8 +8,8 @@ the true state and the contact forces (metrics.json).
 
 import pytest
 
-from drake_walk.apps.dance import run_dance
-from drake_walk.apps.walk import run_walk
+from drake_walk.runs.dance import run_dance
+from drake_walk.runs.walk import run_walk
 from drake_walk.robots import load_robot_description
 from drake_walk.config.scenario import default_scenario, load_scenario
 

@@ -6,7 +6,7 @@ import pytest
 from humanoid_model import DANCE_WAVES
 
 from drake_walk.planning.gait_plan import make_footstep_plan
-from drake_walk.apps.simulation import scenario_text
+from drake_walk.builders.simulation import scenario_text
 from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import natural_frequency
 from drake_walk.common.paths import scenarios_dir
@@ -155,7 +155,7 @@ def test_bad_input_names_the_field(tmp_path, text, field):
 
 
 def test_a_negative_half_step_length_walks_backwards(tmp_path):
-    # Issue 11: B < 0 is a backward walk (the ZMP/CoM plan is exact for any footsteps).
+    # B < 0 is a backward walk (the ZMP/CoM plan is exact for any footsteps).
     scenario = load_scenario(_write(tmp_path, "gait:\n  half_step_length: -0.1\n"))
     assert scenario.gait.half_step_length == -0.1
 

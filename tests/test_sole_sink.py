@@ -1,4 +1,4 @@
-"""Sole-sink compensation (issue 14): the soles commanded as low as the compliant ground
+"""Sole-sink compensation: the soles commanded as low as the compliant ground
 lets them sink, the desired ZMP logged at each plant step's start, and what both do to
 a walk's touchdowns and ZMP error.
 
@@ -14,7 +14,8 @@ from touchdowns import touchdown_lags
 
 from drake_walk.analysis.report import load_log
 from drake_walk.planning.gait_plan import make_gait_plan
-from drake_walk.apps.walk import run_walk, scenario_sole_sink
+from drake_walk.builders.walk import scenario_sole_sink
+from drake_walk.runs.walk import run_walk
 from drake_walk.robots import make_robot_plant
 from drake_walk.config.scenario import Scenario
 
@@ -134,7 +135,7 @@ def test_a_steered_walk_refuses_the_plan_compensation(tmp_path):
 
 @pytest.mark.slow
 def test_both_compensations_meet_the_step_aligned_zmp_target_on_the_humanoid(tmp_path):
-    """Issue 14 on the default robot, 10 steps: with the plan compensated and the sole
+    """The compensations on the default robot, 10 steps: with the plan compensated and the sole
     sink compensated, step-aligned ZMP RMS <= 0.8 cm per axis and the CoM not worse."""
     runs = {}
     for both in (False, True):

@@ -5,13 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from drake_walk.apps.iss import (
-    judge_run,
-    reference_trajectories,
-    run_iss,
-    run_iss_map,
-    simulate_iss,
-)
+from drake_walk.studies.iss import judge_run, run_iss, run_iss_map
+from drake_walk.builders.iss import reference_trajectories, simulate_iss
 from drake_walk.common.errors import InputError
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.gait.periodic import periodic_reference

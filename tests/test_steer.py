@@ -1,4 +1,4 @@
-"""`drake-walk steer` without a browser: the test sets the Meshcat sliders (issue 11)."""
+"""`drake-walk steer` without a browser: the test sets the Meshcat sliders."""
 
 import json
 
@@ -9,7 +9,7 @@ from pydrake.geometry import StartMeshcat
 from pydrake.systems.analysis import Simulator
 
 from drake_walk.analysis.report import load_log
-from drake_walk.apps.steer import run_steer
+from drake_walk.runs.steer import run_steer
 from drake_walk.cli import main
 from drake_walk.config.scenario import Scenario
 from drake_walk.systems.meshcat_walk_command import STOP_BUTTON, MeshcatWalkCommand

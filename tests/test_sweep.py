@@ -21,8 +21,8 @@ from sweep_trials import (
 )
 
 from drake_walk.cli import main
-from drake_walk.sweep import run_sweep
-from drake_walk.sweep.trial import run_trial
+from drake_walk.studies.sweep import run_sweep
+from drake_walk.studies.sweep.trial import run_trial
 
 REPO = Path(__file__).resolve().parent.parent
 SHORT_WALK = """

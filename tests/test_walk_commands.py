@@ -1,4 +1,4 @@
-"""Walks steered by commands (issue 11): the scenario's walk.commands, the commanded
+"""Walks steered by commands: the scenario's walk.commands, the commanded
 footstep planner as a system, and closed-loop runs measured from the true state."""
 
 import json
@@ -12,8 +12,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.analysis.report import load_log
-from drake_walk.apps.commanded_walk import add_commanded_planner, step_limits
-from drake_walk.apps.walk import run_walk
+from drake_walk.builders.steered_walk import add_commanded_planner, step_limits
+from drake_walk.runs.walk import run_walk
 from drake_walk.cli import main
 from drake_walk.common.errors import InputError
 from drake_walk.gait import Side

@@ -10,8 +10,10 @@ import json
 import numpy as np
 import pytest
 
-from drake_walk.analysis.report import load_log, report_folder
-from drake_walk.apps.walk import build_walk_diagram, run_walk
+from drake_walk.analysis.report import load_log
+from drake_walk.runs.report import report_folder
+from drake_walk.builders.walk import build_walk_diagram
+from drake_walk.runs.walk import run_walk
 from drake_walk.config.scenario import Scenario
 
 LOG_KEYS = ("t", "q", "v", "position_names", "com_desired", "com_measured",

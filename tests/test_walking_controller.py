@@ -120,7 +120,7 @@ def test_eigenvalues_match_the_drake_closed_loop():
     """The controller + plant in Drake, linearised by finite differences of
     CalcTimeDerivatives: its two slow poles tend to the analytic ones as the ZMP sensor
     bandwidth grows (the sensor perturbs them by O(1/w_f))."""
-    from drake_walk.apps.iss import closed_loop_eigenvalues
+    from drake_walk.studies.iss import closed_loop_eigenvalues
     k_p, k_c = PAPER["x"]
     exact = error_dynamics_eigenvalues(k_p, k_c, W)
     gaps = []

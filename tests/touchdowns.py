@@ -1,4 +1,4 @@
-"""When a walk's swing feet really land, from its log (the tests of issue 14)."""
+"""When a walk's swing feet really land, from its log (the tests of the compliant ground)."""
 
 import numpy as np
 

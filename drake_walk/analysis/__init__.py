@@ -1,7 +1,7 @@
 """Analysis: metrics, reports and plots from the logs a run records.
 
 - `report`: log.npz in and out (`save_log`, `load_log`), `compute_metrics`,
-  `write_report` (metrics.json and the plots), `report_folder` (`drake-walk report`),
+  `write_report` (metrics.json and the plots),
   `true_com` (the CoM of the true state).
 - `walk_metrics`: a walk's figures (ZMP and CoM errors, support polygon, footsteps
   landed, falls) and its plots.
@@ -13,7 +13,6 @@ from drake_walk.analysis.report import (
     compute_metrics,
     load_log,
     log_robot,
-    report_folder,
     save_log,
     true_com,
     write_report,
@@ -22,6 +21,6 @@ from drake_walk.analysis.walk_metrics import walk_metrics, zmp_inside_support_po
 
 __all__ = [
     "plot_top_view", "plot_zmp_com_against_time", "compute_metrics", "load_log",
-    "log_robot", "report_folder", "save_log", "true_com", "write_report",
+    "log_robot", "save_log", "true_com", "write_report",
     "walk_metrics", "zmp_inside_support_polygon",
 ]

@@ -1,4 +1,4 @@
-"""Figures of a walk steered by commands (issue 11), from its log: the body center path
+"""Figures of a walk steered by commands, from its log: the body center path
 against the integrated command, the stop, clipping and replans."""
 
 import numpy as np

@@ -4,7 +4,6 @@ One module computes them for the runs (`dance`, `walk`) and for saved runs alike
 figure in metrics.json always follows from log.npz by the same code.
 """
 
-import shutil
 import zipfile
 import zlib
 from pathlib import Path
@@ -29,7 +28,6 @@ from drake_walk.analysis.walk_metrics import (  # noqa: E402
     write_walk_plots,
 )
 from drake_walk.common.errors import InputError  # noqa: E402
-from drake_walk.output import atomic_output_dir  # noqa: E402
 from drake_walk.robots import (  # noqa: E402
     DEFAULT_ROBOT,
     RobotDescription,
@@ -60,11 +58,11 @@ _READ_ERRORS = (OSError, EOFError, ValueError, zipfile.BadZipFile, zipfile.Large
                 MemoryError)
 # What computing figures from a log that reads but does not hold together raises.
 # (PyYAML's errors: Drake's YAML reader is PyYAML, for the recorded robot and scenario.)
-_COMPUTE_ERRORS = (ValueError, IndexError, KeyError, TypeError, RuntimeError,
+COMPUTE_ERRORS = (ValueError, IndexError, KeyError, TypeError, RuntimeError,
                    ArithmeticError, yaml.YAMLError)
 
 
-def _reason(error: BaseException) -> str:
+def error_reason(error: BaseException) -> str:
     text = " ".join(str(error).split()) or type(error).__name__
     return text[:200]
 
@@ -90,7 +88,7 @@ def load_log(folder: str | Path) -> dict:
         raise
     except _READ_ERRORS as e:
         raise InputError(f"'{path}' is damaged or not a NumPy .npz archive: "
-                         f"{_reason(e)}") from None
+                         f"{error_reason(e)}") from None
     if "kind" not in log or log["kind"].shape != () or str(log["kind"]) not in (
             "dance", "walk"):
         raise InputError(f"'{path}' is not a drake-walk run log (no kind 'dance' or "
@@ -248,26 +246,3 @@ def save_log(folder: Path, log: dict) -> None:
     np.savez_compressed(folder / LOG_NAME, **log)
 
 
-def report_folder(folder: str | Path) -> dict:
-    """Redraws the plots and recomputes metrics.json of a saved run, in place."""
-    folder = Path(folder)
-    log = load_log(folder)
-    try:
-        compute_metrics(log)  # a log that reads but does not add up fails here, cleanly
-    except InputError as e:
-        raise InputError(f"'{folder / LOG_NAME}': {e}") from None
-    except _COMPUTE_ERRORS as e:
-        raise InputError(f"'{folder / LOG_NAME}' is inconsistent: {_reason(e)}"
-                         ) from None
-    with atomic_output_dir(folder, keeps_added_files=True) as staging:  # copied below
-        for item in folder.iterdir():
-            if item.name.startswith(".") or item.suffix == ".png" or (
-                    item.name == METRICS_NAME):
-                continue
-            target = staging / item.name
-            if item.is_dir():
-                shutil.copytree(item, target)
-            else:
-                shutil.copy2(item, target)
-        metrics = write_report(log, staging)
-    return metrics

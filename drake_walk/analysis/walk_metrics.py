@@ -181,7 +181,7 @@ def walk_metrics(log: dict, description) -> dict:
         "distance_travelled_m": float(np.linalg.norm(com[-1, :2] - com[0, :2])),
         "feedforward_only": bool(log["feedforward_only"]),
     }
-    if "reference_pose" in log:  # steered by commands (issue 11)
+    if "reference_pose" in log:  # steered by commands
         body_center_x = robot.floating_q_indices()[4]
         metrics.update(command_metrics(log, q[:, body_center_x:body_center_x + 2]))
     return metrics

@@ -6,7 +6,7 @@
   needs them (`theorem_conditions_hold`, `lyapunov_conditions_hold`,
   `remark1_conditions_hold`), the Lyapunov function of Eq. (37), and `check_gains`.
 
-The input-to-state stability study that simulates these is `drake_walk.apps.iss`; the
+The input-to-state stability study that simulates these is `drake_walk.studies.iss`; the
 controller system is `drake_walk.systems.WalkingController`.
 """
 

@@ -2,7 +2,7 @@
 
 A position-controlled robot on stiff ground shares its weight between its soles by
 their heights: on the point-contact plant 1 mm of height difference moves about 300 N
-(G1, issue 14). No model is exact to a fraction of a millimetre, so the planned share
+(G1). No model is exact to a fraction of a millimetre, so the planned share
 (from the desired ZMP, `drake_walk.gait.load_share`) is fed back from the measured foot
 forces, as in Kajita et al., "Biped walking stabilization based on linear inverted
 pendulum tracking" (IROS 2010), its foot force difference control:

@@ -3,7 +3,7 @@
 The resolver's rigid model plants its base sole flat at its anchor. On the compliant
 contact of a real robot (or of the point-contact plant) the loaded sole rolls and
 pitches by a few milliradians whenever its centre of pressure is off its centre
-(2-6 mrad on G1's 5 cm wide sole, issue 14), and everything the model commands moves
+(2-6 mrad on G1's 5 cm wide sole), and everything the model commands moves
 with it: a swing foot 0.16 m to the side lands ~1 mm lower than planned, so it
 touches the ground tens of milliseconds early. An IMU (the body orientation against
 gravity) composed with the joint encoders gives the sole's actual normal; these plain

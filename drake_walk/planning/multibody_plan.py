@@ -1,4 +1,4 @@
-"""The multibody ZMP of a gait plan, and the plan compensated for it (issue 14).
+"""The multibody ZMP of a gait plan, and the plan compensated for it.
 
 The CoM plan (`drake_walk.gait.com_plan`) is made for a rolling sphere: all mass at the
 CoM, no angular momentum. The robot's multibody motion of a plan is what the kinematic

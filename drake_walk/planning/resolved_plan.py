@@ -4,7 +4,7 @@
 a WalkingController with k_p = 0 and a KinematicResolver, and runs a Simulator: at
 every control tick t_k the resolver's discrete update reads the planners and the
 controller through the diagram (Python LeafSystems, port by port) and integrates its
-configuration. The compensation of issue 14 does that once per evaluation, and the
+configuration. The multibody compensation does that once per evaluation, and the
 diagram's machinery around each tick's kinematics (port evaluations, caches, the
 planners' and the controller's Python callbacks) was over half of its cost.
 

@@ -11,9 +11,7 @@ import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import Box
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
-from pydrake.multibody.plant import ContactResults, CoulombFriction
+from pydrake.multibody.plant import ContactResults
 from pydrake.multibody.tree import SpatialInertia
 from pydrake.systems.framework import LeafSystem
 from pydrake.systems.primitives import DiscreteTimeDelay

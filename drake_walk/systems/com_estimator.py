@@ -4,7 +4,7 @@ The paper's robot knows its joint angles, not its floating-base pose (Sec. V, Fi
 the CoM comes from forward kinematics of the measured joints, with the floating base
 placed so the base (support) sole sits where it was planted. With `sole_tilt` the
 robot's IMU (the body orientation against gravity) also tells how the base sole is
-tilted on compliant ground, and the anchor is tilted with it (issue 14).
+tilted on compliant ground, and the anchor is tilted with it.
 """
 
 from pydrake.common.value import AbstractValue

@@ -39,7 +39,7 @@ class KinematicResolver(LeafSystem):
     times its planned share of the weight (from `zmp_desired`) below its planned
     height: the rigid model then stands as low as the compliant contact lets the real
     robot, so the swing foot lands when planned and double support shares the load as
-    planned (issue 14).
+    planned.
 
     With `sole_tilt` the other sole's target allows for the base sole's measured tilt
     (`base_sole_tilt`, from ComEstimator's IMU): in single support the swing target is

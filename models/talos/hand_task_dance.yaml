@@ -1,4 +1,4 @@
-# A dance with a hand pose task on Talos's 7-DOF left arm (issue 9):
+# A dance with a hand pose task on Talos's 7-DOF left arm:
 #   python -m drake_walk.cli dance --robot talos --scenario models/talos/hand_task_dance.yaml --out DIR
 # The left hand draws a 12 cm circle in the sagittal plane (x-z) every 2 s, its
 # orientation held; the arm's null space pulls it to its nominal posture; the right

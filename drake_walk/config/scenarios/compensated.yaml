@@ -1,4 +1,4 @@
-# The paper's walk with every compensation of issue 14 on (the README's table, "all"):
+# The paper's walk with every compensation of the plan and of the compliant ground on (the README's table, "all"):
 # the plan made for the whole robot's ZMP instead of a rolling sphere's, and three for
 # the compliant ground. With them the ZMP RMS error compared at each plant step's start
 # is 0.43-0.66 cm in x and 0.54-0.74 cm in y on every bundled robot (0.8 cm target),

@@ -1,4 +1,4 @@
-# The tour of issue 11, steered by walk commands (footsteps made online, each change
+# A tour steered by walk commands (footsteps made online, each change
 # replanned exactly): forward 0.2 m/s for 4 s, turn in place at 0.3 rad/s for 4 s,
 # sideways 0.05 m/s for 3 s, backward 0.1 m/s for 3 s, stop.
 walk:

@@ -44,8 +44,10 @@ def _flatten(metrics: dict) -> dict:
 def walk_row(scenario, feedforward_only: bool) -> dict:
     """Simulates the scenario's walk (no replay, no files) and returns its metrics."""
     from drake_walk.analysis.walk_metrics import walk_metrics
-    from drake_walk.apps.simulation import simulate
-    from drake_walk.apps.walk import build_walk_diagram, fall_monitor, walk_log
+    from drake_walk.builders.simulation import simulate
+    from drake_walk.builders.walk import build_walk_diagram
+    from drake_walk.builders.fall_monitor import fall_monitor
+    from drake_walk.runs.walk import walk_log
 
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
@@ -67,7 +69,7 @@ def walk_row(scenario, feedforward_only: bool) -> dict:
 
 def run_trial(scenario_data: dict, feedforward_only: bool) -> dict:
     """One row: the walk's metrics and its outcome, or the error it raised."""
-    from drake_walk.sweep.campaign import scenario_from_mapping
+    from drake_walk.studies.sweep.campaign import scenario_from_mapping
 
     start, cpu_start = time.perf_counter(), time.process_time()
     row = {"outcome": "error", "error": "", "survived": False}

@@ -14,31 +14,21 @@ null-space pull), and metrics.json gets the hand's errors measured on the true s
 Without compensation that arm stays at its nominal angles.
 """
 
-import copy
-import json
 from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import StartMeshcat
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
-from drake_walk.analysis import save_log, true_com, write_report
 from drake_walk.dance import ArmLayout
 from drake_walk.common.errors import InputError
-from drake_walk.apps.simulation import (
-    actuation_log,
+from drake_walk.builders.simulation import (
     add_loggers,
     add_replay_visualization,
-    scenario_text,
-    simulate,
-    write_replay,
 )
-from drake_walk.apps.walk import fall_monitor
-from drake_walk.output import atomic_output_dir
 from drake_walk.plant import SimulatedRobot, add_servo_command_hold, add_simulated_robot
-from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
+from drake_walk.robots import Robot, make_robot_plant, nominal_posture
 from drake_walk.config.scenario import Scenario
 from drake_walk.systems import (
     ArmDanceSource,
@@ -93,7 +83,7 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
         if hand_arm is not None:
             hand_source = builder.AddNamedSystem("hand_pose_source", HandPoseSource(
                 scenario.dance, scenario.dance.hand_task,
-                _hand_pose(model, q0, hand_arm)))
+                hand_pose(model, q0, hand_arm)))
             for port in ("hand_pose_desired", "hand_velocity_desired"):
                 builder.Connect(hand_source.GetOutputPort(port),
                                 resolver.GetInputPort(port))
@@ -174,84 +164,9 @@ def _hand_task_arm(scenario: Scenario, model: Robot):
     return k, ArmLayout(labels=layout.labels, mirror_signs=tuple(signs))
 
 
-def _hand_pose(model: Robot, q: np.ndarray, arm: int):
+def hand_pose(model: Robot, q: np.ndarray, arm: int):
     context = model.plant.CreateDefaultContext()
     model.plant.SetPositions(context, q)
     return model.end_frame(model.arms[arm].name).CalcPoseInWorld(context)
 
 
-def hand_task_errors(built: DanceDiagram, times: np.ndarray, q: np.ndarray,
-                     start_time: float) -> dict:
-    """The hand task's position and orientation errors of the true state (the
-    simulated robot's hand against the task), from the dance's start_time on."""
-    desired, _ = built.hand_source.sample(times)
-    nominal = _hand_pose(built.model, built.initial_q, built.hand_arm).rotation()
-    context = built.model.plant.CreateDefaultContext()
-    frame = built.model.end_frame(built.model.arms[built.hand_arm].name)
-    measured, angle = np.zeros_like(desired), np.zeros(len(times))
-    for i, q_i in enumerate(q):
-        built.model.plant.SetPositions(context, q_i)
-        pose = frame.CalcPoseInWorld(context)
-        measured[i] = pose.translation()
-        angle[i] = nominal.inverse().multiply(pose.rotation()).ToAngleAxis().angle()
-    error = np.linalg.norm(measured - desired, axis=1)
-    dancing = times >= start_time
-    return dict(hand_position_desired=desired, hand_position_measured=measured,
-                metrics=dict(hand_task_arm=built.model.arms[built.hand_arm].name,
-                             hand_position_error_max_m=float(error[dancing].max()),
-                             hand_position_error_rms_m=float(np.sqrt(np.mean(
-                                 error[dancing] ** 2))),
-                             hand_orientation_error_max_rad=float(angle[dancing].max()),
-                             hand_travel_m=float(np.ptp(desired, axis=0).max())))
-
-
-def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
-              compensate: bool = True, replay: bool = True) -> dict:
-    """Simulates the dance and writes log.npz, metrics.json, plots and replay.html.
-
-    Returns the metrics. `duration` overrides scenario.dance.duration (the dance is
-    squeezed into it: ramps and all).
-    """
-    scenario = copy.deepcopy(scenario)  # the caller's stays as it was
-    if duration is not None:
-        scenario.dance.duration = duration
-        scenario.dance.ramp_time = min(scenario.dance.ramp_time, duration / 2)
-        scenario.dance.validate()
-    meshcat = StartMeshcat() if replay else None
-    built = build_dance_diagram(scenario, compensate=compensate, meshcat=meshcat)
-    end_time = scenario.dance.start_time + scenario.dance.duration
-    run = simulate(built.diagram, built.plant, built.initial_q, end_time, scenario,
-                   built.loggers, meshcat=meshcat, monitor=fall_monitor(built))
-    nq = built.plant.num_positions()
-    state = run.signals["plant_state"]
-    arm_q_indices = built.robot.arm_q_indices()
-    position_names = np.array(built.plant.GetPositionNames(add_model_instance_prefix=False))
-    log = dict(
-        kind=np.array("dance"), compensation=np.array(compensate),
-        dance_start_time=np.array(scenario.dance.start_time),
-        planned_duration_s=np.array(end_time),
-        t=run.times, q=state[:, :nq], v=state[:, nq:], position_names=position_names,
-        com_desired=np.tile(built.com_desired, (len(run.times), 1)),
-        com_measured=true_com(state[:, :nq], built.robot.description),
-        zmp_measured=run.signals["zmp_measured"],
-        arm_positions_desired=run.signals["arm_positions_desired"],
-        **actuation_log(built.sim, run),
-        arm_joint_names=position_names[arm_q_indices], arm_q_indices=arm_q_indices,
-        model_file=np.array(built.robot.model_file),
-        robot_yaml=np.array(description_yaml(built.robot.description)),
-        scenario_yaml=np.array(scenario_text(scenario)),
-        sim_time_s=np.array(run.sim_time_s), wall_time_s=np.array(run.wall_time_s))
-    hand = None
-    if built.hand_source is not None:
-        hand = hand_task_errors(built, run.times, state[:, :nq], scenario.dance.start_time)
-        log.update(hand_position_desired=hand["hand_position_desired"],
-                   hand_position_measured=hand["hand_position_measured"])
-    with atomic_output_dir(out_dir) as staging:
-        save_log(staging, log)
-        metrics = write_report(log, staging)
-        if hand is not None:  # the hand task's figures join the report's
-            metrics.update(hand["metrics"])
-            (staging / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-        if meshcat is not None:
-            write_replay(meshcat, staging / "replay.html")
-    return metrics

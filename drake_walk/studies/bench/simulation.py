@@ -11,7 +11,7 @@ under the scenario's SimulatorConfig.
   and loggers around the same plant) with its fast blocks (the default), simulated over
   its first seconds;
 - walking, reference blocks: the same diagram with `fast_blocks=False` (every Fig. 4
-  block the readable LeafSystem), the "before" of issue 13 in the same run;
+  block the readable LeafSystem), the "before" of the per-tick trims in the same run;
 - plant alone, replaying the walk (`plant_replay`): the plant alone fed, by C++
   TrajectorySources, the servo command and feed-forward torques that one run of the
   walking diagram gave it at every plant step. It repeats the walk (checked: the
@@ -41,9 +41,9 @@ import time
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from drake_walk.apps.dance import build_dance_diagram
-from drake_walk.apps.walk import build_walk_diagram
-from drake_walk.bench.common import (
+from drake_walk.builders.dance import build_dance_diagram
+from drake_walk.builders.walk import build_walk_diagram
+from drake_walk.studies.bench.common import (
     fmt_number,
     fmt_spread,
     met_text,
@@ -51,17 +51,17 @@ from drake_walk.bench.common import (
     summary,
     target,
 )
-from drake_walk.bench.plant_replay import (
+from drake_walk.studies.bench.plant_replay import (
     build_plant_replay,
     record_plant_inputs,
     replay_deviation,
 )
-from drake_walk.bench.tick_profile import run_tick_profile
+from drake_walk.studies.bench.tick_profile import run_tick_profile
 from drake_walk.plant import build_standing_plant, make_simulator
 from drake_walk.config.scenario import Scenario
 
 RATIO_TARGET = 0.6
-REAL_TIME_TARGET = 4.0  # the whole default walk, on one core (issue 13)
+REAL_TIME_TARGET = 4.0  # the whole default walk, on one core
 FALL_DEVIATION = 0.15  # [m] of body center height: a fallen robot makes other contact work
 # [m] The replay reproduces the walk when the floating base stays this close to the
 # walk's at every plant step: the same plant fed the same inputs repeats the walk's

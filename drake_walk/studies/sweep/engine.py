@@ -19,7 +19,7 @@ import time
 from dataclasses import dataclass, field
 
 from drake_walk.common.errors import InputError
-from drake_walk.sweep.campaign import (
+from drake_walk.studies.sweep.campaign import (
     FEEDFORWARD_ONLY,
     Bisection,
     LoadedCampaign,
@@ -27,8 +27,8 @@ from drake_walk.sweep.campaign import (
     expand_trials,
     with_value,
 )
-from drake_walk.sweep.store import TrialStore
-from drake_walk.sweep.trial import run_trial
+from drake_walk.studies.sweep.store import TrialStore
+from drake_walk.studies.sweep.trial import run_trial
 
 # A scheduler that does not answer within this is refused as unreachable.
 SCHEDULER_TIMEOUT_S = 5.0
@@ -162,18 +162,19 @@ class SweepStats:
 
 
 class Progress:
-    """One line: trials done, failed, errors and the time left (rewritten in place on
-    a terminal; every few seconds otherwise)."""
+    """One line on a terminal, rewritten in place: trials done, failed, errors and the
+    time left. Piped or redirected there is none (the command's closing line and the
+    sweep folder's report say how it went)."""
 
-    def __init__(self, stream=sys.stderr, period_s: float = 10.0):
+    def __init__(self, stream=sys.stderr, period_s: float = 0.5):
         self.stream = stream
         self.tty = stream.isatty()
-        self.period = 0.5 if self.tty else period_s
+        self.period = period_s
         self.last = -math.inf
 
     def show(self, done, failed, errors, left, elapsed, run, final=False):
         now = time.perf_counter()
-        if not final and now - self.last < self.period:
+        if not self.tty or (not final and now - self.last < self.period):
             return
         self.last = now
         if run and left:
@@ -183,10 +184,7 @@ class Progress:
             eta = "done" if not left else "time left: after the first trial"
         line = (f"sweep: {done}/{done + left} trials done, {failed} failed, "
                 f"{errors} errors; {eta}")
-        if self.tty:
-            self.stream.write(f"\r{line}\x1b[K" + ("\n" if final else ""))
-        else:
-            self.stream.write(line + "\n")
+        self.stream.write(f"\r{line}\x1b[K" + ("\n" if final else ""))
         self.stream.flush()
 
 

@@ -4,11 +4,11 @@ import shutil
 import time
 
 from drake_walk.common.errors import InputError
-from drake_walk.sweep.campaign import load_campaign
-from drake_walk.sweep.engine import Progress, SweepStats, connect, make_cells, run_cells
-from drake_walk.sweep.report import write_consolidation
-from drake_walk.sweep.store import TrialStore
-from drake_walk.sweep.trial import run_trial
+from drake_walk.studies.sweep.campaign import load_campaign
+from drake_walk.studies.sweep.engine import Progress, SweepStats, connect, make_cells, run_cells
+from drake_walk.studies.sweep.report import write_consolidation
+from drake_walk.studies.sweep.store import TrialStore
+from drake_walk.studies.sweep.trial import run_trial
 
 
 def run_sweep(campaign_file, out_dir, workers: int | None = None,
@@ -54,3 +54,10 @@ def run_sweep(campaign_file, out_dir, workers: int | None = None,
         if cluster is not None:
             cluster.close()
     return stats
+
+
+def sweep_summary(stats, out_dir) -> str:
+    """The one line `drake-walk sweep` prints of a finished campaign."""
+    return (f"sweep: {stats.trials_total} trials ({stats.trials_run} run, "
+            f"{stats.trials_reused} reused), {stats.trials_failed} failed, "
+            f"{stats.trials_errored} errors, {stats.wall_time_s:.0f} s; wrote {out_dir}")

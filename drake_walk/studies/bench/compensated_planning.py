@@ -1,11 +1,11 @@
-"""Part 1 of `drake-walk bench`, issue 14's row: the cost of the compensated plan.
+"""Part 1 of `drake-walk bench`, the cost of the compensated plan.
 
 The plan compensated for the multibody ZMP (`planning.multibody_plan.compensated_plan`:
 the robot's kinematic model built, then the resolver run over the plan once per
 evaluation of the multibody ZMP) against the plain closed-form plan of the same
 footsteps (`com_plan.plan_zmp_and_com`), on the scenario's walk (the default: 10 steps
 of the robot's gait). Interleaved: each compensated plan is paired with the median of
-PLAIN_REPEATS plain plans timed just before it. Issue 14's target: <= 10x.
+PLAIN_REPEATS plain plans timed just before it. The target: <= 10x.
 
 The breakdown times the pieces of one compensated plan apart (model, one resolver run
 over the plan, one multibody ZMP from its samples), so that the report can say where
@@ -17,7 +17,7 @@ import numpy as np
 from drake_walk.planning.multibody_plan import COM_GAIN, compensated_plan, phase_boundaries
 from drake_walk.planning.gait_plan import make_footstep_plan
 from drake_walk.planning.resolved_plan import resolve_plan
-from drake_walk.bench.common import (
+from drake_walk.studies.bench.common import (
     Stopwatch,
     fmt_number,
     fmt_spread,
@@ -29,7 +29,7 @@ from drake_walk.gait.com_plan import plan_zmp_and_com
 from drake_walk.kinematics.multibody_zmp import momentum_of_positions, zmp_from_momentum
 from drake_walk.robots import make_robot_plant, nominal_posture
 
-COMPENSATION_COST_TARGET = 10.0  # issue 14: compensated planning <= 10x the plain plan
+COMPENSATION_COST_TARGET = 10.0  # compensated planning <= 10x the plain plan
 PLAIN_REPEATS = 21  # plain plans timed before each compensated one (their median)
 
 
@@ -104,7 +104,7 @@ def markdown(figures: dict) -> list[str]:
     per_run = b["resolver_run_s"] + b["multibody_zmp_s"]
     errors = " -> ".join(f"{1e3 * m:.2f}" for m in figures["max_error_per_evaluation_m"])
     return [
-        f"### Compensated planning (issue 14), {figures['robot']}",
+        f"### Compensated planning (multibody ZMP), {figures['robot']}",
         "",
         f"`compensated_plan` of the {figures['steps']}-step walk "
         f"({figures['duration_s']:.2f} s): {fmt_spread(figures['compensated_ms'])} ms "

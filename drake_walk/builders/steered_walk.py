@@ -118,3 +118,7 @@ def commanded_log(run, footsteps: FootstepPlan) -> dict:
         walk_command_applied=run.signals["walk_command_applied"],
         reference_pose=run.signals["reference_pose"],
         replan_status=run.signals["replan_status"])
+
+
+
+

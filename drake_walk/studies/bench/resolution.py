@@ -39,7 +39,7 @@ from pydrake.multibody.inverse_kinematics import (
 )
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_walk.bench.common import (
+from drake_walk.studies.bench.common import (
     Stopwatch,
     fmt_number,
     fmt_spread,

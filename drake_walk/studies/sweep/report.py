@@ -10,14 +10,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from drake_walk.sweep.campaign import FEEDFORWARD_ONLY  # noqa: E402
-from drake_walk.sweep.store import (  # noqa: E402
+from drake_walk.studies.sweep.campaign import FEEDFORWARD_ONLY  # noqa: E402
+from drake_walk.studies.sweep.store import (  # noqa: E402
     CELLS,
     RESULTS,
     atomic_write_bytes,
     atomic_write_text,
 )
-from drake_walk.sweep.trial import OUTCOMES  # noqa: E402
+from drake_walk.studies.sweep.trial import OUTCOMES  # noqa: E402
 
 PUSH_FORCE = "walk.push.force"
 

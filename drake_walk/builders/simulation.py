@@ -7,9 +7,10 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
 from drake_walk.common.errors import SimulationFailed
+from drake_walk.common.progress import progress_bar
 from drake_walk.plant import make_simulator
 from drake_walk.config.scenario import Scenario
 
@@ -64,16 +65,41 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
     if meshcat is not None:
         meshcat.StartRecording()
     simulator.Initialize()
+    bar = progress_bar(duration, diagram.get_name() or "simulation", unit="s")
     start = time.perf_counter()
     try:
-        simulator.AdvanceTo(duration)
+        if bar is None:
+            simulator.AdvanceTo(duration)
+        else:
+            _advance_with_bar(simulator, duration, bar)
     except RuntimeError as e:  # a solver that met NaN, a contact it cannot resolve...
         raise SimulationFailed(root.get_time(), e) from e
+    finally:
+        if bar is not None:
+            bar.close()
     wall = time.perf_counter() - start
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
     return collect_run(loggers, root, wall)
+
+
+# On a terminal the simulator advances in slices of this much simulated time between
+# updates of the progress bar.
+PROGRESS_SLICE = 0.1  # [s]
+
+
+def _advance_with_bar(simulator, duration: float, bar) -> None:
+    """AdvanceTo(duration) in slices, updating `bar`; stops early when a monitor ends
+    the run (the simulator then stands short of the slice's end)."""
+    root = simulator.get_context()
+    target = root.get_time()
+    while target < duration:
+        target = min(duration, target + PROGRESS_SLICE)
+        simulator.AdvanceTo(target)
+        bar.update(root.get_time() - bar.n)
+        if root.get_time() < target:  # the monitor stopped the run
+            return
 
 
 def collect_run(loggers: dict, root, wall: float) -> SimulationRun:

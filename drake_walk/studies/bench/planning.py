@@ -26,8 +26,8 @@ from pydrake.planning import ZmpPlanner
 from pydrake.polynomial import Polynomial
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_walk.bench import compensated_planning
-from drake_walk.bench.common import (
+from drake_walk.studies.bench import compensated_planning
+from drake_walk.studies.bench.common import (
     Stopwatch,
     fmt_number,
     fmt_spread,
@@ -196,7 +196,7 @@ def _time_samples(plan: ZmpComPlan, drake: ZmpPlanner, count: int, seed: int) ->
 
 def run_planning(settings, scenario=None) -> dict:
     """Part 1: headline keys, targets, details, and its Markdown. With a `scenario`,
-    also issue 14's compensated planning cost on its walk (`compensated_planning`)."""
+    also the multibody-compensated planning cost on its walk (`compensated_planning`)."""
     gait = GaitParameters()
     per_plan = {}
     for steps in PLAN_STEPS:

@@ -31,7 +31,7 @@ from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
 from drake_walk.robots import make_robot_plant, nominal_posture
-from drake_walk.config.scenario import Scenario
+from drake_walk.config.scenario import Scenario, load_scenario
 
 # The longest run, in simulated time: a bound on the time a command can take (a walk
 # of the most steps, 1000 at T = 1 s, fits).
@@ -334,3 +334,14 @@ def _check_dance(scenario: Scenario, robot, q0: np.ndarray,
 def _arm_joint_indices(robot):
     return [robot.plant.GetJointByName(name, robot.model_instance).index()
             for arm in robot.arms for name in arm.joint_names]
+
+
+def load_runnable_scenario(command: str, scenario_file=None, robot: str | None = None,
+                           steps: int | None = None, periodic: bool = False,
+                           duration: float | None = None) -> Scenario:
+    """The scenario of `scenario_file` (the defaults if None) for `robot` (a bundled
+    name or a description file; the file's if None), checked for everything `command`
+    will need (`check_runnable`) before any work starts."""
+    scenario = load_scenario(scenario_file, robot)
+    check_runnable(scenario, command, steps=steps, periodic=periodic, duration=duration)
+    return scenario

@@ -4,8 +4,6 @@ import json
 from pathlib import Path
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
 
 from drake_walk.analysis.plots import (
     plot_multibody_zmp_error,
@@ -19,10 +17,9 @@ from drake_walk.gait.footsteps import footstep_array
 from drake_walk.kinematics.multibody_zmp import error_statistics
 from drake_walk.gait.parameters import natural_frequency
 from drake_walk.gait.periodic import periodic_footsteps, periodic_reference
-from drake_walk.output import atomic_output_dir
+from drake_walk.runs.output_folder import atomic_output_dir
 from drake_walk.robots import SoleSize
 from drake_walk.config.scenario import Scenario
-from drake_walk.systems import ComPlanner, FootstepZmpPlanner, SwingFootPlanner
 
 MAX_SAMPLES = 10_000_000
 
@@ -137,26 +134,29 @@ def write_plan(scenario: Scenario, out_dir: str | Path, steps: int | None = None
     return arrays
 
 
-def build_planning_diagram(scenario: Scenario, steps: int | None = None,
-                           log_period: float | None = None):
-    """The planners alone, with loggers: a diagram that replays a gait plan.
+def plan_summary(arrays: dict, out_dir) -> str:
+    """What `drake-walk plan` prints: the plan's size, the ZMP equation's residual and,
+    when computed, the multibody ZMP error before and after compensation."""
+    omega_n = float(arrays["omega_n"])
+    realised = (arrays["com_desired"][:, :2]
+                - arrays["com_acceleration_desired"][:, :2] / omega_n**2)
+    # A compensated plan's CoM obeys its rolling-sphere ZMP (the desired one is the
+    # whole-body ZMP it should produce).
+    residual = abs(arrays.get("zmp_sphere", arrays["zmp_desired"]) - realised).max()
+    lines = []
+    summary = arrays.get("multibody_zmp")
+    if summary is not None:
+        def mm(values):
+            return "[" + ", ".join(f"{1000 * v:.2f}" for v in values) + "] mm"
 
-    Returns (diagram, loggers) where loggers maps 'zmp_desired', 'com_desired' and
-    'support_phase' to their VectorLogSinks.
-    """
-    footsteps, plan = make_gait_plan(scenario, steps)
-    period = scenario.log_period if log_period is None else log_period
-    builder = DiagramBuilder()
-    zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
-    com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
-    builder.AddNamedSystem(
-        "swing_foot_planner", SwingFootPlanner(footsteps, scenario.walk.step_height))
-    loggers = {}
-    for name, port in (("zmp_desired", zmp_planner.GetOutputPort("zmp_desired")),
-                       ("support_phase", zmp_planner.GetOutputPort("support_phase")),
-                       ("com_desired", com_planner.GetOutputPort("com_desired"))):
-        loggers[name] = LogVectorOutput(port, builder, period)
-        loggers[name].set_name(f"{name}_logger")
-    diagram = builder.Build()
-    diagram.set_name("gait_planning")
-    return diagram, loggers
+        before, after = summary["error_before_m"], summary["error_after_m"]
+        lines.append(
+            f"plan: multibody ZMP error (x, y) before compensation: max "
+            f"{mm(before['max'])}, RMS {mm(before['rms'])}; after {summary['passes']} "
+            f"passes: max {mm(after['max'])}, RMS {mm(after['rms'])} "
+            f"({summary['seconds']:.1f} s; the plan written is "
+            f"{'compensated' if summary['compensated'] else 'not compensated'})")
+    lines.append(f"plan: {len(arrays['t'])} samples over {arrays['t'][-1]:.2f} s; "
+                 f"max |p_d - (c_d - cddot_d / omega_n^2)| = {residual:.2e} m; "
+                 f"wrote {out_dir}")
+    return "\n".join(lines)

@@ -1,4 +1,4 @@
-"""`drake-walk bench`: our methods against what a Drake user would pick instead (issue #5).
+"""`drake-walk bench`: our methods against what a Drake user would pick instead.
 
 Three comparisons, each run in one process with the alternatives interleaved (A, B, C,
 A, B, C, ...), so that a ratio compares like with like on a shared, possibly busy
@@ -28,10 +28,13 @@ import shlex
 import sys
 import time
 from dataclasses import asdict, dataclass
+from pathlib import Path
 
 import numpy as np
 
-from drake_walk.bench.common import (
+from drake_walk.common.progress import progress_bar
+
+from drake_walk.studies.bench.common import (
     fmt_list,
     fmt_number,
     git_revision,
@@ -39,13 +42,13 @@ from drake_walk.bench.common import (
     met_text,
     package_versions,
 )
-from drake_walk.bench.planning import run_planning
-from drake_walk.bench.resolution import run_resolution
-from drake_walk.bench.simulation import run_simulation
+from drake_walk.studies.bench.planning import run_planning
+from drake_walk.studies.bench.resolution import run_resolution
+from drake_walk.studies.bench.simulation import run_simulation
 from drake_walk.common.errors import InputError
 from drake_walk.robots import DEFAULT_ROBOT
 from drake_walk.config.scenario import load_scenario
-from drake_walk.output import atomic_output_dir
+from drake_walk.runs.output_folder import atomic_output_dir
 
 SCHEMA = "drake-walk-bench/1"
 
@@ -79,7 +82,7 @@ class BenchSettings:
     sim_repeats: int  # timed runs per diagram (alternating)
     sim_profile_duration: float  # simulated seconds of the profiled run [s]
     sim_whole_walk: bool = False  # also time the whole default walk
-    planning_compensation_repeats: int = 1  # compensated plans timed (issue 14)
+    planning_compensation_repeats: int = 1  # compensated plans timed
 
 
 QUICK = BenchSettings(planning_repeats=10, planning_eval_samples=300,
@@ -116,7 +119,7 @@ def run_bench(quick: bool, out_dir, settings: BenchSettings | None = None,
 
     `quick` selects the smoke-test sizes (QUICK, well under a minute) over FULL (the
     README figures, a few minutes); `settings` overrides both. The output folder is
-    written all at once (drake_walk.output.atomic_output_dir). The resolution and the
+    written all at once (drake_walk.runs.output_folder.atomic_output_dir). The resolution and the
     simulation run on `robot` (a bundled robot or a description file) with its default
     scenario. Returns the bench.json dictionary.
     """
@@ -135,9 +138,15 @@ def run_bench(quick: bool, out_dir, settings: BenchSettings | None = None,
         started = time.time()
         machine = machine_info()
         versions = package_versions()
-        planning = run_planning(settings, scenario)
-        resolution = run_resolution(settings, scenario)
-        simulation = run_simulation(settings, scenario)
+        bar = progress_bar(3, "bench", unit="parts")
+        parts = []
+        for part in (run_planning, run_resolution, run_simulation):
+            parts.append(part(settings, scenario))
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+        planning, resolution, simulation = parts
         machine["load_average_at_end"] = machine_info()["load_average_1_5_15"]
         result = dict(
             schema=SCHEMA,
@@ -232,3 +241,8 @@ def markdown_report(result: dict, parts) -> str:
     return "\n".join(lines) + "\n"
 
 
+def bench_summary(out_dir) -> str:
+    """What `drake-walk bench` prints: bench.md's summary section."""
+    report = (Path(out_dir) / "bench.md").read_text()
+    summary = report.split("## Summary", 1)[-1].split("\n## ", 1)[0].strip()
+    return f"{summary}\n\nbench: wrote {out_dir}/bench.json and bench.md"

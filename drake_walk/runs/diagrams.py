@@ -3,14 +3,14 @@
 import shutil
 from pathlib import Path
 
-from drake_walk.apps.commanded_walk import steered_scenario
-from drake_walk.apps.dance import build_dance_diagram
-from drake_walk.apps.iss import build_iss_diagram
-from drake_walk.apps.plan import build_planning_diagram
-from drake_walk.apps.simulation import write_diagram_graph
-from drake_walk.apps.walk import build_walk_diagram
+from drake_walk.builders.steered_walk import steered_scenario
+from drake_walk.builders.dance import build_dance_diagram
+from drake_walk.builders.iss import build_iss_diagram
+from drake_walk.builders.plan_diagram import build_planning_diagram
+from drake_walk.builders.simulation import write_diagram_graph
+from drake_walk.builders.walk import build_walk_diagram
 from drake_walk.common.errors import InputError
-from drake_walk.output import atomic_output_dir
+from drake_walk.runs.output_folder import atomic_output_dir
 from drake_walk.config.scenario import Scenario
 
 

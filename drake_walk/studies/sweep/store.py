@@ -1,7 +1,7 @@
 """The sweep folder: an incremental store of finished trials, and its consolidation.
 
 The project's output folders are otherwise written whole or not at all
-(`drake_walk.output`). A sweep cannot be: its point is to keep every finished trial
+(`drake_walk.runs.output_folder`). A sweep cannot be: its point is to keep every finished trial
 when it is killed. So a sweep folder is an incremental store:
 
 - `trials/<trial id>.parquet`: one file per finished trial, one row, written to a
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from drake_walk.output import MARKER_NAME, check_output_dir
+from drake_walk.runs.output_folder import MARKER_NAME, check_output_dir
 
 TRIALS = "trials"
 RESULTS = "results.parquet"
@@ -52,7 +52,7 @@ class TrialStore:
         marker = self.folder / MARKER_NAME
         if not marker.exists():
             marker.write_text("written by drake-walk sweep: an incremental store of "
-                              "trials (see drake_walk/sweep/store.py)\n")
+                              "trials (see drake_walk/studies/sweep/store.py)\n")
         for stale in self.trials.glob(".*.tmp"):
             stale.unlink(missing_ok=True)
 

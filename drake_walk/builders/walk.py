@@ -6,36 +6,24 @@ joint servos in contact with the ground -> ZMP estimator (contact forces) and Co
 estimator (joint encoders, anchored at the support sole) -> back to the controller.
 """
 
-import copy
-import shutil
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.geometry import StartMeshcat
-from pydrake.systems.framework import DiagramBuilder, EventStatus
+from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ZeroOrderHold
 
-from drake_walk.analysis import save_log, true_com, write_report
-from drake_walk.apps.commanded_walk import add_commanded_planner, commanded_log
+from drake_walk.builders.steered_walk import add_commanded_planner
 from drake_walk.planning.gait_plan import make_gait_plan
-from drake_walk.apps.simulation import (
-    actuation_log,
+from drake_walk.builders.simulation import (
     add_loggers,
     add_replay_visualization,
-    scenario_text,
-    simulate,
-    write_diagram_graph,
-    write_replay,
 )
 from drake_walk.gait import (
     FootstepPlan,
     Side,
     ZmpComPlan,
-    footstep_array,
     natural_frequency,
 )
-from drake_walk.output import atomic_output_dir
-from drake_walk.config.perturbations import ground_height
 from drake_walk.plant import disturbances
 from drake_walk.plant import (
     ServoFeedforward,
@@ -44,7 +32,7 @@ from drake_walk.plant import (
     add_simulated_robot,
     measure_sole_sink,
 )
-from drake_walk.robots import Robot, description_yaml, make_robot_plant, nominal_posture
+from drake_walk.robots import Robot, make_robot_plant, nominal_posture
 from drake_walk.config.scenario import Scenario
 from drake_walk.systems.kinematic_resolver import connect_planned_limb_motions
 from drake_walk.systems import (
@@ -54,9 +42,6 @@ from drake_walk.systems import (
     WalkBlocks,
 )
 
-# The run stops as a fall when the body center leaves its nominal height by more than
-# this.
-FALL_HEIGHT_DEVIATION = 0.15  # [m]
 
 
 @dataclass
@@ -70,7 +55,7 @@ class WalkDiagram:
     initial_q: np.ndarray
     loggers: dict
     duration: float
-    commanded: object = None  # apps.commanded_walk.CommandedPlanner, if steered
+    commanded: object = None  # builders.steered_walk.CommandedPlanner, if steered
     # Run on the root context before the simulation starts (the model error), or None.
     setup: object = None
     ground_tilt_degrees: tuple = (0.0, 0.0)
@@ -115,7 +100,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     steered = bool(scenario.walk.commands) or walk_command_source is not None
     scenario.check_plan_compensation(steered)
     if steered:
-        # One online planner stands in for the three fixed-plan planners (issue 11).
+        # One online planner stands in for the three fixed-plan planners.
         commanded = add_commanded_planner(builder, scenario, walk_command_source)
         footsteps, plan = commanded.footsteps, commanded.plan
     else:
@@ -251,80 +236,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                        ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
 
 
-def fall_monitor(walk: WalkDiagram):
-    """A simulator monitor that stops the run once the body center's height is off by
-    more than FALL_HEIGHT_DEVIATION (the robot fell)."""
-    plant = walk.plant
-    # The body center is the floating base: its height is a position of q itself;
-    # measured above the ground under it (a tilted ground rises under the robot).
-    x_index, y_index, height_index = walk.robot.floating_q_indices()[4:7]
-    tilt = walk.ground_tilt_degrees
-    nominal_height = None
-
-    def monitor(root_context):
-        nonlocal nominal_height
-        context = plant.GetMyContextFromRoot(root_context)
-        q = plant.GetPositions(context)
-        height = q[height_index] - (ground_height(tilt, q[x_index], q[y_index])
-                                    if any(tilt) else 0.0)
-        if nominal_height is None:
-            nominal_height = height
-        if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:
-            return EventStatus.ReachedTermination(None, "the robot fell")
-        return EventStatus.Succeeded()
-
-    return monitor
 
 
-def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool) -> dict:
-    """log.npz's arrays for a walk run (the CoM from the plant's true state)."""
-    plant = walk.plant
-    nq = plant.num_positions()
-    state = run.signals["plant_state"]
-    return dict(
-        kind=np.array("walk"), feedforward_only=np.array(feedforward_only),
-        t=run.times, q=state[:, :nq], v=state[:, nq:],
-        position_names=np.array(plant.GetPositionNames(add_model_instance_prefix=False)),
-        com_desired=run.signals["com_desired"], com_measured=true_com(state[:, :nq], walk.robot.description),
-        com_estimated=run.signals["com_estimated"],
-        zmp_desired=run.signals["zmp_desired"], zmp_measured=run.signals["zmp_measured"],
-        zmp_desired_step_start=run.signals["zmp_desired_step_start"],
-        foot_normal_forces=run.signals["foot_normal_forces"],
-        support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
-        resolver_damping=run.signals["resolver_damping"],
-        **actuation_log(walk.sim, run),
-        footsteps=footstep_array(walk.footsteps),
-        touchdown_times=np.array([step.touchdown_time for step in walk.footsteps.steps]),
-        planned_duration_s=np.array(walk.duration),
-        model_file=np.array(walk.robot.model_file),
-        robot_yaml=np.array(description_yaml(walk.robot.description)),
-        scenario_yaml=np.array(scenario_text(scenario)),
-        sim_time_s=np.array(run.sim_time_s), wall_time_s=np.array(run.wall_time_s))
 
 
-def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
-             feedforward_only: bool = False, replay: bool = True) -> dict:
-    """Simulates the walk; writes log.npz, metrics.json, plots, replay.html and the
-    diagram's graph into out_dir. Returns the metrics."""
-    scenario = copy.deepcopy(scenario)  # the caller's stays as it was
-    if steps is not None:
-        scenario.walk.steps = steps
-    meshcat = StartMeshcat() if replay else None
-    walk = build_walk_diagram(scenario, feedforward_only=feedforward_only,
-                              meshcat=meshcat)
-    run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
-                   walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk),
-                   setup=walk.setup)
-    log = walk_log(walk, run, scenario, feedforward_only)
-    if walk.commanded is not None:
-        log.update(commanded_log(run, walk.footsteps))
-    with atomic_output_dir(out_dir) as staging:
-        save_log(staging, log)
-        metrics = write_report(log, staging)
-        if meshcat is not None:
-            write_replay(meshcat, staging / "replay.html")
-        dot_source = walk.diagram.GetGraphvizString(max_depth=1)
-        (staging / "diagram.dot").write_text(dot_source)
-        if shutil.which("dot"):
-            write_diagram_graph(walk.diagram, staging, "diagram")
-    return metrics

@@ -1,6 +1,6 @@
 """Campaigns: many walks over axes of scenario fields, run on Dask distributed."""
 
-from drake_walk.sweep.campaign import (
+from drake_walk.studies.sweep.campaign import (
     Axis,
     Bisection,
     Campaign,
@@ -9,8 +9,8 @@ from drake_walk.sweep.campaign import (
     load_campaign,
     trial_id,
 )
-from drake_walk.sweep.run import run_sweep
-from drake_walk.sweep.trial import OUTCOMES, run_trial
+from drake_walk.studies.sweep.run import run_sweep
+from drake_walk.studies.sweep.trial import OUTCOMES, run_trial
 
 __all__ = [
     "OUTCOMES",

@@ -6,40 +6,26 @@ stops). With --duration the run ends by itself; otherwise it runs until Ctrl-C. 
 output folder it writes the same log, metrics, plots and replay as `walk`.
 """
 
-import copy
 import sys
 import time
 
 from pydrake.geometry import StartMeshcat
 
 from drake_walk.analysis import save_log, write_report
-from drake_walk.apps.commanded_walk import commanded_log, step_limits
-from drake_walk.apps.simulation import collect_run, write_replay
-from drake_walk.apps.walk import build_walk_diagram, fall_monitor, walk_log
-from drake_walk.output import atomic_output_dir
+from drake_walk.builders.steered_walk import commanded_log
+from drake_walk.builders.simulation import collect_run, write_replay
+from drake_walk.builders.fall_monitor import fall_monitor
+from drake_walk.builders.steer import build_steer_diagram
+from drake_walk.runs.walk import walk_log
+from drake_walk.runs.output_folder import atomic_output_dir
 from drake_walk.plant import make_simulator
 from drake_walk.config.scenario import Scenario
-from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 
 # The simulator advances in slices this long, so Ctrl-C and the end of a --duration
 # are honoured promptly.
 SLICE = 0.1  # [s]
 
 
-def build_steer_diagram(scenario: Scenario, meshcat):
-    """The walking diagram steered from `meshcat`; returns (WalkDiagram, command)."""
-    scenario = copy.deepcopy(scenario)
-    scenario.walk.commands = []  # the sliders steer
-    bounds = step_limits(scenario).command_bounds(scenario.gait.step_period)
-    holder = {}
-
-    def source(builder):
-        holder["command"] = builder.AddNamedSystem(
-            "meshcat_walk_command", MeshcatWalkCommand(meshcat, bounds))
-        return holder["command"].get_output_port()
-
-    walk = build_walk_diagram(scenario, meshcat=meshcat, walk_command_source=source)
-    return walk, holder["command"]
 
 
 def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
@@ -88,3 +74,10 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
         metrics = write_report(log, staging)
         write_replay(meshcat, staging / "replay.html")
     return metrics
+
+
+def steer_summary(metrics: dict, out_dir) -> str:
+    """The one line `drake-walk steer` prints of a run that wrote a folder."""
+    return (f"steer: {metrics['steps_completed']} steps, "
+            f"{'FELL' if metrics['fell'] else 'no fall'}; "
+            f"{metrics['sim_time_s']:.1f} s; wrote {out_dir}")

@@ -1,0 +1,10 @@
+"""Studies: measurements made with the library, apart from it.
+
+- `bench`: `drake-walk bench`, our methods timed against what a Drake user would pick
+  instead.
+- `sweep`: `drake-walk sweep`, campaigns of walks over scenario fields on Dask (needs
+  the `sweep` extra: `pip install 'drake-walk[sweep]'`).
+- `iss`: `drake-walk iss`, the input-to-state stability study of Sec. V.
+
+Nothing in the library imports from here.
+"""
