@@ -9,6 +9,7 @@ no staging folder left behind.
 
 import argparse
 import math
+import os
 import signal
 import sys
 
@@ -89,92 +90,60 @@ def _step_count(text: str) -> int:
 
 
 def _load(args):
-    """The scenario of --scenario, with --steps applied, checked for what a run of
-    this command needs (drake_walk.apps.preflight) before any work."""
-    from drake_walk.apps.preflight import check_runnable
-    from drake_walk.config.scenario import load_scenario
+    """The scenario of --scenario and --robot, checked for what a run of this command
+    needs before any work (drake_walk.runs.preflight)."""
+    from drake_walk.runs.preflight import load_runnable_scenario
 
-    scenario = load_scenario(args.scenario, getattr(args, "robot", None))
-    check_runnable(scenario, args.command, steps=getattr(args, "steps", None),
-                   periodic=getattr(args, "periodic", False),
-                   duration=getattr(args, "duration", None))
-    return scenario
+    return load_runnable_scenario(
+        args.command, args.scenario, args.robot, steps=getattr(args, "steps", None),
+        periodic=getattr(args, "periodic", False),
+        duration=getattr(args, "duration", None))
 
 
 def _run_plan(args) -> None:
-    from drake_walk.apps.plan import write_plan
+    from drake_walk.runs.plan import plan_summary, write_plan
 
-    scenario = _load(args)
-    arrays = write_plan(scenario, out_dir=args.out, steps=args.steps,
+    arrays = write_plan(_load(args), out_dir=args.out, steps=args.steps,
                         periodic=args.periodic, dt=args.dt, multibody=args.multibody_zmp)
-    omega_n = float(arrays["omega_n"])
-    realised = (arrays["com_desired"][:, :2]
-                - arrays["com_acceleration_desired"][:, :2] / omega_n**2)
-    # A compensated plan's CoM obeys its rolling-sphere ZMP (the desired one is the
-    # whole-body ZMP it should produce).
-    residual = abs(arrays.get("zmp_sphere", arrays["zmp_desired"]) - realised).max()
-    summary = arrays.get("multibody_zmp")
-    if summary is not None:
-        def mm(values):
-            return "[" + ", ".join(f"{1000 * v:.2f}" for v in values) + "] mm"
-
-        before, after = summary["error_before_m"], summary["error_after_m"]
-        print(f"plan: multibody ZMP error (x, y) before compensation: max "
-              f"{mm(before['max'])}, RMS {mm(before['rms'])}; after {summary['passes']} "
-              f"passes: max {mm(after['max'])}, RMS {mm(after['rms'])} "
-              f"({summary['seconds']:.1f} s; the plan written is "
-              f"{'compensated' if summary['compensated'] else 'not compensated'})")
-    print(f"plan: {len(arrays['t'])} samples over {arrays['t'][-1]:.2f} s; "
-          f"max |p_d - (c_d - cddot_d / omega_n^2)| = {residual:.2e} m; wrote {args.out}")
+    print(plan_summary(arrays, args.out))
 
 
 def _run_diagrams(args) -> None:
-    from drake_walk.apps.diagrams import write_all_diagrams
+    from drake_walk.runs.diagrams import write_all_diagrams
 
     write_all_diagrams(_load(args), args.out)
 
 
-def _run_dance(args) -> None:
-    from drake_walk.apps.dance import run_dance
+def _run_dance(args) -> dict:
+    from drake_walk.runs.dance import dance_summary, run_dance
 
     metrics = run_dance(_load(args), args.out, duration=args.duration,
                         compensate=not args.no_compensation, replay=not args.no_replay)
-    print(f"dance: {'FELL; ' if metrics.get('fell') else ''}"
-          f"CoM moved {1000 * metrics['com_max_horizontal_deviation_m']:.2f} mm, "
-          f"ZMP {1000 * metrics['zmp_max_deviation_m']:.1f} mm; "
-          f"{metrics['real_time_factor']:.2f}x real time; wrote {args.out}")
+    print(dance_summary(metrics, args.out))
     return metrics
 
 
-def _run_walk(args) -> None:
-    from drake_walk.apps.walk import run_walk
+def _run_walk(args) -> dict:
+    from drake_walk.runs.walk import run_walk, walk_summary
 
     metrics = run_walk(_load(args), args.out, steps=args.steps,
-                       feedforward_only=args.feedforward_only,
-                       replay=not args.no_replay)
-    zmp = ", ".join(f"{100 * e:.2f}" for e in metrics["zmp_rms_error_m"])
-    com = ", ".join(f"{100 * e:.2f}" for e in metrics["com_rms_error_m"])
-    print(f"walk: {metrics['steps_completed']}/{metrics['steps_planned']} steps, "
-          f"{'FELL' if metrics['fell'] else 'no fall'}; ZMP RMS error (x, y) [{zmp}] cm, "
-          f"CoM [{com}] cm; {metrics['real_time_factor']:.2f}x real time; "
-          f"wrote {args.out}")
+                       feedforward_only=args.feedforward_only, replay=not args.no_replay)
+    print(walk_summary(metrics, args.out))
     return metrics
 
 
 def _run_steer(args) -> None:
-    from drake_walk.apps.steer import run_steer
     from drake_walk.config.scenario import load_scenario
+    from drake_walk.runs.steer import run_steer, steer_summary
 
-    metrics = run_steer(load_scenario(args.scenario), out_dir=args.out,
+    metrics = run_steer(load_scenario(args.scenario, args.robot), out_dir=args.out,
                         duration=args.duration)
     if metrics is not None:
-        print(f"steer: {metrics['steps_completed']} steps, "
-              f"{'FELL' if metrics['fell'] else 'no fall'}; "
-              f"{metrics['sim_time_s']:.1f} s; wrote {args.out}")
+        print(steer_summary(metrics, args.out))
 
 
 def _run_iss(args) -> None:
-    from drake_walk.apps.iss import run_iss, run_iss_map
+    from drake_walk.studies.iss import run_iss, run_iss_map
 
     if args.map:
         run_iss_map(out_dir=args.out)
@@ -189,19 +158,16 @@ def _run_iss(args) -> None:
 
 
 def _run_bench(args) -> None:
-    from drake_walk.bench.run import run_bench
     from drake_walk.robots import DEFAULT_ROBOT
+    from drake_walk.studies.bench.run import bench_summary, run_bench
 
     run_bench(quick=args.quick, out_dir=args.out,
               robot=args.robot if args.robot is not None else DEFAULT_ROBOT)
-    from pathlib import Path
-    report = (Path(args.out) / "bench.md").read_text()
-    summary = report.split("## Summary", 1)[-1].split("\n## ", 1)[0].strip()
-    print(f"{summary}\n\nbench: wrote {args.out}/bench.json and bench.md")
+    print(bench_summary(args.out))
 
 
-def _run_report(args) -> None:
-    from drake_walk.analysis.report import report_folder
+def _run_report(args) -> dict:
+    from drake_walk.runs.report import report_folder
 
     metrics = report_folder(args.dir)
     print(f"report: recomputed metrics.json and plots of a {metrics['kind']} run in "
@@ -210,20 +176,15 @@ def _run_report(args) -> None:
 
 
 def _run_robots(args) -> None:
-    from drake_walk.apps.robots import robots_table
+    from drake_walk.runs.robots import robots_table
 
     print(robots_table())
 
 
-def _add_robot_option(parser) -> None:
-    parser.add_argument(
-        "--robot", help="a bundled robot's name ('drake-walk robots' lists them) or a "
-                        "robot description file (.yaml); default: the scenario's")
-
-
 def _run_sweep(args) -> None:
-    from drake_walk.sweep import run_sweep
-    from drake_walk.sweep.engine import SweepInterrupted
+    from drake_walk.studies.sweep import run_sweep
+    from drake_walk.studies.sweep.engine import SweepInterrupted
+    from drake_walk.studies.sweep.run import sweep_summary
 
     try:
         stats = run_sweep(args.campaign, args.out, workers=args.workers,
@@ -231,9 +192,22 @@ def _run_sweep(args) -> None:
     except SweepInterrupted as e:
         print(f"drake-walk sweep: {e}", file=sys.stderr)
         raise SystemExit(1) from None
-    print(f"sweep: {stats.trials_total} trials ({stats.trials_run} run, "
-          f"{stats.trials_reused} reused), {stats.trials_failed} failed, "
-          f"{stats.trials_errored} errors, {stats.wall_time_s:.0f} s; wrote {args.out}")
+    print(sweep_summary(stats, args.out))
+
+
+def _add_run_options(parser, out: str = "required", scenario: bool = True) -> None:
+    """The options every run shares: what to run (--scenario, --robot) and where its
+    output goes (--out)."""
+    if scenario:
+        parser.add_argument("--scenario", help="scenario YAML file (default: the "
+                                               "paper's values with the robot's gait)")
+    parser.add_argument(
+        "--robot", help="a bundled robot's name ('drake-walk robots' lists them) or a "
+                        "robot description file (.yaml); default: the scenario's")
+    if out == "required":
+        parser.add_argument("--out", required=True, help="output folder")
+    elif out == "optional":
+        parser.add_argument("--out", help="output folder (default: none written)")
 
 
 def _worker_count(text: str) -> int:
@@ -248,12 +222,21 @@ def _make_parser() -> argparse.ArgumentParser:
         prog="drake-walk",
         description="Humanoid walking and dancing in Drake by the kinematic resolution "
                     "of the CoM Jacobian with embedded motion (Choi, Kim and You).")
+    # Every command: --verbose.
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--verbose", action="store_true",
+                        help="show every warning Drake gives while loading a model "
+                             "(by default one line per model)")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    plan = commands.add_parser(
-        "plan", help="plan a gait: desired ZMP and CoM, plots like the paper's Fig. 3")
-    plan.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
-    _add_robot_option(plan)
+    def command(name, run, help):
+        sub = commands.add_parser(name, help=help, parents=[common])
+        sub.set_defaults(run=run)
+        return sub
+
+    plan = command("plan", _run_plan,
+                   "plan a gait: desired ZMP and CoM, plots like the paper's Fig. 3")
+    _add_run_options(plan)
     plan.add_argument("--steps", type=_step_count,
                       help="number of steps (or of periods with --periodic); "
                            "default: the scenario's")
@@ -264,48 +247,34 @@ def _make_parser() -> argparse.ArgumentParser:
     plan.add_argument("--multibody-zmp", action="store_true",
                       help="also report the plan's multibody ZMP error before and after "
                            "compensation (always when planner.multibody_compensation)")
-    plan.add_argument("--out", required=True, help="output folder")
-    plan.set_defaults(run=_run_plan)
 
-    dance = commands.add_parser(
-        "dance", help="simulate the dual-arm dance with the legs keeping the CoM still "
-                      "(paper Figs. 5, 6)")
-    dance.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
-    _add_robot_option(dance)
+    dance = command("dance", _run_dance, "simulate the dual-arm dance with the legs "
+                                         "keeping the CoM still (paper Figs. 5, 6)")
+    _add_run_options(dance)
     dance.add_argument("--duration", type=_positive_float,
                        help="length of the dance [s] (default: the scenario's, 12 s)")
     dance.add_argument("--no-compensation", action="store_true",
                        help="hold the legs at the nominal posture (the baseline)")
     dance.add_argument("--no-replay", action="store_true",
                        help="skip the Meshcat recording (replay.html)")
-    dance.add_argument("--out", required=True, help="output folder")
-    dance.set_defaults(run=_run_dance)
 
-    walk = commands.add_parser(
-        "walk", help="simulate closed-loop walking (paper Fig. 4, Fig. 7)")
-    walk.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
-    _add_robot_option(walk)
+    walk = command("walk", _run_walk, "simulate closed-loop walking (paper Fig. 4, Fig. 7)")
+    _add_run_options(walk)
     walk.add_argument("--steps", type=_step_count,
                       help="number of steps (default: the scenario's, 10)")
     walk.add_argument("--feedforward-only", action="store_true",
                       help="feedback gains at zero, u = cdot^d (the baseline)")
     walk.add_argument("--no-replay", action="store_true",
                       help="skip the Meshcat recording (replay.html)")
-    walk.add_argument("--out", required=True, help="output folder")
-    walk.set_defaults(run=_run_walk)
 
-    steer = commands.add_parser(
-        "steer", help="walk live from a Meshcat browser (sliders, arrows, Space stops), "
-                      "at real-time rate")
-    steer.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
+    steer = command("steer", _run_steer, "walk live from a Meshcat browser (sliders, "
+                                         "arrows, Space stops), at real-time rate")
+    _add_run_options(steer, out="optional")
     steer.add_argument("--duration", type=_positive_float,
                        help="end the run after this long [s] (default: at Ctrl-C)")
-    steer.add_argument("--out", help="output folder for the log, metrics and replay "
-                                     "(default: none written)")
-    steer.set_defaults(run=_run_steer)
 
-    iss = commands.add_parser(
-        "iss", help="the walking controller around the rolling-sphere model (Sec. V)")
+    iss = command("iss", _run_iss,
+                  "the walking controller around the rolling-sphere model (Sec. V)")
     iss.add_argument("--kp", type=_iss_gain, help="ZMP gain k_p [1/s]")
     iss.add_argument("--kc", type=_iss_gain, help="CoM gain k_c [1/s]")
     iss.add_argument("--axis", choices=("x", "y"), default="x",
@@ -315,36 +284,27 @@ def _make_parser() -> argparse.ArgumentParser:
     iss.add_argument("--map", action="store_true",
                      help="map the (k_p, k_c) plane: theorem, Remark 1, exact, simulated")
     iss.add_argument("--out", required=True, help="output folder")
-    iss.set_defaults(run=_run_iss)
 
-    bench = commands.add_parser(
-        "bench", help="benchmarks against Drake's ZmpPlanner and whole-body resolutions")
+    bench = command("bench", _run_bench,
+                    "benchmarks against Drake's ZmpPlanner and whole-body resolutions")
     bench.add_argument("--quick", action="store_true", help="a short smoke run (< 1 min)")
-    _add_robot_option(bench)
-    bench.add_argument("--out", required=True, help="output folder")
-    bench.set_defaults(run=_run_bench)
+    _add_run_options(bench, scenario=False)
 
-    report = commands.add_parser(
-        "report", help="recompute metrics.json and the plots of a saved run from log.npz")
+    report = command("report", _run_report, "recompute metrics.json and the plots of a "
+                                            "saved run from log.npz")
     report.add_argument("dir", help="a folder written by 'drake-walk dance' or 'walk'")
-    report.set_defaults(run=_run_report)
 
-    diagrams = commands.add_parser(
-        "diagrams", help="write .dot and .svg graphs of every diagram the project builds")
-    diagrams.add_argument("--scenario", help="scenario YAML file (default: the paper's)")
-    _add_robot_option(diagrams)
-    diagrams.add_argument("--out", required=True, help="output folder")
-    diagrams.set_defaults(run=_run_diagrams)
+    diagrams = command("diagrams", _run_diagrams, "write .dot and .svg graphs of every "
+                                                  "diagram the project builds")
+    _add_run_options(diagrams)
 
-    robots = commands.add_parser(
-        "robots", help="list the bundled robots: mass, joints per limb, leg length, sole, "
-                       "nominal CoM height, model")
-    robots.set_defaults(run=_run_robots)
+    command("robots", _run_robots, "list the bundled robots: mass, joints per limb, leg "
+                                   "length, sole, nominal CoM height, model")
 
-    sweep = commands.add_parser(
-        "sweep", help="run a campaign of walks over scenario fields on Dask (a local "
-                      "cluster or --scheduler); resumable")
-    sweep.add_argument("campaign", help="campaign YAML file (see drake_walk/config/campaigns/)")
+    sweep = command("sweep", _run_sweep, "run a campaign of walks over scenario fields on "
+                                         "Dask (a local cluster or --scheduler); resumable")
+    sweep.add_argument("campaign",
+                       help="campaign YAML file (see drake_walk/config/campaigns/)")
     sweep.add_argument("--out", required=True,
                        help="sweep folder: finished trials are kept there and a rerun "
                             "runs only the missing ones")
@@ -353,7 +313,6 @@ def _make_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--scheduler",
                        help="tcp://HOST:PORT of a running Dask scheduler to use "
                             "instead of a local cluster")
-    sweep.set_defaults(run=_run_sweep)
     return parser
 
 
@@ -390,7 +349,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = _make_parser().parse_args(argv)
         command = args.command
-        from drake_walk.output import signals_held
+        if args.verbose:
+            from drake_walk.robots.model_loading import VERBOSE_ENV
+            os.environ[VERBOSE_ENV] = "1"  # campaign workers inherit it
+        from drake_walk.runs.output_folder import signals_held
         with signals_held():  # a signal now would only reach pydrake's own init, which
             import pydrake.common  # noqa: F401  logs it as a CRITICAL error: it waits
         try:
@@ -398,7 +360,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise InputError("--out '': the name is empty; name a folder "
                                  "(e.g. --out results)")
             if getattr(args, "out", None) is not None:
-                from drake_walk.output import check_output_dir
+                from drake_walk.runs.output_folder import check_output_dir
                 check_output_dir(args.out)
             metrics = args.run(args)
         except InputError as e:
