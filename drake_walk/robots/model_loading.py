@@ -670,31 +670,53 @@ def read_model(model: str, package_map) -> tuple[str, str, Path]:
     return path.read_text(), path.suffix.lstrip(".").lower(), path.parent
 
 
-class _OncePerProcess(logging.Filter):
-    """Lets each distinct Drake message through once: a run loads its robot several
-    times (the simulated plant, the controller's kinematic model, the metrics), and a
-    model's parser warnings (Talos: 24 about joint friction and transmissions Drake
-    ignores) would otherwise repeat with every load."""
+# Set (to anything but "" or "0") to let Drake's model-loading warnings through as they
+# come; `drake-walk --verbose` sets it, so that campaign workers see it too.
+VERBOSE_ENV = "DRAKE_WALK_VERBOSE"
 
-    seen: set = set()
+
+def verbose() -> bool:
+    return os.environ.get(VERBOSE_ENV, "") not in ("", "0")
+
+
+class _ParserWarnings(logging.Filter):
+    """Holds back Drake's warnings while one model loads, and counts them: a model's
+    parser warnings (Talos: 24 about joint friction and transmissions Drake ignores)
+    would otherwise bury a command's output, and repeat with every load of the run
+    (the simulated plant, the controller's model, the metrics). Errors pass."""
+
+    def __init__(self):
+        super().__init__()
+        self.messages: list[str] = []
 
     def filter(self, record: logging.LogRecord) -> bool:
-        message = record.getMessage()
-        if message in self.seen:
-            return False
-        self.seen.add(message)
-        return True
+        if record.levelno >= logging.ERROR:
+            return True
+        self.messages.append(record.getMessage())
+        return verbose()
+
+
+_SUMMARISED: set = set()  # the models whose warnings this process has summarised
 
 
 @contextlib.contextmanager
-def _each_parser_warning_once():
+def _parser_warnings_summarised(model: str):
+    """Drake's warnings while `model` loads become one line per model and process
+    (all of them with DRAKE_WALK_VERBOSE set)."""
     drake_logger = logging.getLogger("drake")
-    once = _OncePerProcess()
-    drake_logger.addFilter(once)
+    held = _ParserWarnings()
+    drake_logger.addFilter(held)
     try:
         yield
     finally:
-        drake_logger.removeFilter(once)
+        drake_logger.removeFilter(held)
+    if held.messages and not verbose() and model not in _SUMMARISED:
+        _SUMMARISED.add(model)
+        first = " ".join(held.messages[0].split())
+        logging.getLogger("drake_walk").warning(
+            "%s: Drake's parser warned %d time%s while loading it (first: %s); "
+            "--verbose shows them all", model, len(held.messages),
+            "" if len(held.messages) == 1 else "s", first[:160])
 
 
 def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
@@ -711,7 +733,7 @@ def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
     text, file_type, base_dir = read_model(model, parser.package_map())
     prepared = prepare_model(text, file_type, parser.package_map(), base_dir=base_dir,
                              cache_dir=cache_dir, hull=hull)
-    with _each_parser_warning_once():
+    with _parser_warnings_summarised(model):
         instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
     if len(instances) != 1:
         raise ValueError(f"{model}: expected one model, found {len(instances)}")
