@@ -10,7 +10,7 @@ and three for the compliant ground: the sole-sink compensation of the resolver
 
 Runs the 10-step walk of each robot's gait with the paper's gains in the six
 combinations (DIR/<robot>-<combination>/, each a `drake-walk walk` output folder) and
-prints the Markdown table of the README: ZMP RMS error compared at the same instant
+prints the Markdown table of docs/design/compensations.md: ZMP RMS error compared at the same instant
 (zmp_rms_error_m) and at the plant step's start (zmp_rms_error_step_aligned_m), CoM RMS
 error, steps landed. --quick: the humanoid only, 2 steps (a smoke test).
 """

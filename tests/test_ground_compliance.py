@@ -36,7 +36,7 @@ from drake_walk.systems import ComEstimator
 from drake_walk.systems.fast_com_estimator import FastComEstimator
 
 TILT = np.array([0.004, -0.003, 0.0])  # [rad], roll and pitch as G1's soles show
-FORCE_GAIN = 5e-5  # [m/(N s)], compensated.yaml's and the README table's
+FORCE_GAIN = 5e-5  # [m/(N s)], compensated.yaml's and docs/design/compensations.md's
 
 
 # ----- plain math --------------------------------------------------------------------
@@ -92,7 +92,7 @@ def test_the_compensated_scenario_turns_every_compensation_on(robot):
     assert scenario.planner.multibody_compensation
     assert scenario.robot.sole_sink_compensation and scenario.robot.sole_tilt_compensation
     assert scenario.controller.foot_force_difference_gain == FORCE_GAIN
-    # Off by default (the README says why).
+    # Off by default (docs/design/compensations.md says why).
     defaults = default_scenario(robot)
     assert not (defaults.planner.multibody_compensation
                 or defaults.robot.sole_sink_compensation
@@ -239,6 +239,6 @@ def test_all_compensations_meet_the_zmp_target(robot, tmp_path):
                          replay=False) for on in (False, True)}
     assert runs[True]["steps_completed"] == 10 and not runs[True]["fell"]
     aligned = np.asarray(runs[True]["zmp_rms_error_step_aligned_m"])
-    assert np.all(aligned <= 0.008)  # measured 0.43-0.66 x, 0.54-0.74 y (README)
+    assert np.all(aligned <= 0.008)  # measured 0.43-0.66 x, 0.54-0.74 y (docs/design/compensations.md)
     assert np.all(np.asarray(runs[True]["com_rms_error_m"])
                   <= np.asarray(runs[False]["com_rms_error_m"]))

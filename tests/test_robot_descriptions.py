@@ -120,11 +120,11 @@ def test_robots_lists_every_bundled_robot():
     assert "67.68 kg" in result.stdout  # the humanoid's mass, measured on its model
 
 
-def test_the_readme_shows_the_g1_description_as_it_is():
-    """The README's example description is G1's bundled file, verbatim."""
+def test_the_robots_guide_shows_the_g1_description_as_it_is():
+    """The robots guide's example description is G1's bundled file, verbatim."""
     from drake_walk.common.paths import models_dir
 
-    readme = (models_dir().parent / "README.md").read_text()
+    readme = (models_dir().parent / "docs" / "robots.md").read_text()
     g1_file = (models_dir() / "g1" / "robot.yaml").read_text()
     assert f"```yaml\n{g1_file}```" in readme
 

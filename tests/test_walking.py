@@ -61,7 +61,7 @@ def test_short_walk_reaches_its_footsteps_without_falling(short_walk):
 
 
 def test_short_walk_tracks_the_plan(short_walk):
-    """The issue's tracking targets, on the short walk (figures in the README)."""
+    """The tracking targets, on the short walk (figures in the README)."""
     _, metrics = short_walk
     assert max(metrics["com_rms_error_m"]) < 0.01
     assert max(metrics["zmp_rms_error_m"]) < 0.02

@@ -8,7 +8,7 @@ files are written (they show what went wrong).
 
 # A walk whose measured ZMP is inside the support polygon for less than this fraction of
 # single support did not walk on its soles. The paper's walk and its feed-forward
-# baseline score 100 % (README, "What it does, measured").
+# baseline score 100 %.
 MIN_ZMP_INSIDE_SUPPORT_FRACTION = 0.9
 
 

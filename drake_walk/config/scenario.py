@@ -109,7 +109,7 @@ class PlannerConfig:
     closed-loop walk gains from it only together with the ground compensations
     (robot.sole_sink_compensation, robot.sole_tilt_compensation,
     controller.foot_force_difference_gain; all four: scenarios/compensated.yaml and
-    the README's table). Off by default: it costs ~1 s of planning a run. Fixed
+    docs/design/compensations.md). Off by default: it costs ~1 s of planning a run. Fixed
     footstep plans only (a steered walk is planned online).
     """
 
