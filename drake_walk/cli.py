@@ -195,9 +195,10 @@ def _run_sweep(args) -> None:
     print(sweep_summary(stats, args.out))
 
 
-def _add_run_options(parser, out: str = "required", scenario: bool = True) -> None:
-    """The options every run shares: what to run (--scenario, --robot) and where its
-    output goes (--out)."""
+def _add_run_options(parser, out: str = "required", scenario: bool = True,
+                     replay: bool = False) -> None:
+    """The options every run shares: what to run (--scenario, --robot), where its
+    output goes (--out) and, for a simulation, whether to record its replay."""
     if scenario:
         parser.add_argument("--scenario", help="scenario YAML file (default: the "
                                                "paper's values with the robot's gait)")
@@ -208,6 +209,9 @@ def _add_run_options(parser, out: str = "required", scenario: bool = True) -> No
         parser.add_argument("--out", required=True, help="output folder")
     elif out == "optional":
         parser.add_argument("--out", help="output folder (default: none written)")
+    if replay:
+        parser.add_argument("--no-replay", action="store_true",
+                            help="skip the Meshcat recording (replay.html)")
 
 
 def _worker_count(text: str) -> int:
@@ -250,22 +254,18 @@ def _make_parser() -> argparse.ArgumentParser:
 
     dance = command("dance", _run_dance, "simulate the dual-arm dance with the legs "
                                          "keeping the CoM still (paper Figs. 5, 6)")
-    _add_run_options(dance)
+    _add_run_options(dance, replay=True)
     dance.add_argument("--duration", type=_positive_float,
                        help="length of the dance [s] (default: the scenario's, 12 s)")
     dance.add_argument("--no-compensation", action="store_true",
                        help="hold the legs at the nominal posture (the baseline)")
-    dance.add_argument("--no-replay", action="store_true",
-                       help="skip the Meshcat recording (replay.html)")
 
     walk = command("walk", _run_walk, "simulate closed-loop walking (paper Fig. 4, Fig. 7)")
-    _add_run_options(walk)
+    _add_run_options(walk, replay=True)
     walk.add_argument("--steps", type=_step_count,
                       help="number of steps (default: the scenario's, 10)")
     walk.add_argument("--feedforward-only", action="store_true",
                       help="feedback gains at zero, u = cdot^d (the baseline)")
-    walk.add_argument("--no-replay", action="store_true",
-                      help="skip the Meshcat recording (replay.html)")
 
     steer = command("steer", _run_steer, "walk live from a Meshcat browser (sliders, "
                                          "arrows, Space stops), at real-time rate")
@@ -314,6 +314,15 @@ def _make_parser() -> argparse.ArgumentParser:
                        help="tcp://HOST:PORT of a running Dask scheduler to use "
                             "instead of a local cluster")
     return parser
+
+
+def _print_model_warnings() -> None:
+    """The models' held-back parser warnings, one line each, once the run is done (a
+    refused input gets its one line alone)."""
+    from drake_walk.robots.model_loading import parser_warning_summary
+
+    for line in parser_warning_summary():
+        print(f"drake-walk: {line}", file=sys.stderr)
 
 
 class _Terminated(KeyboardInterrupt):
@@ -375,6 +384,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"drake-walk {command}: error: {where}"
                   f"{_one_line(e.strerror or e or type(e).__name__)}", file=sys.stderr)
             return EXIT_USAGE
+        _print_model_warnings()
         if isinstance(metrics, dict):
             from drake_walk.analysis.verdict import run_failures
             failures = run_failures(metrics)

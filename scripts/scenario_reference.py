@@ -1,7 +1,9 @@
 """Writes docs/scenario-reference.md: every scenario field, its unit, default and range.
 
-    python scripts/scenario_reference.py          # rewrite the page
-    python scripts/scenario_reference.py --check  # exit 1 if the page is stale
+    python scripts/scenario_reference.py            # rewrite docs/scenario-reference.md
+    python scripts/scenario_reference.py --check    # exit 1 if the page is stale
+    python scripts/scenario_reference.py --out DIR [--quick]  # write it into DIR
+                                                    # (--quick: without the ranges)
 
 Everything on the page comes from the code, so it cannot drift from it:
 - the fields, their types and the default scenario's values from the dataclasses
@@ -28,6 +30,7 @@ from drake_walk.config.scenario import Scenario, default_scenario
 from drake_walk.robots import DEFAULT_ROBOT
 
 PAGE = Path(__file__).resolve().parent.parent / "docs" / "scenario-reference.md"
+PROBING = True  # False (--quick): the page without the valid ranges, in a second
 FLOAT_PROBES = (float("nan"), -1e12, -1.0, 0.0, 1e12)
 INT_PROBES = (-1, 10**9)
 WORD_PROBE = "no-such-value"
@@ -112,6 +115,8 @@ def _set(root, path, value):
 
 def refusals(scenario: Scenario, path: tuple, name: str, kind, current) -> list[str]:
     """The validation's words for probe values of the field at `path`."""
+    if not PROBING:
+        return []
     inner, _ = unwrap_optional(kind)
     if inner is float:
         probes = FLOAT_PROBES
@@ -228,18 +233,25 @@ def render() -> str:
 
 
 def main(argv=None) -> int:
+    global PROBING
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true",
                         help="exit 1 if the page is not what this script writes")
+    parser.add_argument("--out", help="write the page into this folder instead of docs/")
+    parser.add_argument("--quick", action="store_true",
+                        help="leave out the valid ranges (the slow part: every field is "
+                             "probed through the scenario's validation)")
     args = parser.parse_args(argv)
+    PROBING = not args.quick
     text = render()
     if args.check:
         stale = not PAGE.is_file() or PAGE.read_text() != text
         print(f"{PAGE}: {'stale' if stale else 'up to date'}")
         return 1 if stale else 0
-    PAGE.parent.mkdir(parents=True, exist_ok=True)
-    PAGE.write_text(text)
-    print(f"wrote {PAGE}")
+    page = PAGE if args.out is None else Path(args.out) / PAGE.name
+    page.parent.mkdir(parents=True, exist_ok=True)
+    page.write_text(text)
+    print(f"wrote {page}")
     return 0
 
 

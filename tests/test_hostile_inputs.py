@@ -392,8 +392,8 @@ def test_any_damage_is_refused_or_changes_nothing(dance_run, tmp_path, data):
         assert "\n" not in str(e) and LOG_NAME in str(e)
         return
     except Exception as e:  # report_folder's own net: still one line, exit 2
-        from drake_walk.analysis.report import _COMPUTE_ERRORS
-        assert isinstance(e, _COMPUTE_ERRORS), repr(e)
+        from drake_walk.analysis.report import COMPUTE_ERRORS
+        assert isinstance(e, COMPUTE_ERRORS), repr(e)
         return
     if kind in ("truncate", "flip", "bytes"):
         assert _figures(metrics) == original

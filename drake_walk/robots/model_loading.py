@@ -696,13 +696,23 @@ class _ParserWarnings(logging.Filter):
         return verbose()
 
 
-_SUMMARISED: set = set()  # the models whose warnings this process has summarised
+# model -> how many warnings Drake's parser gave while it loaded, in this process.
+_WARNING_COUNTS: dict = {}
+
+
+def parser_warning_summary() -> list[str]:
+    """One line per model loaded so far whose parsing Drake warned about (held back
+    unless DRAKE_WALK_VERBOSE is set): what a command prints once its run is done."""
+    return [f"{PurePosixPath(model.split('://', 1)[-1]).name}: Drake's parser warned "
+            f"{count} time{'' if count == 1 else 's'} (--verbose shows "
+            f"{'it' if count == 1 else 'them'})"
+            for model, count in _WARNING_COUNTS.items()]
 
 
 @contextlib.contextmanager
 def _parser_warnings_summarised(model: str):
-    """Drake's warnings while `model` loads become one line per model and process
-    (all of them with DRAKE_WALK_VERBOSE set)."""
+    """Drake's warnings while `model` loads are counted for `parser_warning_summary`
+    (and let through as they come with DRAKE_WALK_VERBOSE set)."""
     drake_logger = logging.getLogger("drake")
     held = _ParserWarnings()
     drake_logger.addFilter(held)
@@ -710,13 +720,8 @@ def _parser_warnings_summarised(model: str):
         yield
     finally:
         drake_logger.removeFilter(held)
-    if held.messages and not verbose() and model not in _SUMMARISED:
-        _SUMMARISED.add(model)
-        first = " ".join(held.messages[0].split())
-        logging.getLogger("drake_walk").warning(
-            "%s: Drake's parser warned %d time%s while loading it (first: %s); "
-            "--verbose shows them all", model, len(held.messages),
-            "" if len(held.messages) == 1 else "s", first[:160])
+    if held.messages and not verbose():
+        _WARNING_COUNTS.setdefault(model, len(held.messages))
 
 
 def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
