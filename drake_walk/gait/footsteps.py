@@ -2,7 +2,11 @@
 
 A plan is the two initial foot poses, the ordered landings of the swing foot, and the
 gait timing. Poses are (x, y, yaw) of the sole frame (its origin is the sole center, on
-the ground) in world [m, rad].
+the ground) in world [m, rad]. Each sole also rests on a surface: its center's height z
+[m] and the surface's tilt as the sole frame's roll and pitch [rad], R_WS = Rz(yaw)
+Ry(pitch) Rx(roll) (Drake's RollPitchYaw). They default to 0, flat ground at z = 0,
+which is every plan the generators make; `place_on_terrain` lifts a plan onto a height
+map (and, given its normal, tilts the soles).
 
 Timeline (times from 0):
 
@@ -28,6 +32,7 @@ periodic pattern (period k supported by the left foot at +A for even k) from the
 single support on.
 """
 
+import dataclasses
 import enum
 import math
 from dataclasses import dataclass, field
@@ -39,6 +44,13 @@ from drake_walk.gait.parameters import GaitParameters
 
 MAX_FOOT_YAW_CHANGE = math.pi / 2
 """The largest yaw change [rad] of one foot in one step that a plan accepts."""
+
+MAX_SURFACE_TILT = math.pi / 4
+"""The largest roll or pitch [rad] of a sole's surface that a plan accepts (a foot does
+not stand on steeper ground)."""
+
+FLAT = (0.0, 0.0, 0.0)
+"""The surface (z [m], roll [rad], pitch [rad]) of a sole on flat ground at z = 0."""
 
 
 class Side(enum.IntEnum):
@@ -75,7 +87,9 @@ class Footstep:
     """One landing of a swing foot: its sole pose in world and its swing timing.
 
     liftoff_time and touchdown_time [s] are filled in by the FootstepPlan that holds the
-    step (NaN until then).
+    step (NaN until then). z, roll, pitch: the surface the sole lands on (the sole
+    center's height and the sole frame's tilt, see the module docstring); 0 on flat
+    ground.
     """
 
     side: Side
@@ -84,10 +98,23 @@ class Footstep:
     yaw: float  # [rad]
     liftoff_time: float = math.nan  # [s]
     touchdown_time: float = math.nan  # [s]
+    z: float = 0.0  # [m], height of the sole center
+    roll: float = 0.0  # [rad]
+    pitch: float = 0.0  # [rad]
 
     @property
     def pose(self) -> tuple[float, float, float]:
         return (self.x, self.y, self.yaw)
+
+    @property
+    def surface(self) -> tuple[float, float, float]:
+        """(z [m], roll [rad], pitch [rad]) of the surface under the sole."""
+        return (self.z, self.roll, self.pitch)
+
+    @property
+    def position(self) -> tuple[float, float, float]:
+        """(x, y, z) [m] of the sole center in world."""
+        return (self.x, self.y, self.z)
 
 
 @dataclass(frozen=True)
@@ -111,6 +138,36 @@ def _finite_pose(name: str, pose) -> tuple[float, float, float]:
     return values
 
 
+def _finite_surface(name: str, surface) -> tuple[float, float, float]:
+    try:
+        values = tuple(float(v) for v in surface)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} = {surface!r}: must be a surface (z, roll, pitch) of 3 "
+                         f"numbers")
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise InputError(f"{name} = {surface!r}: must be a surface (z, roll, pitch) of 3 "
+                         f"finite numbers")
+    if max(abs(values[1]), abs(values[2])) > MAX_SURFACE_TILT:
+        raise InputError(f"{name} = {surface!r}: roll and pitch must be within "
+                         f"+-{MAX_SURFACE_TILT:.4g} rad")
+    return values
+
+
+def surface_tilt(normal, yaw: float) -> tuple[float, float]:
+    """(roll, pitch) [rad] that put the z axis of a sole frame of heading `yaw` [rad]
+    along the surface normal `normal` (3,) in world (R_WS = Rz(yaw) Ry(pitch) Rx(roll))."""
+    n = np.asarray(normal, dtype=float)
+    norm = float(np.linalg.norm(n))
+    if n.shape != (3,) or not (math.isfinite(norm) and norm > 0) or n[2] <= 0:
+        raise InputError(f"normal = {normal!r}: must be a finite 3-vector pointing up")
+    n = n / norm
+    c, s = math.cos(yaw), math.sin(yaw)
+    # The normal in the yawed frame: Ry(pitch) Rx(roll) e_z = (cos r sin p, -sin r,
+    # cos r cos p).
+    nx, ny, nz = c * n[0] + s * n[1], -s * n[0] + c * n[1], n[2]
+    return math.atan2(-ny, math.hypot(nx, nz)), math.atan2(nx, nz)
+
+
 def _positive(name: str, value, allow_zero: bool = False) -> float:
     ok = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool)
     if ok:
@@ -129,7 +186,9 @@ class FootstepPlan:
     ``start_shift_time`` and ``stop_shift_time`` default (None) to step_period / 2. Each
     step's liftoff_time and touchdown_time are (re)computed at construction. The plan is
     validated at construction: sides alternate, all values finite, durations positive,
-    a foot's yaw changes by at most MAX_FOOT_YAW_CHANGE per step.
+    a foot's yaw changes by at most MAX_FOOT_YAW_CHANGE per step, surfaces tilt by at
+    most MAX_SURFACE_TILT. initial_left_surface and initial_right_surface are the
+    initial soles' (z [m], roll [rad], pitch [rad]), flat at z = 0 by default.
     """
 
     initial_left: tuple[float, float, float]  # (x [m], y [m], yaw [rad])
@@ -141,6 +200,8 @@ class FootstepPlan:
     start_shift_time: float | None = None  # [s]; None -> step_period / 2
     stop_shift_time: float | None = None  # [s]; None -> step_period / 2
     final_standing_time: float = 0.5  # [s]
+    initial_left_surface: tuple[float, float, float] = FLAT  # (z [m], roll, pitch [rad])
+    initial_right_surface: tuple[float, float, float] = FLAT
     phases: tuple[Phase, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -149,6 +210,8 @@ class FootstepPlan:
 
         put("initial_left", _finite_pose("plan.initial_left", self.initial_left))
         put("initial_right", _finite_pose("plan.initial_right", self.initial_right))
+        for name in ("initial_left_surface", "initial_right_surface"):
+            put(name, _finite_surface(f"plan.{name}", getattr(self, name)))
         T = _positive("plan.step_period", self.step_period)
         t_d = self.double_support_change_time
         t_d_ok = isinstance(t_d, (int, float, np.floating)) and math.isfinite(t_d)
@@ -195,9 +258,11 @@ class FootstepPlan:
                     f"previous yaw {last_yaw[side]:.4g}")
             last_yaw[side] = pose[2]
             previous_side = side
+            z, roll, pitch = _finite_surface(f"plan.steps[{j}] surface", step.surface)
             liftoff = t0 + j * T
             out.append(Footstep(side, *pose, liftoff_time=liftoff,
-                                touchdown_time=liftoff + T - 2 * t_d))
+                                touchdown_time=liftoff + T - 2 * t_d, z=z, roll=roll,
+                                pitch=pitch))
         return tuple(out)
 
     def _build_phases(self) -> tuple[Phase, ...]:
@@ -240,6 +305,20 @@ class FootstepPlan:
     def final_right(self) -> tuple[float, float, float]:
         return self._last_pose(Side.RIGHT, len(self.steps))
 
+    @property
+    def final_left_surface(self) -> tuple[float, float, float]:
+        return self._last_surface(Side.LEFT, len(self.steps))
+
+    @property
+    def final_right_surface(self) -> tuple[float, float, float]:
+        return self._last_surface(Side.RIGHT, len(self.steps))
+
+    @property
+    def is_flat(self) -> bool:
+        """Whether every sole of the plan rests on flat ground at z = 0."""
+        return (self.initial_left_surface == FLAT and self.initial_right_surface == FLAT
+                and all(s.surface == FLAT for s in self.steps))
+
     def initial_midpoint(self) -> np.ndarray:
         """(x, y) midpoint of the initial feet [m]."""
         return 0.5 * (np.array(self.initial_left[:2]) + np.array(self.initial_right[:2]))
@@ -247,6 +326,21 @@ class FootstepPlan:
     def final_midpoint(self) -> np.ndarray:
         """(x, y) midpoint of the final feet [m]."""
         return 0.5 * (np.array(self.final_left[:2]) + np.array(self.final_right[:2]))
+
+    def initial_midpoint_height(self) -> float:
+        """Mean height of the initial soles' centers [m]."""
+        return 0.5 * (self.initial_left_surface[0] + self.initial_right_surface[0])
+
+    def final_midpoint_height(self) -> float:
+        """Mean height of the final soles' centers [m]."""
+        return 0.5 * (self.final_left_surface[0] + self.final_right_surface[0])
+
+    def _last_surface(self, side: Side, n_steps_landed: int) -> tuple[float, float, float]:
+        """The surface (z, roll, pitch) under the side's footprint after n landings."""
+        for step in reversed(self.steps[:n_steps_landed]):
+            if step.side == side:
+                return step.surface
+        return self.initial_left_surface if side == Side.LEFT else self.initial_right_surface
 
     def _last_pose(self, side: Side, n_steps_landed: int) -> tuple[float, float, float]:
         """The side's footprint after the first n_steps_landed landings."""
@@ -279,6 +373,12 @@ class FootstepPlan:
         n = self.steps_landed(t)
         return {side: self._last_pose(side, n) for side in Side}
 
+    def foot_surfaces(self, t: float) -> dict[Side, tuple[float, float, float]]:
+        """Each foot's current surface (z, roll, pitch) at t; a swinging foot's is the
+        one it left."""
+        n = self.steps_landed(t)
+        return {side: self._last_surface(side, n) for side in Side}
+
     def stance_poses(self, t: float) -> dict[Side, tuple[float, float, float]]:
         """The poses of the feet on the ground at t [s] (one in single support, else two)."""
         poses = self.foot_poses(t)
@@ -294,12 +394,46 @@ class FootstepPlan:
         return self.steps[j].liftoff_time, self.steps[j].touchdown_time
 
 
-def footstep_array(plan: FootstepPlan) -> np.ndarray:
+def footstep_array(plan: FootstepPlan, surfaces: bool = False) -> np.ndarray:
     """All footprints in order, (2 + steps, 4) rows (side, x, y, yaw): the initial left
-    and right feet, then each landing."""
+    and right feet, then each landing. With `surfaces`, (2 + steps, 7) rows (side, x, y,
+    yaw, z, roll, pitch)."""
     rows = [(Side.LEFT, *plan.initial_left), (Side.RIGHT, *plan.initial_right)]
     rows += [(s.side, s.x, s.y, s.yaw) for s in plan.steps]
-    return np.array(rows, dtype=float).reshape(-1, 4)
+    if not surfaces:
+        return np.array(rows, dtype=float).reshape(-1, 4)
+    extra = [plan.initial_left_surface, plan.initial_right_surface]
+    extra += [s.surface for s in plan.steps]
+    return np.column_stack([np.array(rows, dtype=float).reshape(-1, 4),
+                            np.array(extra, dtype=float).reshape(-1, 3)])
+
+
+def place_on_terrain(plan: FootstepPlan, height, normal=None) -> FootstepPlan:
+    """The same plan with every sole (the initial ones and each landing) on a terrain.
+
+    height(x, y) -> z [m] is the terrain under the sole center; normal(x, y) -> (3,)
+    its upward normal, from which each sole's roll and pitch follow (`surface_tilt`,
+    with the sole's yaw); without `normal` the soles stay level (stairs, steps). Poses
+    and timing are unchanged.
+    """
+    if not isinstance(plan, FootstepPlan):
+        raise InputError(f"plan = {plan!r}: must be a FootstepPlan")
+
+    def surface(name, x, y, yaw):
+        try:
+            z = float(height(x, y))
+        except (TypeError, ValueError):
+            raise InputError(f"height({x!r}, {y!r}) at {name}: must return a number [m]")
+        roll, pitch = (0.0, 0.0) if normal is None else surface_tilt(normal(x, y), yaw)
+        return _finite_surface(f"{name} surface on the terrain", (z, roll, pitch))
+
+    steps = tuple(dataclasses.replace(step, **dict(zip(
+        ("z", "roll", "pitch"), surface(f"steps[{j}]", step.x, step.y, step.yaw))))
+        for j, step in enumerate(plan.steps))
+    return dataclasses.replace(
+        plan, steps=steps,
+        initial_left_surface=surface("initial_left", *plan.initial_left),
+        initial_right_surface=surface("initial_right", *plan.initial_right))
 
 
 # ----- generators ------------------------------------------------------------------------
@@ -428,15 +562,31 @@ def sideways_walk(gait: GaitParameters, steps: int, step_width: float,
                                    initial_right=(0.0, -A, 0.0), allow_empty=True, **timing)
 
 
+def _pose_and_surface(name: str, value) -> tuple[tuple, tuple]:
+    """An initial foot given as (x, y, yaw), (x, y, yaw, z) or (x, y, yaw, z, roll,
+    pitch): its pose and surface."""
+    try:
+        values = tuple(value)
+    except TypeError:
+        values = (value,)
+    if len(values) in (4, 6):
+        surface = values[3:] + (0.0,) * (6 - len(values))
+        return (_finite_pose(name, values[:3]), _finite_surface(name, surface))
+    return _finite_pose(name, values), FLAT
+
+
 def footstep_plan_from_list(gait: GaitParameters, rows, initial_left=None,
                             initial_right=None, allow_empty: bool = False,
                             **timing) -> FootstepPlan:
     """A plan from explicit landings: rows (side, x, y, yaw), side 0/Side.LEFT or 1/RIGHT.
 
-    initial_left and initial_right default to (0, +-A, 0); the timing comes from gait
-    (T, t_d) and the keyword arguments initial_standing_time, start_shift_time,
-    stop_shift_time, final_standing_time [s]. An empty list is an error unless
-    allow_empty (use straight_walk(gait, 0) to stand).
+    A row may also carry the surface it lands on: (side, x, y, yaw, z) or (side, x, y,
+    yaw, z, roll, pitch) [m, rad]; 4-value rows land on flat ground at z = 0.
+    initial_left and initial_right default to (0, +-A, 0); they too may be (x, y, yaw,
+    z) or (x, y, yaw, z, roll, pitch). The timing comes from gait (T, t_d) and the
+    keyword arguments initial_standing_time, start_shift_time, stop_shift_time,
+    final_standing_time [s]. An empty list is an error unless allow_empty (use
+    straight_walk(gait, 0) to stand).
     """
     if not isinstance(gait, GaitParameters):
         raise InputError(f"gait = {gait!r}: must be a GaitParameters")
@@ -449,14 +599,15 @@ def footstep_plan_from_list(gait: GaitParameters, rows, initial_left=None,
     except TypeError:
         raise InputError(f"footstep rows {rows!r}: must be a list of (side, x, y, yaw) rows")
     for j, row in enumerate(rows):
-        if len(row) != 4:
+        if len(row) not in (4, 5, 7):
             raise InputError(f"footstep rows[{j}] = {row!r}: must be (side, x, y, yaw), "
-                             f"4 values")
+                             f"4 values (or 5 with z, 7 with z, roll, pitch)")
     if not rows and not allow_empty:
         raise InputError("footstep rows: the list is empty; must hold at least one "
                          "(side, x, y, yaw) row")
     steps = []
-    for j, (side, x, y, yaw) in enumerate(rows):
+    for j, row in enumerate(rows):
+        side, x, y, yaw = row[:4]
         side = _side(f"footstep rows[{j}].side", side)
         try:
             pose = tuple(float(v) for v in (x, y, yaw))
@@ -465,7 +616,12 @@ def footstep_plan_from_list(gait: GaitParameters, rows, initial_left=None,
         if len(pose) != 3 or not all(math.isfinite(v) for v in pose):
             raise InputError(f"footstep rows[{j}] = {rows[j]!r}: x, y, yaw must be finite "
                              f"numbers")
-        steps.append(Footstep(side, *pose))
-    return FootstepPlan(_finite_pose("initial_left", initial_left),
-                        _finite_pose("initial_right", initial_right), tuple(steps),
-                        **_timing(gait, timing))
+        surface = _finite_surface(f"footstep rows[{j}] surface",
+                                  row[4:] + (0.0,) * (7 - len(row)))
+        steps.append(Footstep(side, *pose, z=surface[0], roll=surface[1],
+                              pitch=surface[2]))
+    left, left_surface = _pose_and_surface("initial_left", initial_left)
+    right, right_surface = _pose_and_surface("initial_right", initial_right)
+    return FootstepPlan(left, right, tuple(steps), **_timing(gait, timing),
+                        initial_left_surface=left_surface,
+                        initial_right_surface=right_surface)
