@@ -40,6 +40,38 @@ pass that keeps zeta_b = F_b xi_b + g_b and a backward pass xi_b = P_b xi_{b+1} 
 stable for any number of steps (x and y ride together as the real and imaginary parts of
 complex offsets). `continuity_system` assembles the same system densely; the tests check
 that the sweep solves it and matches np.linalg.solve, and `condition_number` reports it.
+
+Height: soles above or below z = 0 (stairs, ramps). The desired ZMP is a point p in 3D
+whose height p_z is piecewise linear like p_x, p_y: the support sole center's height in
+single support, the initial (final) soles' mean height in the stands and at the rest
+end of the shifts. The ZMP equation of a point mass with no angular momentum about its
+CoM, p_xy = c_xy - (c_z - p_z) cddot_xy / (g + cddot_z), holds with the same
+w = sqrt(g / c_z) in x and y if c_z obeys the same linear ODE as the horizontal axes,
+
+    cddot_z = w^2 (c_z - (p_z + h)),   h = gait.com_height:
+
+then g + cddot_z = w^2 (c_z - p_z) and the xy equations are exactly cddot = w^2 (c - p)
+again. So c_z - h is planned by the same closed form, segment by segment, for the
+reference p_z, with the same unknowns (free end of each shift, ZMP = CoM - h in double
+support) and rest at both ends: the x and y plans do not depend on the heights at all
+(bit for bit), and flat ground (p_z = 0) gives c_z = h exactly. When every ZMP lies on
+one plane (a ramp walked straight, uniform stairs) the solution is c_z = h + p_z along
+that plane, Kajita et al. 2001's 3D linear inverted pendulum; landings in between make
+the CoM rise and fall ahead of the steps, each change previewed over about one step.
+
+What it assumes, and where the ZMP is. The robot is a point mass with no angular
+momentum about its CoM, and the vertical contact force m w^2 (c_z - p_z) must stay
+positive (`ZmpComPlan.min_vertical_force_ratio`). In single support p is the support
+sole's center, on its surface (a tilted sole too). In double support c is linear in all
+three axes, so the contact force is m g, vertical: the force line is the vertical
+through p_xy = c_xy and the point at height p_z = c_z - h is only a label on it; what
+the contacts need is that this vertical meets the convex hull of the two soles, i.e.
+p_xy inside the hull's horizontal projection, the same condition as on flat ground. In
+the shifts the force line is not vertical and p_z ramps from the soles' mean height to
+the free value that starts (stops) the vertical motion at rest: it is on the soles only
+if the plan's heights do not change within about a step of its start (stop); otherwise
+the line crosses the soles' plane within |Delta p_z| |c_xy - p_xy| / (c_z - p_z) of p_xy
+(sub-millimetre for a step of 0.12 m right after the start; zero for flat steps first).
 """
 
 import bisect
@@ -74,13 +106,15 @@ _IS, _START, _SS, _DS, _STOP, _FS = range(6)
 
 @dataclass
 class PlanSample:
-    """The plan at one time: ZMP (2) [m], CoM, its velocity and acceleration (3)."""
+    """The plan at one time: ZMP (x, y) [m] and its height p_z [m], CoM, its velocity
+    and acceleration (3)."""
 
     zmp: np.ndarray
     com: np.ndarray
     com_velocity: np.ndarray
     com_acceleration: np.ndarray
     support_phase: int
+    zmp_height: float = 0.0  # p_z [m]
 
 
 @dataclass(frozen=True)
@@ -95,6 +129,11 @@ class ComSegment:
     zmp_end: np.ndarray  # (2,) [m]
     a: np.ndarray  # (2,) [m], cosh coefficient
     b: np.ndarray  # (2,) [m], sinh coefficient
+    # The vertical: p_z at the ends and the cosh/sinh coefficients of c_z - h - p_z.
+    zmp_height_start: float = 0.0  # [m]
+    zmp_height_end: float = 0.0  # [m]
+    a_z: float = 0.0  # [m]
+    b_z: float = 0.0  # [m]
 
 
 class ZmpComPlan:
@@ -103,26 +142,31 @@ class ZmpComPlan:
     Built by plan_zmp_and_com. Times outside [0, duration] are clamped (the robot is at
     rest there). A scalar t (float or int) takes a scalar path (no array broadcasting)
     in zmp/com/com_velocity/com_acceleration and sample; the results are the same.
+
+    `height` holds the vertical plan, (p0, p1, alpha, beta) of the ZMP height p_z and of
+    c_z - h, (S,) arrays each (module docstring); None is flat ground (p_z = 0, c_z = h).
     """
 
     def __init__(self, plan: FootstepPlan, omega: float, com_height: float,
                  starts: np.ndarray, durations: np.ndarray, kinds, supports,
-                 p0: np.ndarray, p1: np.ndarray, alpha: np.ndarray, beta: np.ndarray):
+                 p0: np.ndarray, p1: np.ndarray, alpha: np.ndarray, beta: np.ndarray,
+                 height=None):
         codes = np.array([_KIND_CODE[PhaseKind(kind)] for kind in kinds], dtype=np.intp)
         self._init(plan, omega, com_height, np.asarray(starts, dtype=float),
-                   np.asarray(durations, dtype=float), codes, supports, p0, p1, alpha, beta)
+                   np.asarray(durations, dtype=float), codes, supports, p0, p1, alpha, beta,
+                   height)
 
     @classmethod
     def _from_arrays(cls, plan, omega, com_height, starts, durations, kind_codes,
-                     supports, p0, p1, alpha, beta) -> "ZmpComPlan":
+                     supports, p0, p1, alpha, beta, height=None) -> "ZmpComPlan":
         """The fast constructor: kinds as _KINDS indices (no PhaseKind per segment)."""
         self = cls.__new__(cls)
         self._init(plan, omega, com_height, starts, durations, kind_codes, supports,
-                   p0, p1, alpha, beta)
+                   p0, p1, alpha, beta, height)
         return self
 
     def _init(self, plan, omega, com_height, starts, durations, kind_codes, supports,
-              p0, p1, alpha, beta):
+              p0, p1, alpha, beta, height=None):
         self.plan = plan
         self.omega = float(omega)
         self.com_height = float(com_height)
@@ -134,6 +178,14 @@ class ZmpComPlan:
         self._alpha, self._beta = alpha, beta  # (S, 2)
         self._slope = (p1 - p0) / durations[:, None]
         self.duration = float(starts[-1] + durations[-1])
+        # Flat plans keep the constant-height code paths (and their cost) exactly.
+        self.flat = height is None
+        if height is None:
+            zero = np.zeros(len(durations))
+            height = (zero, zero, zero, zero)
+        self._z0, self._z1, self._z_alpha, self._z_beta = (
+            np.asarray(v, dtype=float) for v in height)
+        self._z_slope = (self._z1 - self._z0) / durations
         # Built on first use: the per-segment objects, and the per-segment Python-float
         # rows of the scalar path (planning itself needs neither).
         self._segments = None
@@ -154,12 +206,16 @@ class ZmpComPlan:
             E = np.exp(-self.omega * self._h)[:, None]
             a = self._alpha + self._beta * E
             b = self._beta * E - self._alpha
+            a_z = self._z_alpha + self._z_beta * E[:, 0]
+            b_z = self._z_beta * E[:, 0] - self._z_alpha
             kinds = self._kinds
             self._segments = tuple(
                 ComSegment(kinds[k], float(self._starts[k]),
                            float(self._starts[k] + self._h[k]),
                            SupportPhase(int(self._supports[k])), self._p0[k].copy(),
-                           self._p1[k].copy(), a[k].copy(), b[k].copy())
+                           self._p1[k].copy(), a[k].copy(), b[k].copy(),
+                           float(self._z0[k]), float(self._z1[k]), float(a_z[k]),
+                           float(b_z[k]))
                 for k in range(len(self._h)))
         return self._segments
 
@@ -171,6 +227,11 @@ class ZmpComPlan:
     def parameters(self) -> np.ndarray:
         """(S, 4, 2) array of each segment's (p0, p1, alpha, beta) per axis."""
         return np.stack([self._p0, self._p1, self._alpha, self._beta], axis=1)
+
+    def height_parameters(self) -> np.ndarray:
+        """(S, 4) array of each segment's (p0, p1, alpha, beta) of the vertical: p_z and
+        c_z - h (zeros on flat ground)."""
+        return np.stack([self._z0, self._z1, self._z_alpha, self._z_beta], axis=1)
 
     def continuity_system(self):
         """The dense square system (A, rhs, free) solved for the unknowns.
@@ -194,6 +255,34 @@ class ZmpComPlan:
         growing = self._beta[k] * np.exp(self.omega * (tau - self._h[k][:, None]))
         return k, tau, decaying, growing
 
+    def _locate_z(self, t):
+        """Segment index, tau (N,) and the two exponential terms of c_z - h - p_z."""
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.duration)
+        k = np.clip(np.searchsorted(self._starts, t, side="right") - 1, 0, len(self._h) - 1)
+        tau = np.clip(t - self._starts[k], 0.0, self._h[k])
+        decaying = self._z_alpha[k] * np.exp(-self.omega * tau)
+        growing = self._z_beta[k] * np.exp(self.omega * (tau - self._h[k]))
+        return k, tau, decaying, growing
+
+    def zmp_height(self, t) -> np.ndarray:
+        """Desired ZMP height p_z (N,) [m] in world."""
+        if self.flat:
+            return np.zeros(len(np.atleast_1d(np.asarray(t, dtype=float))))
+        k, tau, _, _ = self._locate_z(t)
+        return self._z0[k] + self._z_slope[k] * tau
+
+    def zmp_3d(self, t) -> np.ndarray:
+        """Desired ZMP (N, 3) [m] in world: (x, y) of `zmp` and the height p_z."""
+        return np.column_stack([self.zmp(np.atleast_1d(np.asarray(t, dtype=float))),
+                                self.zmp_height(t)])
+
+    def min_vertical_force_ratio(self, t) -> float:
+        """min over t of (g + cddot_z) / g = w^2 (c_z - p_z) / g: the vertical contact
+        force over the weight, which must stay > 0 (the feet only push)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        gap = self.com(t)[:, 2] - self.zmp_height(t)
+        return float((self.omega ** 2 * gap).min() / (self.omega ** 2 * self.com_height))
+
     def zmp(self, t) -> np.ndarray:
         """Desired ZMP (N, 2) [m] in world."""
         if isinstance(t, (float, int)):
@@ -203,50 +292,65 @@ class ZmpComPlan:
         return self._p0[k] + self._slope[k] * tau
 
     def com(self, t) -> np.ndarray:
-        """Desired CoM (N, 3) [m] in world; z = c_z."""
+        """Desired CoM (N, 3) [m] in world; z = c_z (the constant h on flat ground)."""
         if isinstance(t, (float, int)):
             s = self._scalar(t)
-            return np.array([[s[2], s[3], self.com_height]])
+            return np.array([[s[2], s[3], s[10]]])
         k, tau, dm, dp = self._locate(t)
         xy = self._p0[k] + self._slope[k] * tau + dm + dp
-        return np.column_stack([xy, np.full(len(k), self.com_height)])
+        if self.flat:
+            return np.column_stack([xy, np.full(len(k), self.com_height)])
+        k, tau, dm, dp = self._locate_z(t)
+        z = self.com_height + (self._z0[k] + self._z_slope[k] * tau + dm + dp)
+        return np.column_stack([xy, z])
 
     def com_velocity(self, t) -> np.ndarray:
-        """Desired CoM velocity (N, 3) [m/s]; z component 0."""
+        """Desired CoM velocity (N, 3) [m/s]; z component 0 on flat ground."""
         if isinstance(t, (float, int)):
             s = self._scalar(t)
-            return np.array([[s[4], s[5], 0.0]])
+            return np.array([[s[4], s[5], s[11]]])
         k, _, dm, dp = self._locate(t)
         xy = self._slope[k] + self.omega * (dp - dm)
-        return np.column_stack([xy, np.zeros(len(k))])
+        if self.flat:
+            return np.column_stack([xy, np.zeros(len(k))])
+        k, _, dm, dp = self._locate_z(t)
+        return np.column_stack([xy, self._z_slope[k] + self.omega * (dp - dm)])
 
     def com_acceleration(self, t) -> np.ndarray:
-        """Desired CoM acceleration (N, 3) [m/s^2] = w^2 (c - p); z component 0."""
+        """Desired CoM acceleration (N, 3) [m/s^2] = w^2 (c - p) in x, y and
+        w^2 (c_z - p_z - h) in z (0 on flat ground)."""
         if isinstance(t, (float, int)):
             s = self._scalar(t)
-            return np.array([[s[6], s[7], 0.0]])
+            return np.array([[s[6], s[7], s[12]]])
         k, _, dm, dp = self._locate(t)
         xy = self.omega ** 2 * (dm + dp)
-        return np.column_stack([xy, np.zeros(len(k))])
+        if self.flat:
+            return np.column_stack([xy, np.zeros(len(k))])
+        k, _, dm, dp = self._locate_z(t)
+        return np.column_stack([xy, self.omega ** 2 * (dm + dp)])
 
     # ----- scalar evaluation (the per-tick path) ----------------------------------------
 
     def _scalar(self, t):
-        """(zmp x, y, com x, y, velocity x, y, acceleration x, y, support) at one time,
-        in Python floats: the same formulas as the array methods, without numpy's
-        per-call overhead on 2-vectors (which is what made one sample cost ~20 us)."""
+        """(zmp x, y, com x, y, velocity x, y, acceleration x, y, support, zmp height,
+        com z, velocity z, acceleration z) at one time, in Python floats: the same
+        formulas as the array methods, without numpy's per-call overhead on 2-vectors
+        (which is what made one sample cost ~20 us)."""
         rows = self._rows
         if rows is None:
             # One row of Python floats per segment: t0, h, p0 (2), slope (2), alpha (2),
-            # beta (2), support. Built once, on the first scalar evaluation.
+            # beta (2), support, then the vertical's p0, slope, alpha, beta. Built once,
+            # on the first scalar evaluation.
             rows = self._rows = [
-                (*row[:10], int(row[10])) for row in np.column_stack(
+                (*row[:10], int(row[10]), *row[11:]) for row in np.column_stack(
                     [self._starts, self._h, self._p0, self._slope, self._alpha,
-                     self._beta, self._supports]).tolist()]
+                     self._beta, self._supports, self._z0, self._z_slope,
+                     self._z_alpha, self._z_beta]).tolist()]
             self._starts_list = self._starts.tolist()
         t = min(max(float(t), 0.0), self.duration)
         k = bisect.bisect_right(self._starts_list, t) - 1
-        t0, h, px, py, sx, sy, ax, ay, bx, by, support = rows[k if k > 0 else 0]
+        (t0, h, px, py, sx, sy, ax, ay, bx, by, support,
+         pz, sz, az, bz) = rows[k if k > 0 else 0]
         tau = min(max(t - t0, 0.0), h)
         w = self.omega
         em = math.exp(-w * tau)
@@ -254,19 +358,27 @@ class ZmpComPlan:
         dx, dy, gx, gy = ax * em, ay * em, bx * ep, by * ep
         zx, zy = px + sx * tau, py + sy * tau
         w2 = w ** 2
+        if self.flat:
+            vertical = (0.0, self.com_height, 0.0, 0.0)
+        else:
+            dz, gz = az * em, bz * ep
+            zz = pz + sz * tau
+            vertical = (zz, self.com_height + (zz + dz + gz), sz + w * (gz - dz),
+                        w2 * (dz + gz))
         return (zx, zy, zx + dx + gx, zy + dy + gy, sx + w * (gx - dx),
-                sy + w * (gy - dy), w2 * (dx + gx), w2 * (dy + gy), support)
+                sy + w * (gy - dy), w2 * (dx + gx), w2 * (dy + gy), support, *vertical)
 
     def sample(self, t: float) -> "PlanSample":
         """Everything the planners output at one time t [s] (the per-tick path of the
         Drake systems: one segment lookup, scalar math, no array broadcasting)."""
-        zx, zy, cx, cy, vx, vy, ax, ay, support = self._scalar(t)
+        zx, zy, cx, cy, vx, vy, ax, ay, support, pz, cz, vz, az = self._scalar(t)
         return PlanSample(
             zmp=np.array([zx, zy]),
-            com=np.array([cx, cy, self.com_height]),
-            com_velocity=np.array([vx, vy, 0.0]),
-            com_acceleration=np.array([ax, ay, 0.0]),
-            support_phase=support)
+            com=np.array([cx, cy, cz]),
+            com_velocity=np.array([vx, vy, vz]),
+            com_acceleration=np.array([ax, ay, az]),
+            support_phase=support,
+            zmp_height=pz)
 
     def support_phase(self, t) -> np.ndarray:
         """SupportPhase values (0 double, 1 left, 2 right), (N,) ints."""
@@ -278,7 +390,8 @@ class ZmpComPlan:
 
 def _continuity_system(w, h, kinds, p0, p1):
     """Dense continuity/rest equations; rows [c_end(k) - c_start(k+1),
-    (cdot_end(k) - cdot_start(k+1)) / w], plus rest rows if a stand has been dropped."""
+    (cdot_end(k) - cdot_start(k+1)) / w], plus rest rows if a stand has been dropped.
+    p0, p1: (S, d) known ZMP values, one column per axis (x, y; or the height)."""
     kinds = list(kinds)
     free_real = np.concatenate([_FREE[kind] for kind in kinds])
     h = np.asarray(h, dtype=float)
@@ -304,9 +417,10 @@ def _continuity_system(w, h, kinds, p0, p1):
         M[2 * k, 4 * k:4 * k + 8] = np.r_[c_end[k], -c_start[k + 1]]
         M[2 * k + 1, 4 * k:4 * k + 8] = np.r_[v_end[k], -v_start[k + 1]]
     free = np.concatenate([_FREE[kind] for kind in kinds])
-    values = np.zeros((S, 4, 2))
+    d = p0.shape[1]
+    values = np.zeros((S, 4, d))
     values[:, 0], values[:, 1] = p0, p1
-    values = values.reshape(-1, 2)
+    values = values.reshape(-1, d)
     rhs = -M[:, ~free] @ values[~free]
     return M[:, free], rhs, free_real
 
@@ -380,6 +494,21 @@ def _timeline(plan: FootstepPlan):
         feet = np.empty(0, dtype=complex)
         mid1 = mid0
     return starts, ends - starts, codes, supports, n, mid0, mid1, feet
+
+
+def _heights(plan: FootstepPlan):
+    """The vertical counterpart of _timeline's mid0, mid1, feet: the mean heights of the
+    initial and final soles and the support sole's height in each single support, as
+    complex numbers with zero imaginary part (so that _solve_sweep takes them as is)."""
+    steps = plan.steps
+    z_left, z_right = plan.initial_left_surface[0], plan.initial_right_surface[0]
+    mid0 = complex(0.5 * (z_left + z_right))
+    if not steps:
+        return mid0, mid0, np.empty(0, dtype=complex)
+    stand = z_right if int(steps[0].side) == 0 else z_left
+    feet = np.array([stand] + [s.z for s in steps[:-1]], dtype=complex)
+    mid1 = complex(0.5 * (steps[-1].z + feet[-1].real))
+    return mid0, mid1, feet
 
 
 def _solve_sweep(w, h, n, mid0, mid1, feet, p0, p1, alpha, beta):
@@ -520,15 +649,39 @@ def _from_phases(plan: FootstepPlan):
     return starts, h, kinds, supports, known_p0, known_p1
 
 
+def _known_heights(plan: FootstepPlan) -> np.ndarray:
+    """(S, 1) known ZMP heights of the dense check (placeholders where unknown), read
+    from plan.phases one by one like _from_phases."""
+    phases = plan.phases
+    known = np.zeros((len(phases), 1))
+    z = {0: plan.initial_left_surface[0], 1: plan.initial_right_surface[0]}
+    mid0, mid1 = plan.initial_midpoint_height(), plan.final_midpoint_height()
+    for k, ph in enumerate(phases):
+        if ph.kind in (PhaseKind.INITIAL_STAND, PhaseKind.START_SHIFT):
+            known[k] = mid0
+        elif ph.kind in (PhaseKind.STOP_SHIFT, PhaseKind.FINAL_STAND):
+            known[k] = mid1
+        elif ph.kind == PhaseKind.SINGLE_SUPPORT:
+            step = plan.steps[ph.step_index]
+            known[k] = z[int(step.side.other())]
+            z[int(step.side)] = step.z
+    return known
+
+
 def plan_zmp_and_com(plan: FootstepPlan, gait: GaitParameters,
                      method: str = "sweep") -> ZmpComPlan:
     """Solves the ZMP/CoM of `plan` exactly (see the module docstring).
 
     The timing (T, t_d and the stand/shift durations) comes from the plan; the gait
-    supplies the CoM height c_z, hence w = sqrt(g / c_z). method "sweep" (default) is the
-    O(n) solve on segment arrays built with numpy; "dense" reads plan.phases one by one,
-    assembles the square system and calls np.linalg.solve (same solution to round-off;
-    kept as an independent cross-check).
+    supplies the CoM height h above the ZMP, hence w = sqrt(g / h). method "sweep"
+    (default) is the O(n) solve on segment arrays built with numpy; "dense" reads
+    plan.phases one by one, assembles the square system and calls np.linalg.solve (same
+    solution to round-off; kept as an independent cross-check).
+
+    Soles above or below z = 0 (Footstep.z and the plan's initial surfaces) give a plan
+    whose ZMP and CoM go up and down with them, c_z = h + (the same closed form for the
+    ZMP height), see the module docstring; a flat plan (`FootstepPlan.is_flat`) has
+    c_z = h and is the same plan, bit for bit, as before heights existed.
     """
     if not isinstance(plan, FootstepPlan):
         raise InputError(f"plan = {plan!r}: must be a FootstepPlan")
@@ -555,6 +708,22 @@ def plan_zmp_and_com(plan: FootstepPlan, gait: GaitParameters,
         if not np.isfinite(values).all():
             raise InputError("plan: the ZMP/CoM solution is not finite; check the durations")
         p0, p1, alpha, beta = (_xy(values[i]) for i in range(4))
+        height = None
+        if not plan.is_flat:
+            # The same sweep (real data in complex numbers) for the height: the timing,
+            # hence every coefficient, is the one of x and y.
+            z_mid0, z_mid1, z_feet = _heights(plan)
+            z_values = np.zeros((4, S), dtype=complex)
+            _solve_sweep(w, h[moving], n, z_mid0, z_mid1, z_feet,
+                         *(z_values[i, moving] for i in range(4)))
+            if first:
+                z_values[:2, 0] = z_mid0
+            if last:
+                z_values[:2, -1] = z_mid1
+            height = tuple(np.ascontiguousarray(z_values[i].real) for i in range(4))
+            if not all(np.isfinite(v).all() for v in height):
+                raise InputError("plan: the CoM height solution is not finite; check the "
+                                 "durations")
     else:
         starts, h, kinds, supports, known_p0, known_p1 = _from_phases(plan)
         S = len(h)
@@ -571,5 +740,15 @@ def plan_zmp_and_com(plan: FootstepPlan, gait: GaitParameters,
             np.ascontiguousarray(values[:, i]) for i in range(4))
         if not all(np.isfinite(v).all() for v in params):
             raise InputError("plan: the ZMP/CoM solution is not finite; check the durations")
+        height = None
+        if not plan.is_flat:
+            known = _known_heights(plan)
+            A, rhs, free = _continuity_system(w, h, kinds, known, known)
+            z_values = np.stack([known, known, np.zeros((S, 1)), np.zeros((S, 1))],
+                                axis=1).reshape(-1)
+            z_values[free] = np.linalg.solve(A, rhs)[:, 0]
+            height = tuple(np.ascontiguousarray(z_values.reshape(S, 4)[:, i])
+                           for i in range(4))
     return ZmpComPlan._from_arrays(plan, w, gait.com_height, starts, h, codes,
-                                   np.asarray(supports, dtype=int), p0, p1, alpha, beta)
+                                   np.asarray(supports, dtype=int), p0, p1, alpha, beta,
+                                   height)
