@@ -8,10 +8,35 @@ step_height * 64 tau^3 (1 - tau)^3 (peak step_height at tau = 1/2, zero velocity
 acceleration at liftoff and touchdown). Otherwise the foot rests on its current
 footprint (z = 0: the sole frame origin is on the ground). Yaw is not wrapped: a plan
 bounds each foot's yaw change per step (footsteps.MAX_FOOT_YAW_CHANGE).
+
+Between heights (a step up or down, a ramp: the footprints differ in height or are
+tilted) the swing lifts, moves and sets down so that the sole clears the terrain it
+passes over by `edge_clearance` (EDGE_CLEARANCE, 3 cm, by default) vertically:
+
+- z_high is the highest point of the two footprints (their sole rectangles resting on
+  their surfaces; the centers if no sole size is given) and `drop` the most a sole
+  corner can hang below the sole center at either end's tilt;
+- the sole center rises from z0 with the quintic over the first RISE_FRACTION of the
+  swing to the apex z_top = z_high + drop + step_height, stays there, and sets down to
+  z1 over the last RISE_FRACTION (zero velocity and acceleration at both ends and at
+  the joins);
+- the horizontal position and the orientation (yaw, roll, pitch) blend with the
+  quintic only while the sole's lowest point is at least z_high + edge_clearance, i.e.
+  from the moment the rise passes z_top - (step_height - edge_clearance) until the
+  descent comes back to it. Before, the foot lifts straight up off its footprint;
+  after, it comes straight down onto the next one.
+
+So, over terrain no higher than the two footprints between them (a step, a stair, a
+ramp), every part of the sole that has left its footprint is at least edge_clearance
+above it: an edge is cleared by that margin. `swing_clearance` measures it against a
+terrain height map, for any terrain. A swing between level footprints at one height
+is the flat one above, lifted to that height: flat plans give exactly the trajectories
+they always had.
 """
 
 import bisect
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,16 +47,35 @@ from drake_walk.gait.footsteps import FootstepPlan, Side
 DEFAULT_STEP_HEIGHT = 0.05
 """Peak swing height [m] of the sole above the ground."""
 
+EDGE_CLEARANCE = 0.03
+"""The vertical margin [m] by which a swing between heights clears the terrain it
+passes over (step edges)."""
+
+RISE_FRACTION = 0.4
+"""The fraction of a swing between heights over which the sole rises to its apex (and,
+at the end, sets down): the apex plateau in between is where most of the horizontal
+motion happens."""
+
 
 @dataclass
 class FootSample:
-    """A foot's sole frame in world at N times (SI units)."""
+    """A foot's sole frame in world at N times (SI units). Its rotation is
+    R_WS = Rz(yaw) Ry(pitch) Rx(roll); roll and pitch are 0 on flat ground."""
 
     t: np.ndarray  # (N,) [s]
     position: np.ndarray  # (N, 3) [m]
     yaw: np.ndarray  # (N,) [rad]
     velocity: np.ndarray  # (N, 3) [m/s]
     yaw_rate: np.ndarray  # (N,) [rad/s]
+    roll: np.ndarray | None = None  # (N,) [rad]
+    pitch: np.ndarray | None = None  # (N,) [rad]
+    roll_rate: np.ndarray | None = None  # (N,) [rad/s]
+    pitch_rate: np.ndarray | None = None  # (N,) [rad/s]
+
+    def __post_init__(self):
+        for name in ("roll", "pitch", "roll_rate", "pitch_rate"):
+            if getattr(self, name) is None:
+                setattr(self, name, np.zeros(len(self.t)))
 
 
 def quintic_blend(tau):
@@ -49,6 +93,50 @@ def height_profile(tau):
     return 64 * tau ** 3 * u ** 3, 192 * tau * tau * u * u * (u - tau)
 
 
+def _inverse_quintic(value: float) -> float:
+    """The u in [0, 1] with s(u) = value (s increases on [0, 1]), by bisection."""
+    low, high = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (low + high)
+        if mid ** 3 * (10 - 15 * mid + 6 * mid * mid) < value:
+            low = mid
+        else:
+            high = mid
+    return 0.5 * (low + high)
+
+
+def rotation_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """R = Rz(yaw) Ry(pitch) Rx(roll) (Drake's RollPitchYaw convention)."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def sole_corners(pose, surface, sole_length: float, sole_width: float) -> np.ndarray:
+    """(4, 3) world corners [m] of a sole rectangle resting on its surface: pose (x, y,
+    yaw), surface (z, roll, pitch), centered on the sole frame."""
+    x, y, yaw = pose
+    z, roll, pitch = surface
+    R = rotation_rpy(roll, pitch, yaw)
+    half = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1]]) * [sole_length / 2,
+                                                               sole_width / 2]
+    local = np.column_stack([half, np.zeros(4)])
+    return np.array([x, y, z]) + local @ R.T
+
+
+def _angular_velocity(roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate):
+    """World angular velocity (N, 3) of R = Rz(yaw) Ry(pitch) Rx(roll) from the angle
+    rates: yaw_rate e_z + pitch_rate Rz e_y + roll_rate Rz Ry e_x."""
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    return np.column_stack([-sy * pitch_rate + cy * cp * roll_rate,
+                            cy * pitch_rate + sy * cp * roll_rate,
+                            yaw_rate - sp * roll_rate])
+
+
 def _checked_side(plan, side) -> Side:
     """`side` as a Side, after checking that `plan` is a FootstepPlan."""
     if not isinstance(plan, FootstepPlan):
@@ -60,17 +148,32 @@ def _checked_side(plan, side) -> Side:
 
 
 class SwingFootTrajectory:
-    """The sole pose and velocity of one foot (side) of a plan, at any time t [s]."""
+    """The sole pose and velocity of one foot (side) of a plan, at any time t [s].
+
+    step_height [m]: the apex above the higher footprint (module docstring);
+    edge_clearance [m]: the margin of a swing between heights, < step_height;
+    sole_length, sole_width [m]: the sole rectangle, used for the corners of tilted
+    footprints (0: the sole center only, enough for level soles).
+    """
 
     def __init__(self, plan: FootstepPlan, side: Side,
-                 step_height: float = DEFAULT_STEP_HEIGHT):
+                 step_height: float = DEFAULT_STEP_HEIGHT,
+                 edge_clearance: float = EDGE_CLEARANCE, sole_length: float = 0.0,
+                 sole_width: float = 0.0):
         side = _checked_side(plan, side)
         if not (isinstance(step_height, (int, float, np.floating))
                 and np.isfinite(step_height) and 0 <= step_height <= 0.5):
             raise InputError(f"step_height = {step_height!r}: must be in [0, 0.5] m")
+        for name, value in (("edge_clearance", edge_clearance),
+                            ("sole_length", sole_length), ("sole_width", sole_width)):
+            if not (isinstance(value, (int, float, np.floating)) and np.isfinite(value)
+                    and 0 <= value <= 1.0):
+                raise InputError(f"{name} = {value!r}: must be in [0, 1] m")
         self.plan = plan
         self.side = side
         self.step_height = float(step_height)
+        self.edge_clearance = float(edge_clearance)
+        self.sole_length, self.sole_width = float(sole_length), float(sole_width)
         start = plan.initial_left if side == Side.LEFT else plan.initial_right
         mine = [s for s in plan.steps if s.side == side]
         self._liftoff = np.array([s.liftoff_time for s in mine])
@@ -86,9 +189,47 @@ class SwingFootTrajectory:
         self._from_rows = self._from.tolist()
         self._to_rows = self._to.tolist()
         self._initial_row = self._initial.tolist()
+        start_surface = (plan.initial_left_surface if side == Side.LEFT
+                         else plan.initial_right_surface)
+        surfaces = np.array([start_surface] + [s.surface for s in mine],
+                            dtype=float).reshape(-1, 3)
+        # Flat: every footprint level at z = 0, the code paths of flat ground only.
+        self.flat = bool((surfaces == 0.0).all())
+        if not self.flat:
+            self._surfaces = surfaces
+            self._shape = self._swing_shapes(poses, surfaces)
+
+    def _swing_shapes(self, poses, surfaces) -> np.ndarray:
+        """Per swing (rows): shaped (1) or level at one height (0), z_top, tau_a, tau_b
+        (module docstring)."""
+        H, m = self.step_height, self.edge_clearance
+        L, W = self.sole_length, self.sole_width
+        rows = []
+        for j in range(len(poses) - 1):
+            (z0, r0, p0), (z1, r1, p1) = surfaces[j], surfaces[j + 1]
+            if z0 == z1 and r0 == r1 == p0 == p1 == 0.0:
+                rows.append((0.0, z0 + H, 0.0, 1.0))
+                continue
+            if not H > m:
+                raise InputError(
+                    f"step_height = {H!r}: a swing between heights (step {j} of the "
+                    f"{self.side.name} foot) needs step_height > edge_clearance = {m!r} m")
+            z_high = max(sole_corners(poses[j], surfaces[j], L, W)[:, 2].max(),
+                         sole_corners(poses[j + 1], surfaces[j + 1], L, W)[:, 2].max())
+            drop = (L / 2 * math.sin(max(abs(p0), abs(p1)))
+                    + W / 2 * math.sin(max(abs(r0), abs(r1))))
+            z_top = z_high + drop + H
+            clear = z_top - (H - m)  # the center's height with the sole clear
+            r = RISE_FRACTION
+            tau_a = r * _inverse_quintic((clear - z0) / (z_top - z0))
+            tau_b = 1.0 - r + r * _inverse_quintic((z_top - clear) / (z_top - z1))
+            rows.append((1.0, z_top, tau_a, tau_b))
+        return np.array(rows, dtype=float).reshape(-1, 4)
 
     def evaluate(self, t) -> FootSample:
         """Pose and velocity at times t (vectorised)."""
+        if not self.flat:
+            return self._evaluate_with_heights(t)
         t = np.atleast_1d(np.asarray(t, dtype=float))
         N = len(t)
         pose = np.tile(self._initial, (N, 1))
@@ -120,8 +261,62 @@ class SwingFootTrajectory:
             yaw_rate=vel[:, 2].copy(),
         )
 
+    def _evaluate_with_heights(self, t) -> FootSample:
+        """evaluate() for footprints at heights or tilted (module docstring)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        N = len(t)
+        # (x, y, yaw, z, roll, pitch) of the footprints; rates in the same order.
+        footprints = np.column_stack([np.vstack([self._initial, self._to]),
+                                      self._surfaces])
+        state = np.tile(footprints[0], (N, 1))
+        rate = np.zeros((N, 6))
+        if len(self._liftoff):
+            j = np.searchsorted(self._liftoff, t, side="right") - 1
+            started = j >= 0
+            jj = np.where(started, j, 0)
+            duration = self._touchdown[jj] - self._liftoff[jj]
+            tau = np.clip((t - self._liftoff[jj]) / duration, 0.0, 1.0)
+            swinging = started & (t < self._touchdown[jj])
+            start, end = footprints[jj], footprints[jj + 1]
+            shaped, z_top, tau_a, tau_b = self._shape[jj].T
+            shaped = shaped == 1.0
+            # Level at one height: the flat swing, lifted to it.
+            s_flat, ds_flat = quintic_blend(tau)
+            hz, dhz = height_profile(tau)
+            # Between heights: rise, plateau, set down; horizontal in [tau_a, tau_b].
+            r = RISE_FRACTION
+            q_up, dq_up = quintic_blend(np.clip(tau / r, 0.0, 1.0))
+            q_down, dq_down = quintic_blend(np.clip((tau - (1 - r)) / r, 0.0, 1.0))
+            z0, z1 = start[:, 3], end[:, 3]
+            z_shaped = z0 + (z_top - z0) * q_up + (z1 - z_top) * q_down
+            dz_shaped = ((z_top - z0) * dq_up + (z1 - z_top) * dq_down) / r
+            window = tau_b - tau_a
+            s_win, ds_win = quintic_blend(np.clip((tau - tau_a) / window, 0.0, 1.0))
+            s = np.where(shaped, s_win, s_flat)
+            ds = np.where(shaped, ds_win / window, ds_flat)
+            z = np.where(shaped, z_shaped, z0 + self.step_height * hz)
+            dz = np.where(shaped, dz_shaped, self.step_height * dhz)
+            delta = end - start
+            moving = start + s[:, None] * delta
+            moving[:, 3] = z
+            moving_rate = (ds / duration)[:, None] * delta
+            moving_rate[:, 3] = dz / duration
+            state = np.where(swinging[:, None], moving, state)
+            state = np.where((started & ~swinging)[:, None], end, state)
+            rate = np.where(swinging[:, None], moving_rate, rate)
+        return FootSample(
+            t=t, position=state[:, [0, 1, 3]].copy(), yaw=state[:, 2].copy(),
+            velocity=rate[:, [0, 1, 3]].copy(), yaw_rate=rate[:, 2].copy(),
+            roll=state[:, 4].copy(), pitch=state[:, 5].copy(),
+            roll_rate=rate[:, 4].copy(), pitch_rate=rate[:, 5].copy())
+
     def state_at(self, t: float) -> "FootState":
         """The pose and velocity at one time t [s] (scalar math: the per-tick path)."""
+        if not self.flat:
+            s = self._evaluate_with_heights(float(t))
+            return FootState(s.position[0], float(s.yaw[0]), s.velocity[0],
+                             float(s.yaw_rate[0]), float(s.roll[0]), float(s.pitch[0]),
+                             float(s.roll_rate[0]), float(s.pitch_rate[0]))
         t = float(t)
         j = bisect.bisect_right(self._liftoff_list, t) - 1
         if j < 0:
@@ -147,8 +342,12 @@ class SwingFootTrajectory:
             rate * dyaw)
 
     def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """(R, p) at time t: the sole's rotation matrix (yaw about world z) and position."""
+        """(R, p) at time t: the sole's rotation matrix (yaw about world z; roll and
+        pitch too on tilted footprints) and position."""
         sample = self.evaluate(float(t))
+        if not self.flat:
+            return (rotation_rpy(sample.roll[0], sample.pitch[0], sample.yaw[0]),
+                    sample.position[0])
         c, s = np.cos(sample.yaw[0]), np.sin(sample.yaw[0])
         R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         return R, sample.position[0]
@@ -166,6 +365,10 @@ class SwingFootTrajectory:
         angular velocity (0, 0, yaw rate) [rad/s] first, then the translational velocity of
         the sole frame origin [m/s]."""
         sample = self.evaluate(float(t))
+        if not self.flat:
+            omega = _angular_velocity(sample.roll, sample.pitch, sample.yaw,
+                                      sample.roll_rate, sample.pitch_rate, sample.yaw_rate)
+            return np.concatenate([omega[0], sample.velocity[0]])
         return np.concatenate([[0.0, 0.0, sample.yaw_rate[0]], sample.velocity[0]])
 
 
@@ -177,12 +380,17 @@ def swing_trajectories(plan: FootstepPlan, step_height: float = DEFAULT_STEP_HEI
 
 @dataclass
 class FootState:
-    """One foot's sole frame in world at one time (SI units)."""
+    """One foot's sole frame in world at one time (SI units); R_WS = Rz(yaw)
+    Ry(pitch) Rx(roll), roll and pitch 0 on flat ground."""
 
     position: np.ndarray  # (3,) [m]
     yaw: float  # [rad]
     velocity: np.ndarray  # (3,) [m/s]
     yaw_rate: float  # [rad/s]
+    roll: float = 0.0  # [rad]
+    pitch: float = 0.0  # [rad]
+    roll_rate: float = 0.0  # [rad/s]
+    pitch_rate: float = 0.0  # [rad/s]
 
 
 @functools.lru_cache(maxsize=16)
@@ -195,3 +403,129 @@ def foot_state(plan: FootstepPlan, side: Side, t: float,
     """The pose and velocity of `side`'s sole at time t [s] (trajectories are cached)."""
     side = _checked_side(plan, side)
     return _cached_trajectory(plan, side, float(step_height)).state_at(t)
+
+
+# ----- clearance against a terrain --------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SwingClearance:
+    """How a foot's swings clear a terrain (see `swing_clearance`).
+
+    edge_clearance: the smallest height [m] of the sole above terrain that rises above
+    its footprints' surfaces (step edges, obstacles) anywhere outside its footprints
+    (inf if the swings pass over none); penetration: the smallest height [m] of the
+    sole above the terrain anywhere (< 0: the sole goes into it); time [s], point (3,)
+    [m] and step (the plan's step index) of the smallest edge clearance.
+    """
+
+    edge_clearance: float
+    penetration: float
+    time: float
+    point: np.ndarray
+    step: int
+
+    def clears(self, margin: float = EDGE_CLEARANCE, tolerance: float = 1e-6) -> bool:
+        """Whether every edge is cleared by `margin` [m] and nothing is penetrated."""
+        return (self.edge_clearance >= margin - tolerance
+                and self.penetration >= -tolerance)
+
+
+def _inside(points_xy: np.ndarray, corners_xy: np.ndarray, tolerance: float) -> np.ndarray:
+    """Whether each point (M, 2) is inside the convex quadrilateral corners_xy (4, 2)
+    (counter-clockwise or clockwise), within tolerance [m]."""
+    edges = np.roll(corners_xy, -1, axis=0) - corners_xy
+    rel = points_xy[:, None, :] - corners_xy[None, :, :]
+    cross = edges[None, :, 0] * rel[:, :, 1] - edges[None, :, 1] * rel[:, :, 0]
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    signed = cross / np.where(lengths > 0, lengths, 1.0)[None, :]
+    return (signed >= -tolerance).all(axis=1) | (signed <= tolerance).all(axis=1)
+
+
+def _plane_height(points_xy, pose, surface) -> np.ndarray:
+    """Height [m] at points_xy (M, 2) of the plane of a footprint's surface."""
+    x, y, yaw = pose
+    z, roll, pitch = surface
+    n = rotation_rpy(roll, pitch, yaw)[:, 2]
+    return z - (n[0] * (points_xy[:, 0] - x) + n[1] * (points_xy[:, 1] - y)) / n[2]
+
+
+def _terrain(height, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """height(x, y) on arrays, or point by point if the callable takes scalars only."""
+    try:
+        z = np.asarray(height(x, y), dtype=float)
+        if z.shape == x.shape:
+            return z
+    except (TypeError, ValueError):
+        pass
+    return np.array([float(height(a, b)) for a, b in zip(x.tolist(), y.tolist())])
+
+
+def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
+                    samples_per_swing: int = 200, grid: tuple[int, int] = (9, 5),
+                    tolerance: float = 1e-6) -> SwingClearance:
+    """The clearance of a foot's swings over a terrain height map (pure geometry).
+
+    trajectory: a SwingFootTrajectory (or several, an iterable: the worst is returned);
+    height(x, y) -> z [m]: the terrain, called with arrays (or scalars); the sole is a
+    sole_length x sole_width [m] rectangle centered on its frame, sampled on a grid of
+    points (edges and corners included) at samples_per_swing times inside each swing.
+
+    A sole point's clearance is its height above the terrain under it. Where the
+    terrain is no higher than the lower of the two footprints' surface planes, or the
+    point is over one of the two footprints, it only has to be >= 0 (the sole leaves
+    and lands there: `penetration`). Elsewhere the terrain rises above the ground the
+    foot walks on (an edge, a riser, an obstacle) and the clearance there is
+    `edge_clearance`, which `SwingClearance.clears(margin)` compares with the margin.
+    """
+    if isinstance(trajectory, SwingFootTrajectory):
+        trajectories = [trajectory]
+    else:
+        trajectories = list(trajectory)
+    n_l, n_w = grid
+    u, v = np.meshgrid(np.linspace(-0.5, 0.5, n_l) * sole_length,
+                       np.linspace(-0.5, 0.5, n_w) * sole_width, indexing="ij")
+    local = np.column_stack([u.ravel(), v.ravel(), np.zeros(u.size)])  # (G, 3)
+    worst = SwingClearance(math.inf, math.inf, math.nan, np.full(3, np.nan), -1)
+    for foot in trajectories:
+        plan = foot.plan
+        mine = [(j, s) for j, s in enumerate(plan.steps) if s.side == foot.side]
+        start = plan.initial_left if foot.side == Side.LEFT else plan.initial_right
+        start_surface = (plan.initial_left_surface if foot.side == Side.LEFT
+                         else plan.initial_right_surface)
+        footprints = [(start, start_surface)] + [(s.pose, s.surface) for _, s in mine]
+        for k, (j, step) in enumerate(mine):
+            t = step.liftoff_time + (np.arange(samples_per_swing) + 0.5) / \
+                samples_per_swing * (step.touchdown_time - step.liftoff_time)
+            sample = foot.evaluate(t)
+            points = np.concatenate([
+                sample.position[i] + local @ rotation_rpy(
+                    sample.roll[i], sample.pitch[i], sample.yaw[i]).T
+                for i in range(len(t))])  # (N G, 3)
+            xy = points[:, :2]
+            ground = _terrain(height, xy[:, 0].copy(), xy[:, 1].copy())
+            clearance = points[:, 2] - ground
+            ends = footprints[k], footprints[k + 1]
+            over_footprint = np.zeros(len(points), dtype=bool)
+            low = np.full(len(points), np.inf)
+            for pose, surface in ends:
+                corners = sole_corners(pose, surface, sole_length, sole_width)[:, :2]
+                over_footprint |= _inside(xy, corners, tolerance)
+                low = np.minimum(low, _plane_height(xy, pose, surface))
+            edge = ~over_footprint & (ground > low + tolerance)
+            penetration = float(clearance.min())
+            if edge.any():
+                i = int(np.flatnonzero(edge)[np.argmin(clearance[edge])])
+                edge_clearance, when = float(clearance[i]), float(t[i // len(local)])
+                point = points[i].copy()
+            else:
+                edge_clearance, when, point = math.inf, math.nan, np.full(3, np.nan)
+            if edge_clearance < worst.edge_clearance or (
+                    edge_clearance == worst.edge_clearance
+                    and penetration < worst.penetration):
+                worst = SwingClearance(edge_clearance, min(penetration, worst.penetration),
+                                       when, point, j)
+            elif penetration < worst.penetration:
+                worst = SwingClearance(worst.edge_clearance, penetration, worst.time,
+                                       worst.point, worst.step)
+    return worst
