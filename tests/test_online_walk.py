@@ -298,3 +298,26 @@ def test_stop_and_go_backwards_restarts_from_rest_without_a_jump():
     assert_allclose(final.piece.plan.sample(times[-1]).com[:2], final.reference[:2],
                     atol=1e-9)
     assert final.reference[0] < 0.4 + 1e-9  # it went back from where it stopped
+
+
+def test_replanning_refuses_footsteps_that_are_not_on_flat_ground():
+    """The vertical has no ZMP freedom in single support: heights are planned from rest."""
+    plan = straight_walk(GAIT, 4)
+    zc = plan_zmp_and_com(plan, GAIT)
+    t_r = plan.steps[1].liftoff_time
+    s = zc.sample(t_r)
+    up = [Footstep(Side.RIGHT, 0.5, -0.09, 0.0, z=0.12), Footstep(Side.LEFT, 0.5, 0.09, 0.0)]
+    with pytest.raises(InputError, match="flat ground"):
+        replan_zmp_and_com(_from_liftoff(plan, 1, up), GAIT, t_r, s.com, s.com_velocity)
+    # The online walk refuses them too, when it starts and when it replans.
+    from drake_walk.gait.online_walk import replan_walk, start_walk
+    state = initial_walk_state((0.0, 0.09, 0.0), (0.0, -0.09, 0.0), GAIT)
+    climb = (Footstep(Side.LEFT, 0.2, 0.09, 0.0, z=0.1),)
+    with pytest.raises(InputError, match="flat ground only"):
+        start_walk(state.piece, 0.5, state.reference, (0, 0, 0), GAIT, LIMITS,
+                   footsteps=climb)
+    walking = start_walk(state.piece, 0.5, state.reference, (0.1, 0, 0), GAIT, LIMITS)
+    swing = walking.footsteps.steps[walking.next_step].side
+    with pytest.raises(InputError, match="flat ground only"):
+        replan_walk(walking, state.reference, (0.1, 0, 0), GAIT, LIMITS,
+                    footsteps=(Footstep(swing, 0.3, 0.09, 0.0, pitch=0.1),))

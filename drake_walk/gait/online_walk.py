@@ -16,6 +16,9 @@ landing of the foot that lifts off is decided and the preview ahead is remade:
 
 With a zero command, the foot that lifts off lands at the reference and the other one
 closes beside it: the robot stands still within two steps, then stays at rest.
+
+Flat ground only: the replan has no freedom for the CoM height (replanning), so
+footsteps given with a height or a tilt are refused with an InputError.
 """
 
 import dataclasses
@@ -26,7 +29,7 @@ import numpy as np
 
 from drake_walk.errors import InputError
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
-from drake_walk.gait.footsteps import Footstep, FootstepPlan, Side
+from drake_walk.gait.footsteps import FLAT, Footstep, FootstepPlan, Side
 from drake_walk.gait.online_footsteps import (
     StepLimits,
     first_swing_for,
@@ -85,6 +88,17 @@ def _piece(footsteps: FootstepPlan, plan: ZmpComPlan, step_height: float,
     return WalkPiece(footsteps, plan, swings, next_step)
 
 
+def _flat_footsteps(footsteps) -> tuple:
+    """The footsteps, after checking that they are on flat ground (module docstring)."""
+    steps = tuple(footsteps)
+    for j, step in enumerate(steps):
+        if isinstance(step, Footstep) and step.surface != FLAT:
+            raise InputError(
+                f"footsteps[{j}] surface (z, roll, pitch) = {step.surface!r}: an online "
+                f"walk is replanned on flat ground only (z = 0, level soles)")
+    return steps
+
+
 def _timing(gait: GaitParameters, final_standing_time: float) -> dict:
     T = gait.step_period
     return dict(step_period=T, double_support_change_time=gait.double_support_change_time,
@@ -118,7 +132,7 @@ def start_walk(piece: WalkPiece, t: float, reference, command, gait: GaitParamet
     feet = piece.final_feet()
     T = gait.step_period
     if footsteps:
-        steps = tuple(footsteps)
+        steps = _flat_footsteps(footsteps)
     else:
         steps = tuple(steps_ahead(feet, first_swing_for(command), reference, command,
                                   t + T / 2, t, T, limits, preview_steps))
@@ -148,7 +162,7 @@ def replan_walk(piece: WalkPiece, reference, command, gait: GaitParameters,
         if Side(footsteps[0].side) != swing:
             raise InputError(f"footsteps[0].side = {Side(footsteps[0].side).name}: the "
                              f"{swing.name} foot lifts off next")
-        steps = tuple(footsteps)
+        steps = _flat_footsteps(footsteps)
     else:
         steps = tuple(steps_ahead(feet, swing, reference, command, t_r, t_r, T, limits,
                                   preview_steps))

@@ -43,6 +43,13 @@ The sweep. Per segment, (zeta_in, xi_out) -> (zeta_out, xi_in):
     m (1 - G) (com_plan's G).
 A forward pass from zeta(t_1) then gives every boundary state and each segment's
 coefficients. x and y ride together as the real and imaginary parts of complex numbers.
+
+Flat ground only. The CoM height obeys the same ODE as x and y (com_plan), so a height
+replan would need the same kind of freedom; but in a single support the ZMP height is
+pinned to the support sole's surface (a ZMP off the sole is not a contact), so the
+vertical has none to absorb a change of the heights ahead. `replan_zmp_and_com`
+therefore refuses footsteps that are not all level at z = 0 (InputError); plans with
+heights are made from rest with `com_plan.plan_zmp_and_com`.
 """
 
 import math
@@ -88,6 +95,11 @@ def replan_zmp_and_com(footsteps: FootstepPlan, gait: GaitParameters, t_replan: 
     """
     if not isinstance(footsteps, FootstepPlan) or not footsteps.steps:
         raise InputError("footsteps: a replan needs a FootstepPlan with at least one step")
+    if not footsteps.is_flat:
+        raise InputError(
+            "footsteps: a replan needs flat ground (every sole level at z = 0); soles at "
+            "heights or tilted have no ZMP freedom for the CoM height in single support "
+            "(plan them from rest with plan_zmp_and_com)")
     gait.validate()
     w = natural_frequency(gait.com_height)
     starts, h, codes, supports, n, mid0, mid1, feet = _timeline(footsteps)
