@@ -270,3 +270,24 @@ def test_footsteps_carry_their_surface():
     placed = footstep_plan_from_list(GAIT, [(0, 0.1, A, 0.0)],
                                      initial_left=(0.0, A, 0.0, 0.2))
     assert placed.initial_left_surface == (0.2, 0.0, 0.0)
+
+
+def test_zmp_compensation_keeps_the_height_plan():
+    """A horizontal ZMP offset leaves c_z as it was, on the refined grid too."""
+    from drake_walk.gait.zmp_compensation import plan_with_zmp_offset
+
+    base = plan_zmp_and_com(stairs_plan(1), GAIT)
+    t_offset = np.linspace(0.0, base.duration, 97)
+    offset = 0.004 * np.column_stack([np.sin(t_offset), np.cos(3 * t_offset)])
+    compensated = plan_with_zmp_offset(base, t_offset, offset)
+    t = _dense(base, 4001)
+    for field in ("com", "com_velocity", "com_acceleration"):
+        assert_allclose(getattr(compensated, field)(t)[:, 2], getattr(base, field)(t)[:, 2],
+                        rtol=0, atol=1e-11, err_msg=field)
+    assert_allclose(compensated.zmp_height(t), base.zmp_height(t), rtol=0, atol=1e-12)
+    # Its own ZMP equation still holds with the sphere ZMP.
+    c, cdd = compensated.com(t), compensated.com_acceleration(t)
+    p = compensated.sphere_zmp(t)
+    pz = compensated.zmp_height(t)[:, None]
+    realised = c[:, :2] - (c[:, 2:] - pz) * cdd[:, :2] / (GRAVITY + cdd[:, 2:])
+    assert np.abs(p - realised).max() < 1e-9

@@ -30,6 +30,9 @@ The result is again a ZmpComPlan (so the Drake planner systems take it as is), o
 refined grid, whose segments' ZMP is the sphere ZMP; `CompensatedPlan.zmp` and
 `.sample(t).zmp` return the desired ZMP p_struct, `sphere_zmp` the one the CoM is
 planned for.
+
+The offset is horizontal: the CoM height plan of a base with soles at heights (com_plan)
+is kept as it is, re-expressed on the refined grid (the same function of time).
 """
 
 import bisect
@@ -150,7 +153,19 @@ def plan_with_zmp_offset(base: ZmpComPlan, offset_t, offset) -> CompensatedPlan:
 
     starts, durations, kinds, supports = [], [], [], []
     sp0, sp1, dp0, dp1, sa, sb = [], [], [], [], [], []
+    vertical = [], [], [], []
+    z_params = base.height_parameters()
     for k, (seg, tau) in enumerate(zip(segments, grids)):
+        if not base.flat:
+            # The base's c_z - h on [tau_i, tau_i+1]: the same ZMP line and exponentials,
+            # their coefficients moved to the sub-segment's own ends.
+            z0, z1, z_alpha, z_beta = z_params[k]
+            h_k = seg.t_end - seg.t_start
+            line = z0 + (z1 - z0) / h_k * tau
+            vertical[0].append(line[:-1])
+            vertical[1].append(line[1:])
+            vertical[2].append(z_alpha * np.exp(-w * tau[:-1]))
+            vertical[3].append(z_beta * np.exp(w * (tau[1:] - h_k)))
         h = seg.t_end - seg.t_start
         P0 = complex(*p0[k])
         slope = (complex(*p1[k]) - P0) / h
@@ -179,8 +194,10 @@ def plan_with_zmp_offset(base: ZmpComPlan, offset_t, offset) -> CompensatedPlan:
 
     starts = np.concatenate(starts)
     durations = np.concatenate(durations)
+    height = None if base.flat else tuple(np.concatenate(v) for v in vertical)
     plan = CompensatedPlan(base.plan, w, base.com_height, starts, durations, kinds,
-                           np.concatenate(supports), xy(sp0), xy(sp1), xy(sa), xy(sb))
+                           np.concatenate(supports), xy(sp0), xy(sp1), xy(sa), xy(sb),
+                           height)
     plan._set_desired(xy(dp0), xy(dp1), base, offset_t, offset)
     return plan
 
