@@ -7,13 +7,15 @@
   `periodic_footsteps`.
 - `footsteps`: footstep plans and their timeline: `FootstepPlan`, `Footstep`, `Side`,
   `SupportPhase`, `straight_walk`, `turning_walk`, `sideways_walk`,
-  `footstep_plan_from_list`, `footstep_array`.
+  `footstep_plan_from_list`, `footstep_array`; soles at heights and tilted:
+  `Footstep.z/roll/pitch`, `place_on_terrain`, `surface_tilt`.
 - `com_plan`: the exact ZMP and CoM of any footstep plan, starting and stopping at
-  rest: `plan_zmp_and_com` -> `ZmpComPlan`.
+  rest, up and down with the soles' heights: `plan_zmp_and_com` -> `ZmpComPlan`.
 - `load_share`: `load_share_left`, the left sole's share of the weight for a desired
   ZMP (all of it on the support sole in single support).
 - `swing`: swing-foot trajectories: `SwingFootTrajectory`, `swing_trajectories`,
-  `foot_state`.
+  `foot_state`; over steps with an edge margin, checked on a terrain height map by
+  `swing_clearance` -> `SwingClearance`.
 - `zmp_compensation`: the same plan for the desired ZMP plus a piecewise-linear offset
   (`plan_with_zmp_offset` -> `CompensatedPlan`), and the iteration that cancels a
   multibody ZMP error with it (`compensate_multibody_zmp` -> `CompensationResult`).
@@ -35,8 +37,10 @@ from drake_walk.gait.footsteps import (
     SupportPhase,
     footstep_array,
     footstep_plan_from_list,
+    place_on_terrain,
     sideways_walk,
     straight_walk,
+    surface_tilt,
     turning_walk,
 )
 from drake_walk.gait.load_share import load_share_left
@@ -61,8 +65,10 @@ from drake_walk.gait.replanning import Replan, continuity_jump, replan_zmp_and_c
 from drake_walk.gait.swing import (
     FootSample,
     FootState,
+    SwingClearance,
     SwingFootTrajectory,
     foot_state,
+    swing_clearance,
     swing_trajectories,
 )
 from drake_walk.gait.zmp_compensation import (
@@ -83,5 +89,6 @@ __all__ = [
     "CompensationResult", "compensate_multibody_zmp", "plan_with_zmp_offset",
     "Replan", "continuity_jump", "replan_zmp_and_com", "StepLimits", "integrate_pose",
     "steps_ahead", "OnlineWalkState", "WalkPiece", "advance_walk", "initial_walk_state",
-    "replan_walk", "start_walk",
+    "replan_walk", "start_walk", "place_on_terrain", "surface_tilt", "SwingClearance",
+    "swing_clearance",
 ]

@@ -10,7 +10,9 @@ class ComPlanner(LeafSystem):
     """The desired CoM from the planned ZMP, in closed form (paper Sec. III, Eq. 5-13).
 
     Per plan segment c(t) = p(t) + a cosh(omega_n t) + b sinh(omega_n t); the CoM
-    height is the constant c_z of the rolling-sphere model (Eq. 1-3).
+    height is the constant c_z of the rolling-sphere model (Eq. 1-3) on flat ground,
+    and c_z + p_z(t) + the same closed form for soles at heights (gait.com_plan), so
+    com_desired z and its derivatives follow stairs and ramps.
 
     .. pydrake_system::
 

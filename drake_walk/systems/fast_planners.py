@@ -18,7 +18,9 @@ ported like the reference system it stands for:
   acceleration inside the segment (one-sided at its ends, where the acceleration jumps
   with the ZMP): its error enters the acceleration only, at ~1e-10 m/s^2.
 
-Only the plan's public interface is used: `duration`, `boundary_times`, `zmp(t)`,
+The CoM rows include its height (c_z on flat ground; it follows the soles' heights on
+stairs, with the same closed form, hence the same Hermite error). Only the plan's
+public interface is used: `duration`, `boundary_times`, `zmp(t)`,
 `support_phase(t)`, `com(t)`, `com_velocity(t)`, `com_acceleration(t)` (arrays of t), so
 any plan with it (a CoM plan with multibody compensation too) can be held this way.
 Times past the plan are clamped to its ends, as the reference does.

@@ -15,13 +15,15 @@ class FootstepZmpPlanner(LeafSystem):
     """The desired ZMP of a footstep plan and its support phase (paper Fig. 2, Eq. 4, 9).
 
     The ZMP is constant at the support sole's center in single support and moves
-    linearly in double support (where it equals the CoM, as in the paper).
+    linearly in double support (where it equals the CoM, as in the paper). zmp_desired
+    is its (x, y); for soles at heights the plan's ZMP height p_z is
+    `ZmpComPlan.zmp_height` (the consumers of this port are planar).
 
     .. pydrake_system::
 
         name: FootstepZmpPlanner
         output_ports:
-        - zmp_desired      # [m], (x, y) on the ground, world frame
+        - zmp_desired      # [m], (x, y) in world (height: plan.zmp_height)
         - support_phase    # 0 double support, 1 left foot, 2 right foot
     """
 
