@@ -46,7 +46,8 @@ whose height p_z is piecewise linear like p_x, p_y: the support sole center's he
 single support, the initial (final) soles' mean height in the stands and at the rest
 end of the shifts. The ZMP equation of a point mass with no angular momentum about its
 CoM, p_xy = c_xy - (c_z - p_z) cddot_xy / (g + cddot_z), holds with the same
-w = sqrt(g / c_z) in x and y if c_z obeys the same linear ODE as the horizontal axes,
+w = sqrt(g / h) in x and y as on flat ground if c_z obeys the same linear ODE as the
+horizontal axes,
 
     cddot_z = w^2 (c_z - (p_z + h)),   h = gait.com_height:
 
@@ -55,9 +56,10 @@ again. So c_z - h is planned by the same closed form, segment by segment, for th
 reference p_z, with the same unknowns (free end of each shift, ZMP = CoM - h in double
 support) and rest at both ends: the x and y plans do not depend on the heights at all
 (bit for bit), and flat ground (p_z = 0) gives c_z = h exactly. When every ZMP lies on
-one plane (a ramp walked straight, uniform stairs) the solution is c_z = h + p_z along
-that plane, Kajita et al. 2001's 3D linear inverted pendulum; landings in between make
-the CoM rise and fall ahead of the steps, each change previewed over about one step.
+one plane (a ramp; stairs climbed a tread per step from and to that plane) the
+solution is c_z = h + the plane's height under c_xy, Kajita et al. 2001's 3D linear
+inverted pendulum; landings in between make the CoM rise and fall ahead of the steps,
+each change previewed over about one step.
 
 What it assumes, and where the ZMP is. The robot is a point mass with no angular
 momentum about its CoM, and the vertical contact force m w^2 (c_z - p_z) must stay
@@ -71,7 +73,8 @@ the shifts the force line is not vertical and p_z ramps from the soles' mean hei
 the free value that starts (stops) the vertical motion at rest: it is on the soles only
 if the plan's heights do not change within about a step of its start (stop); otherwise
 the line crosses the soles' plane within |Delta p_z| |c_xy - p_xy| / (c_z - p_z) of p_xy
-(sub-millimetre for a step of 0.12 m right after the start; zero for flat steps first).
+(0.2 mm for a 0.12 m step right after the start; 0.3 um after one flat step: the
+influence of a height change decays ~28x per step, like x's).
 """
 
 import bisect
@@ -281,7 +284,7 @@ class ZmpComPlan:
         force over the weight, which must stay > 0 (the feet only push)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         gap = self.com(t)[:, 2] - self.zmp_height(t)
-        return float((self.omega ** 2 * gap).min() / (self.omega ** 2 * self.com_height))
+        return float(gap.min() / self.com_height)  # g = w^2 h
 
     def zmp(self, t) -> np.ndarray:
         """Desired ZMP (N, 2) [m] in world."""
