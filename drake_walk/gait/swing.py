@@ -237,12 +237,7 @@ class SwingFootTrajectory:
         z = np.zeros(N)
         zdot = np.zeros(N)
         if len(self._liftoff):
-            j = np.searchsorted(self._liftoff, t, side="right") - 1
-            started = j >= 0
-            jj = np.where(started, j, 0)
-            duration = self._touchdown[jj] - self._liftoff[jj]
-            tau = np.clip((t - self._liftoff[jj]) / duration, 0.0, 1.0)
-            swinging = started & (t < self._touchdown[jj])
+            started, jj, duration, tau, swinging = self._swing_phase(t)
             s, ds = quintic_blend(tau)
             hz, dhz = height_profile(tau)
             delta = self._to[jj] - self._from[jj]
@@ -261,6 +256,18 @@ class SwingFootTrajectory:
             yaw_rate=vel[:, 2].copy(),
         )
 
+    def _swing_phase(self, t: np.ndarray):
+        """For each time: whether the first swing has begun, the index of the swing
+        under way or last done, its duration [s], its phase tau in [0, 1], and whether
+        the foot is in the air."""
+        j = np.searchsorted(self._liftoff, t, side="right") - 1
+        started = j >= 0
+        jj = np.where(started, j, 0)
+        duration = self._touchdown[jj] - self._liftoff[jj]
+        tau = np.clip((t - self._liftoff[jj]) / duration, 0.0, 1.0)
+        swinging = started & (t < self._touchdown[jj])
+        return started, jj, duration, tau, swinging
+
     def _evaluate_with_heights(self, t) -> FootSample:
         """evaluate() for footprints at heights or tilted (module docstring)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
@@ -271,12 +278,7 @@ class SwingFootTrajectory:
         state = np.tile(footprints[0], (N, 1))
         rate = np.zeros((N, 6))
         if len(self._liftoff):
-            j = np.searchsorted(self._liftoff, t, side="right") - 1
-            started = j >= 0
-            jj = np.where(started, j, 0)
-            duration = self._touchdown[jj] - self._liftoff[jj]
-            tau = np.clip((t - self._liftoff[jj]) / duration, 0.0, 1.0)
-            swinging = started & (t < self._touchdown[jj])
+            started, jj, duration, tau, swinging = self._swing_phase(t)
             start, end = footprints[jj], footprints[jj + 1]
             shaped, z_top, tau_a, tau_b = self._shape[jj].T
             shaped = shaped == 1.0
