@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
+from pydrake.systems.analysis import SimulatorStatus
 from pydrake.systems.primitives import LogVectorOutput
 
 from drake_walk.common.errors import SimulationFailed
@@ -90,15 +91,15 @@ PROGRESS_SLICE = 0.1  # [s]
 
 
 def _advance_with_bar(simulator, duration: float, bar) -> None:
-    """AdvanceTo(duration) in slices, updating `bar`; stops early when a monitor ends
-    the run (the simulator then stands short of the slice's end)."""
+    """AdvanceTo(duration) in slices, updating `bar`; stops where a monitor ends the
+    run, as one AdvanceTo would."""
     root = simulator.get_context()
     target = root.get_time()
     while target < duration:
         target = min(duration, target + PROGRESS_SLICE)
-        simulator.AdvanceTo(target)
+        status = simulator.AdvanceTo(target)
         bar.update(root.get_time() - bar.n)
-        if root.get_time() < target:  # the monitor stopped the run
+        if status.reason() == SimulatorStatus.ReturnReason.kReachedTerminationCondition:
             return
 
 
