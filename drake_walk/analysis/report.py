@@ -21,9 +21,11 @@ from drake_walk.analysis.plots import (  # noqa: E402
     plot_zmp_com_against_time,
     save_figure,
 )
+from drake_walk.analysis.falls import run_fall  # noqa: E402
 from drake_walk.analysis.strict_json import dumps, non_finite_paths  # noqa: E402
+from drake_walk.config.perturbations import ground_height  # noqa: E402
 from drake_walk.analysis.walk_metrics import (  # noqa: E402
-    BODY_CENTER_HEIGHT_TOLERANCE,
+    ground_tilt_of,
     walk_metrics,
     write_walk_plots,
 )
@@ -117,10 +119,19 @@ def dance_metrics(log: dict) -> dict:
     com_deviation = np.linalg.norm(com[:, :2] - com[0, :2], axis=1)
     zmp_deviation = np.abs(zmp - _first_finite(zmp))
     _, robot = make_robot_plant(log_robot(log))
-    height = log["q"][:, robot.body_center_height_index()]
+    q = log["q"]
+    height = q[:, robot.body_center_height_index()]
     height_deviation = float(np.max(np.abs(height - height[0])))
     stopped_early = ("planned_duration_s" in log and float(log["sim_time_s"])
                      < float(log["planned_duration_s"]) - 1e-6)
+    # Judged over the whole run, standing included: the reference is the height the
+    # CoM stood at above the ground when the run began.
+    whole = log["com_measured"]
+    ground = ground_height(ground_tilt_of(log), whole[:, 0], whole[:, 1])
+    falls = run_fall(log["t"], whole, np.full(len(whole), whole[0, 2] - ground[0]),
+                     ground, q[:, robot.floating_q_indices()[:4]],
+                     log["non_sole_contacts"][:, 0] if "non_sole_contacts" in log
+                     else None, robot.leg_length(), stopped_early)
     return {
         "com_initial_m": com[0].tolist(),
         "com_max_horizontal_deviation_m": float(com_deviation.max()),
@@ -130,9 +141,9 @@ def dance_metrics(log: dict) -> dict:
         "zmp_max_deviation_m": (float(np.nanmax(zmp_deviation))
                                 if np.isfinite(zmp_deviation).any() else float("nan")),
         "zmp_unloaded_fraction": float(np.mean(~np.all(np.isfinite(zmp), axis=1))),
+        # A body center lowered by the legs holding the CoM is not a fall.
         "body_center_max_height_deviation_m": height_deviation,
-        "fell": bool(stopped_early or not height_deviation
-                     <= BODY_CENTER_HEIGHT_TOLERANCE),
+        **falls,
     }
 
 

@@ -17,10 +17,9 @@ def run_failures(metrics: dict) -> list[str]:
     reasons = []
     kind = metrics.get("kind")
     if kind in ("walk", "dance") and metrics.get("fell"):
-        drop = metrics.get("body_center_max_height_deviation_m")
-        reasons.append("the robot fell" + (
-            f" (body center {100 * drop:.1f} cm off its height)" if drop is not None
-            else ""))
+        fall = metrics.get("fall") or {}
+        reasons.append("the robot fell" + (f": {fall['description']}"
+                                           if fall.get("description") else ""))
     if kind == "walk":
         planned, done = metrics.get("steps_planned"), metrics.get("steps_completed")
         if planned is not None and done is not None and done < planned:

@@ -10,14 +10,12 @@ from drake_walk.analysis.plots import (
 from pydrake.common.yaml import yaml_load
 
 from drake_walk.analysis.command_metrics import command_metrics
+from drake_walk.analysis.falls import run_fall
 from drake_walk.gait.footsteps import SupportPhase
 from drake_walk.config.perturbations import ground_height
 from drake_walk.robots import make_robot_plant
 from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE
 
-# A walk counts as a fall when the body center leaves its nominal height by more than
-# this, or anything but a sole touches the ground.
-BODY_CENTER_HEIGHT_TOLERANCE = 0.05  # [m]
 # A footstep counts as completed when the sole lands within this of its footprint.
 FOOTSTEP_TOLERANCE = 0.05  # [m]
 
@@ -93,7 +91,7 @@ def zmp_inside_support_polygon(zmp, soles_left, soles_right, loaded,
     return inside
 
 
-def _ground_tilt(log: dict) -> list[float]:
+def ground_tilt_of(log: dict) -> list[float]:
     """The run's ground tilt [degrees] (scenario.ground; flat for older logs)."""
     if "scenario_yaml" not in log:
         return [0.0, 0.0]
@@ -119,13 +117,17 @@ def walk_metrics(log: dict, description) -> dict:
     # Height above the ground under the body center (a tilted ground rises and falls
     # under a robot that walks on it).
     floating = robot.floating_q_indices()
-    height = q[:, floating[6]] - ground_height(_ground_tilt(log), q[:, floating[4]],
+    height = q[:, floating[6]] - ground_height(ground_tilt_of(log), q[:, floating[4]],
                                                q[:, floating[5]])
     height_deviation = np.abs(height - height[0])
     non_sole = log["non_sole_contacts"][:, 0] > 0
     stopped_early = float(log["sim_time_s"]) < float(log["planned_duration_s"]) - 1e-6
-    fell = bool(stopped_early or height_deviation.max() > BODY_CENTER_HEIGHT_TOLERANCE
-                or non_sole.any())
+    tilt_degrees = ground_tilt_of(log)
+    falls = run_fall(t, com, com_desired[:, 2], ground_height(tilt_degrees, com[:, 0],
+                                                              com[:, 1]),
+                     q[:, floating[:4]], log["non_sole_contacts"][:, 0],
+                     robot.leg_length(), stopped_early)
+    fell = falls["fell"]
 
     single = (support == SupportPhase.LEFT) | (support == SupportPhase.RIGHT)
     # Inside the planned support sole, and inside the polygon of the soles actually
@@ -155,7 +157,7 @@ def walk_metrics(log: dict, description) -> dict:
     metrics = {
         "steps_planned": int(len(touchdowns)),
         "steps_completed": completed,
-        "fell": fell,
+        **falls,
         "body_center_max_height_deviation_m": float(height_deviation.max()),
         "non_sole_ground_contact": bool(non_sole.any()),
         "zmp_rms_error_m": _rms(zmp_desired - zmp),

@@ -34,6 +34,7 @@ from drake_walk.systems import (
     ArmDanceSource,
     ComEstimator,
     ComRegulator,
+    GroundContactMonitor,
     FixedLegsCommand,
     HandPoseSource,
     KinematicResolver,
@@ -54,6 +55,7 @@ class DanceDiagram:
     hand_arm: int | None = None  # the hand task's arm (index into robot.arms)
     hand_source: object = None  # its HandPoseSource
     ground_tilt_degrees: tuple = (0.0, 0.0)  # the ground the fall monitor measures from
+    contact_monitor: object = None  # its GroundContactMonitor (the fall monitor reads it)
 
 
 def build_dance_diagram(scenario: Scenario, compensate: bool = True,
@@ -132,9 +134,15 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
         "zmp_estimator", ZmpEstimator(plant, sim.robot.foot_body_names()))
     builder.Connect(plant.get_contact_results_output_port(),
                     zmp_estimator.GetInputPort("contact_results"))
+    contact_monitor = builder.AddNamedSystem(
+        "ground_contact_monitor",
+        GroundContactMonitor(plant, sim.robot.model_instance, sim.robot.foot_body_names()))
+    builder.Connect(plant.get_contact_results_output_port(),
+                    contact_monitor.GetInputPort("contact_results"))
     loggers = add_loggers(builder, scenario.log_period, {
         "plant_state": plant.get_state_output_port(),
         "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
+        "non_sole_contacts": contact_monitor.GetOutputPort("non_sole_contacts"),
         "arm_positions_desired": dance.GetOutputPort("arm_positions_desired"),
         "actuation": sim.net_actuation_output(),
     })
@@ -144,7 +152,8 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                         initial_q=q0, com_desired=com_desired, loggers=loggers,
                         model=model, hand_arm=hand_arm, hand_source=hand_source,
-                        ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
+                        ground_tilt_degrees=tuple(scenario.ground.tilt_degrees),
+                        contact_monitor=contact_monitor)
 
 
 def _hand_task_arm(scenario: Scenario, model: Robot):

@@ -1,36 +1,55 @@
-"""The simulator monitor that ends a run whose robot fell."""
+"""The simulator monitor that ends a run whose robot fell (drake_walk.analysis.falls)."""
 
 from pydrake.systems.framework import EventStatus
+
+from drake_walk.analysis.falls import body_tilt, first_fall
 from drake_walk.config.perturbations import ground_height
 
+# The monitor judges the state this often: a fall takes a few hundred milliseconds,
+# and the CoM costs a kinematics pass that every plant step need not pay.
+CHECK_PERIOD = 0.01  # [s]
 
-# The run stops as a fall when the body center leaves its nominal height by more than
-# this.
-FALL_HEIGHT_DEVIATION = 0.15  # [m]
 
+def fall_monitor(run):
+    """A simulator monitor that stops the run at the first fall (a body other than the
+    soles on the ground, the CoM dropped, the body center tilted: see
+    drake_walk.analysis.falls), judged from the plant's true state every CHECK_PERIOD.
 
-def fall_monitor(walk):
-    """A simulator monitor that stops the run once the body center's height is off by
-    more than FALL_HEIGHT_DEVIATION (the robot fell)."""
-    plant = walk.plant
-    # The body center is the floating base: its height is a position of q itself;
-    # measured above the ground under it (a tilted ground rises under the robot).
-    x_index, y_index, height_index = walk.robot.floating_q_indices()[4:7]
-    tilt = walk.ground_tilt_degrees
-    nominal_height = None
+    `run` is a WalkDiagram or DanceDiagram: its plant, robot, ground tilt, contact
+    monitor and, for a walk, the plan whose CoM height is the reference (a dance's is
+    the height the robot stands at when the run starts)."""
+    plant, robot = run.plant, run.robot
+    instances = [robot.model_instance]
+    quaternion = robot.floating_q_indices()[:4]
+    tilt = run.ground_tilt_degrees
+    plan = getattr(run, "plan", None)
+    contacts = run.contact_monitor
+    leg_length = robot.leg_length()
+    state = dict(next_check=0.0, reference=None)
 
     def monitor(root_context):
-        nonlocal nominal_height
+        time = root_context.get_time()
+        if time < state["next_check"]:
+            return EventStatus.Succeeded()
+        state["next_check"] = time + CHECK_PERIOD
         context = plant.GetMyContextFromRoot(root_context)
-        q = plant.GetPositions(context)
-        height = q[height_index] - (ground_height(tilt, q[x_index], q[y_index])
-                                    if any(tilt) else 0.0)
-        if nominal_height is None:
-            nominal_height = height
-        if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:
-            return EventStatus.ReachedTermination(None, "the robot fell")
+        com = plant.CalcCenterOfMassPositionInWorld(context, instances)
+        height = com[2] - (ground_height(tilt, com[0], com[1]) if any(tilt) else 0.0)
+        if plan is not None:
+            reference = float(plan.com(time)[0, 2])
+        else:
+            if state["reference"] is None:
+                state["reference"] = height
+            reference = state["reference"]
+        non_sole = None
+        if contacts is not None:
+            non_sole = contacts.GetOutputPort("non_sole_contacts").Eval(
+                contacts.GetMyContextFromRoot(root_context))
+        fall = first_fall([time], [reference - height],
+                          [body_tilt(plant.GetPositions(context)[quaternion])],
+                          non_sole, leg_length)
+        if fall is not None:
+            return EventStatus.ReachedTermination(None, fall.describe())
         return EventStatus.Succeeded()
 
     return monitor
-
-

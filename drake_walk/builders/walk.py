@@ -59,6 +59,7 @@ class WalkDiagram:
     # Run on the root context before the simulation starts (the model error), or None.
     setup: object = None
     ground_tilt_degrees: tuple = (0.0, 0.0)
+    contact_monitor: object = None  # its GroundContactMonitor (the fall monitor reads it)
 
 
 def _step_start_zmp_desired(builder, zmp_planner, plant):
@@ -233,7 +234,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                        setup=disturbances.combine_setups(
                            disturbances.model_error_setup(
                                plant, sim.robot, scenario.model_error), sensors_setup),
-                       ground_tilt_degrees=tuple(scenario.ground.tilt_degrees))
+                       ground_tilt_degrees=tuple(scenario.ground.tilt_degrees),
+                       contact_monitor=contact_monitor)
 
 
 

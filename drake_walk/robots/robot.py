@@ -129,6 +129,19 @@ class Robot:
         """The index in q of the body center's height (z of the floating base)."""
         return int(self.floating_q_indices()[6])
 
+    def leg_length(self) -> float:
+        """The first leg's length [m]: from its first joint (the hip) to its last (the
+        ankle), every joint at zero (straight)."""
+        context = self.plant.CreateDefaultContext()
+        leg = self.legs[0]
+
+        def origin(joint_name):
+            return self._joint(joint_name).frame_on_child().CalcPoseInWorld(
+                context).translation()
+
+        return float(np.linalg.norm(origin(leg.joint_names[0])
+                                    - origin(leg.joint_names[-1])))
+
     def _joint(self, name: str):
         return self.plant.GetJointByName(name, self.model_instance)
 

@@ -1,6 +1,5 @@
 """`drake-walk robots`: the bundled robots and the figures a user chooses one by."""
 
-import numpy as np
 
 from drake_walk.robots import bundled_robots, load_robot_description, make_robot_plant
 
@@ -10,21 +9,14 @@ def robot_facts(name: str) -> dict:
     a robot (a bundled name or a description file), measured on its model."""
     description = load_robot_description(name)
     plant, robot = make_robot_plant(description)
-    context = plant.CreateDefaultContext()  # every joint at zero: straight legs
-    leg = robot.legs[0]
-
-    def joint_origin(joint_name):
-        joint = plant.GetJointByName(joint_name, robot.model_instance)
-        return joint.frame_on_child().CalcPoseInWorld(context).translation()
-
-    hip_to_ankle = joint_origin(leg.joint_names[0]) - joint_origin(leg.joint_names[-1])
+    context = plant.CreateDefaultContext()
     return dict(
         name=description.name,
         mass_kg=float(plant.CalcTotalMass(context)),
         leg_joints=[len(limb.joint_names) for limb in robot.legs],
         arm_joints=[len(limb.joint_names) for limb in robot.arms],
         held_joints=len(description.held_joints),
-        leg_length_m=float(np.linalg.norm(hip_to_ankle)),
+        leg_length_m=robot.leg_length(),
         sole_m=(description.legs[0].sole.length, description.legs[0].sole.width),
         nominal_com_height_m=description.nominal_com_height,
         model=description.model)

@@ -47,10 +47,15 @@ gait: {half_step_width: 0.096, half_step_length: 0.08, step_period: 1.0,
        double_support_change_time: 0.1, com_height: 0.843}
 arm_joint_labels: [shoulder_pitch, shoulder_roll, shoulder_yaw, elbow, elbow_yaw,
                    wrist_roll, wrist_yaw]
+# Half the arm motion of the other robots' dances: to hold the CoM under arms that
+# rise to 1 rad, JVRC-1's legs lowered its body center 10.2 cm (knees 0.93 to 1.46
+# rad, the knee servos at 47 % of their effort limit); with half it is 4.4 cm (33 %)
+# and the CoM moves 0.47 mm (drake-walk dance --robot jvrc1 --no-replay).
 dance:
-  - {joint: shoulder_pitch, offset: -0.5, amplitude: 0.5, period: 2.0,
+  - {joint: shoulder_pitch, offset: -0.25, amplitude: 0.25, period: 2.0,
      phase: -1.5707963267948966}
-  - {joint: shoulder_roll, offset: 0.25, amplitude: 0.25, period: 2.0,
+  - {joint: shoulder_roll, offset: 0.125, amplitude: 0.125, period: 2.0,
      phase: -1.5707963267948966}
-  - {joint: shoulder_yaw, offset: 0.0, amplitude: 0.4, period: 1.6}
-  - {joint: elbow, offset: -0.5, amplitude: 0.5, period: 2.0, phase: -1.5707963267948966}
+  - {joint: shoulder_yaw, offset: 0.0, amplitude: 0.2, period: 1.6}
+  - {joint: elbow, offset: -0.25, amplitude: 0.25, period: 2.0,
+     phase: -1.5707963267948966}
