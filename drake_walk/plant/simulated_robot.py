@@ -108,10 +108,14 @@ def add_simulated_robot(builder: DiagramBuilder, scenario: Scenario,
 
 def make_simulator(diagram, plant, initial_q: np.ndarray, scenario: Scenario) -> Simulator:
     """A Simulator of `diagram` under the scenario's SimulatorConfig, the plant at
-    `initial_q` (at rest); not yet initialized (a caller may set up the context or a
-    monitor first)."""
+    `initial_q` (at rest; a posture with its soles on z = 0, turned onto a tilted
+    ground, `drake_walk.plant.perturbations.stand_on_ground`); not yet initialized (a
+    caller may set up the context or a monitor first)."""
+    from drake_walk.plant.perturbations import stand_on_ground
+
     simulator = Simulator(diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
-                       initial_q)
+    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    plant.SetPositions(context, initial_q)
+    stand_on_ground(plant, context, scenario.ground)
     return simulator
