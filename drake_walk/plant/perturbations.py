@@ -219,12 +219,13 @@ class JointEncoderNoise(LeafSystem):
 
 
 def noisy_zmp_estimator(plant, sole_body_names, sigma: float, period: float,
-                        seed: int):
+                        seed: int, on_contact_surface: bool = False):
     """A ZmpEstimator whose force sensors are noisy: every point contact's force plus
     Gaussian noise per component (N), drawn anew every `period`.
 
     Drake's ContactResults cannot be built in Python, so the noise goes in where the
-    estimator reads each contact force (a subclass; the ZMP math is the estimator's)."""
+    estimator reads each contact force (a subclass; the ZMP math is the estimator's,
+    `on_contact_surface` included)."""
     from drake_walk.systems.zmp_estimator import ZmpEstimator
 
     class NoisyZmpEstimator(ZmpEstimator):
@@ -232,7 +233,8 @@ def noisy_zmp_estimator(plant, sole_body_names, sigma: float, period: float,
             sample = int(math.floor(context.get_time() / period + 1e-9))
             return sigma * _noise(seed, 1, sample, 3 * count).reshape(-1, 3)
 
-    return NoisyZmpEstimator(plant, sole_body_names)
+    return NoisyZmpEstimator(plant, sole_body_names,
+                             on_contact_surface=on_contact_surface)
 
 
 def add_sensors(builder, sensors: SensorConfig, plant, robot, control_period: float):

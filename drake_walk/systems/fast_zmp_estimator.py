@@ -5,7 +5,8 @@ arrays and calls `zmp_on_ground` per foot and for both: about 150 us a tick, mos
 numpy's per-call overhead on 3-vectors. This one reads each contact once (its bodies,
 force and point, as Python floats), sums the foot's force and its moment about the
 world origin on the fly, and forms the same quotients p_x = -M_y / F_z,
-p_y = M_x / F_z. The sums run in another order than numpy's dot products, so the
+p_y = M_x / F_z (on the contact surface, at h = sum(f_z z) / F_z:
+p_x = (h F_x - M_y) / F_z, p_y = (M_x + h F_y) / F_z). The sums run in another order than numpy's dot products, so the
 results agree to round-off (tests/test_fast_blocks.py holds it to the reference).
 """
 
@@ -20,19 +21,30 @@ from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE, require_point_con
 _NAN2 = (math.nan, math.nan)
 
 
-def _zmp(force_z: float, moment_x: float, moment_y: float, min_normal_force: float):
-    """(zmp (x, y), normal force) as zmp_on_ground forms them from the sums."""
+def _zmp(force_z: float, moment_x: float, moment_y: float, force_x: float,
+         force_y: float, height_moment: float, min_normal_force: float,
+         on_surface: bool):
+    """(zmp (x, y), normal force) as zmp_on_plane forms them from the sums
+    (height_moment: sum(f_z z); the plane is at height_moment / force_z on the contact
+    surface, else at 0)."""
     if force_z < min_normal_force:
         return _NAN2, max(force_z, 0.0)
-    return (-moment_y / force_z, moment_x / force_z), force_z
+    zmp = (-moment_y / force_z, moment_x / force_z)
+    if on_surface:
+        height = height_moment / force_z
+        if height != 0.0:
+            zmp = (zmp[0] + height * force_x / force_z, zmp[1] + height * force_y / force_z)
+    return zmp, force_z
 
 
 class FastZmpEstimator(LeafSystem):
     """ZmpEstimator's ports and outputs (see its docstring), computed with scalar
     sums."""
 
-    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE):
+    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE,
+                 on_contact_surface: bool = False):
         super().__init__()
+        self._on_contact_surface = bool(on_contact_surface)
         # BodyIndex -> foot number (0 left, 1 right); BodyIndex hashes as its value.
         self._foot_of = {plant.GetBodyByName(name).index(): k
                          for k, name in enumerate(sole_body_names)}
@@ -57,8 +69,8 @@ class FastZmpEstimator(LeafSystem):
         results = self._contact_port.Eval(context)
         require_point_contacts(results)
         foot_of = self._foot_of
-        # Per foot: F_z, M_x, M_y about the world origin.
-        sums = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+        # Per foot: F_z, M_x, M_y about the world origin, F_x, F_y, sum(f_z z).
+        sums = [[0.0] * 6, [0.0] * 6]
         loaded = [False, False]
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
@@ -79,17 +91,21 @@ class FastZmpEstimator(LeafSystem):
             row[0] += sign * fz
             row[1] += sign * (y * fz - z * fy)
             row[2] += sign * (z * fx - x * fz)
+            row[3] += sign * fx
+            row[4] += sign * fy
+            row[5] += sign * fz * z
+        on_surface = self._on_contact_surface
         cops, normal = [], []
         for k in (0, 1):
             if loaded[k]:
-                cop, fz = _zmp(*sums[k], self._min_normal_force)
+                cop, fz = _zmp(*sums[k], self._min_normal_force, on_surface)
             else:
                 cop, fz = _NAN2, 0.0
             cops.append(cop)
             normal.append(fz)
         if loaded[0] or loaded[1]:
-            zmp, _ = _zmp(sums[0][0] + sums[1][0], sums[0][1] + sums[1][1],
-                          sums[0][2] + sums[1][2], self._min_normal_force)
+            zmp, _ = _zmp(*(a + b for a, b in zip(sums[0], sums[1])),
+                          self._min_normal_force, on_surface)
         else:
             zmp = _NAN2
         valid = not (math.isnan(zmp[0]) or math.isnan(zmp[1]))

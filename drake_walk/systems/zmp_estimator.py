@@ -1,7 +1,11 @@
 """The ZmpEstimator system: the measured ZMP from the soles' contact forces.
 
 The paper's robot has ankle force/torque sensors (Sec. V, Fig. 4); in simulation the
-soles' contact forces stand in for them.
+soles' contact forces stand in for them. The ZMP is taken on the horizontal plane
+through the contact (`on_contact_surface`, the walk's default) or on z = 0: on a slope
+the soles are not on z = 0, and the difference is the contact's height times the
+tangential force over the normal force (on a 3 degree slope climbed for 2 m the sole
+is 10 cm up, and F_x / F_z reaches 0.1 while the CoM accelerates: 1 cm).
 """
 
 import numpy as np
@@ -35,6 +39,32 @@ def zmp_on_ground(points: np.ndarray, forces: np.ndarray,
     return np.array([-moment_y, moment_x]) / total_force[2], float(total_force[2])
 
 
+def contact_height(points: np.ndarray, forces: np.ndarray) -> float:
+    """The height [m] of the contact surface under forces (N, 3) at points (N, 3): the
+    normal-force-weighted mean height of the points, h = sum(f_z z) / sum(f_z) (the
+    height of their center of pressure); 0 without a positive normal force."""
+    if len(points) == 0:
+        return 0.0
+    force_z = float(forces[:, 2].sum())
+    if not force_z > 0.0:
+        return 0.0
+    return float(np.dot(points[:, 2], forces[:, 2])) / force_z
+
+
+def zmp_on_plane(points: np.ndarray, forces: np.ndarray, height: float,
+                 min_normal_force: float = MIN_NORMAL_FORCE):
+    """The ZMP on the horizontal plane z = `height` [m] of forces (N, 3) at points
+    (N, 3), in world: with M the forces' moment about the origin and F their sum,
+    p_x = (h F_x - M_y) / F_z, p_y = (M_x + h F_y) / F_z (the point of that plane about
+    which the moment has no horizontal component). Returns (zmp (2,), normal force [N])
+    as zmp_on_ground, which is this at height 0."""
+    zmp, force_z = zmp_on_ground(points, forces, min_normal_force)
+    if height == 0.0 or not np.all(np.isfinite(zmp)):
+        return zmp, force_z
+    total_force = forces.sum(axis=0)
+    return zmp + height * total_force[:2] / total_force[2], force_z
+
+
 def require_point_contacts(results: ContactResults) -> None:
     """RuntimeError if `results` hold hydroelastic contacts: the estimators read point
     contacts only."""
@@ -46,6 +76,10 @@ def require_point_contacts(results: ContactResults) -> None:
 
 class ZmpEstimator(LeafSystem):
     """The measured ZMP from the soles' contact forces, per foot and for both.
+
+    With `on_contact_surface` each foot's center of pressure is taken on the horizontal
+    plane at that foot's contact height, and the ZMP of both on the plane at their
+    contact height (`contact_height`, `zmp_on_plane`); without, both on z = 0.
 
     .. pydrake_system::
 
@@ -60,9 +94,12 @@ class ZmpEstimator(LeafSystem):
         - foot_normal_forces      # [N], (left, right)
     """
 
-    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE):
-        """`sole_body_names` are the feet, left then right (what carries the soles)."""
+    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE,
+                 on_contact_surface: bool = False):
+        """`sole_body_names` are the feet, left then right (what carries the soles);
+        `on_contact_surface`: see the class docstring."""
         super().__init__()
+        self._on_contact_surface = bool(on_contact_surface)
         self._feet = [plant.GetBodyByName(name).index() for name in sole_body_names]
         self._min_normal_force = min_normal_force
         self._contact_port = self.DeclareAbstractInputPort(
@@ -118,14 +155,19 @@ class ZmpEstimator(LeafSystem):
                     break
         per_foot = [(np.array(p).reshape(-1, 3), np.array(f).reshape(-1, 3))
                     for p, f in zip(points, forces)]
+        on_surface = self._on_contact_surface
+
+        def zmp(points, forces):
+            height = contact_height(points, forces) if on_surface else 0.0
+            return zmp_on_plane(points, forces, height, self._min_normal_force)
+
         cops, normal_forces = [], []
         for foot_points, foot_forces in per_foot:
-            cop, fz = zmp_on_ground(foot_points, foot_forces, self._min_normal_force)
+            cop, fz = zmp(foot_points, foot_forces)
             cops.append(cop)
             normal_forces.append(fz)
-        zmp, _ = zmp_on_ground(np.vstack([p for p, _ in per_foot]),
-                               np.vstack([f for _, f in per_foot]),
-                               self._min_normal_force)
+        zmp, _ = zmp(np.vstack([p for p, _ in per_foot]),
+                     np.vstack([f for _, f in per_foot]))
         value.set_value(dict(zmp=zmp, valid=bool(np.all(np.isfinite(zmp))), cop=cops,
                              normal_forces=np.array(normal_forces)))
 
