@@ -25,9 +25,11 @@ from drake_walk.control.foot_force_difference import (
 from drake_walk.errors import InputError
 from drake_walk.kinematics.sole_tilt import (
     held_tilt,
+    relative_tilt,
     rotation_from_vector,
     target_for_tilted_base,
     tilt_vector,
+    vector_from_rotation,
 )
 from drake_walk.paths import scenarios_dir
 from drake_walk.robots import bundled_robots
@@ -186,6 +188,46 @@ def test_the_swing_target_allows_for_the_measured_tilt_of_the_base_sole():
     expected = target_for_tilted_base(planned[0].GetAsMatrix34(), TILT / 3,
                                       planned[1].translation())
     assert_allclose(soles[0].translation(), expected[:, 3], atol=1e-6)
+
+
+def test_from_liftoff_the_swing_target_allows_only_for_the_tilt_beyond_the_grounds():
+    """sole_tilt_reference "liftoff": the base sole's tilt on its first tick of single
+    support is the ground's (a slope), on which the swing target is carried as it is;
+    only what the sole tilts beyond it moves the target (as "anchor" moves it by all)."""
+    resolver, run, planned, left, right = resolver_rig(sole_tilt=True,
+                                                       sole_tilt_reference="liftoff")
+    slope = np.radians([3.0, 0.0, 0.0])
+    pivot = planned[1].translation()
+    soles = run(support=2, zmp=right, tilt=slope)  # the ground sampled on tick one
+    assert_allclose(soles[0].translation(), planned[0].translation(), atol=1e-6)
+    # The loaded sole rolls TILT further on the slope.
+    tilt = vector_from_rotation(rotation_from_vector(TILT) @ rotation_from_vector(slope))
+    soles = run(support=2, zmp=right, tilt=tilt)
+    expected = target_for_tilted_base(planned[0].GetAsMatrix34(), tilt, pivot, slope)
+    assert_allclose(soles[0].translation(), expected[:, 3], atol=1e-6)
+    assert_allclose(relative_tilt(tilt, slope), TILT, atol=1e-12)
+    # Carried onto the slope, the target is the planned pose turned by
+    # R(tilt)^T R(slope): TILT back whatever the slope, to first order (the second,
+    # slope x |TILT| x 0.18 m between the soles, is 4e-5 m).
+    back = target_for_tilted_base(planned[0].GetAsMatrix34(), TILT, pivot)
+    assert_allclose(expected[:, 3], back[:, 3], atol=5e-5)
+    # Double support with 3/4 of the load on the right, then 1/4: the part beyond the
+    # slope shrinks to a third, the slope stays.
+    run(support=0, zmp=right + 0.25 * (left - right), tilt=-TILT)
+    soles = run(support=0, zmp=right + 0.75 * (left - right), tilt=-TILT)
+    third = vector_from_rotation(rotation_from_vector(TILT / 3) @ rotation_from_vector(slope))
+    expected = target_for_tilted_base(planned[0].GetAsMatrix34(), third, pivot, slope)
+    assert_allclose(soles[0].translation(), expected[:, 3], atol=1e-6)
+    with pytest.raises(ValueError, match="sole_tilt_reference"):
+        resolver_rig(sole_tilt=True, sole_tilt_reference="ground")
+
+
+def test_rotation_vectors_and_relative_tilts_invert_each_other():
+    theta = np.array([0.3, -0.2, 0.5])
+    assert_allclose(vector_from_rotation(rotation_from_vector(theta)), theta, atol=1e-14)
+    assert_allclose(vector_from_rotation(np.eye(3)), np.zeros(3), atol=0)
+    assert_allclose(relative_tilt(theta, theta), np.zeros(3), atol=1e-14)
+    assert_allclose(relative_tilt(TILT, np.zeros(3)), TILT, atol=1e-15)
 
 
 def test_the_force_feedback_raises_the_overloaded_sole():

@@ -16,6 +16,11 @@ import math
 
 import numpy as np
 
+# What a base sole's measured tilt is taken against when a swing target allows for it:
+# the planned flat sole, or the sole's own tilt at the start of its single support (the
+# ground's). See drake_walk.systems.KinematicResolver.
+SOLE_TILT_REFERENCES = ("anchor", "liftoff")
+
 
 def tilt_vector(R_anchor: np.ndarray, up_in_sole: np.ndarray) -> np.ndarray:
     """The base sole's tilt [rad]: the rotation vector (world frame, angle times axis)
@@ -45,12 +50,39 @@ def rotation_from_vector(theta: np.ndarray) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
 
 
+def vector_from_rotation(R: np.ndarray) -> np.ndarray:
+    """The rotation vector [rad] (angle times axis) of the rotation matrix R: the
+    inverse of rotation_from_vector for angles below pi."""
+    R = np.asarray(R, dtype=float)
+    axis_sin = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    sin_angle = float(np.linalg.norm(axis_sin))
+    cos_angle = 0.5 * (float(np.trace(R)) - 1.0)
+    if sin_angle < 1e-15:
+        return np.zeros(3)
+    return axis_sin * (math.atan2(sin_angle, cos_angle) / sin_angle)
+
+
+def relative_tilt(theta: np.ndarray, theta_reference: np.ndarray) -> np.ndarray:
+    """The rotation vector [rad] of R(theta) R(theta_reference)^T: how far a sole
+    tilted by `theta` is turned beyond a reference tilt (e.g. the ground's), in world."""
+    return vector_from_rotation(
+        rotation_from_vector(theta) @ rotation_from_vector(theta_reference).T)
+
+
 def target_for_tilted_base(X_desired: np.ndarray, theta: np.ndarray,
-                           pivot: np.ndarray) -> np.ndarray:
+                           pivot: np.ndarray, ground_theta=None) -> np.ndarray:
     """The pose (3 x 4 [R | p], world) the rigid model must give a limb so that the real
     limb reaches X_desired while the real base sole is the model's tilted by `theta`
-    about `pivot` (the base sole's anchor): X_desired rotated by -theta about pivot."""
+    about `pivot` (the base sole's anchor): X_desired rotated by -theta about pivot.
+
+    With `ground_theta` [rad] (the ground's own tilt under the base sole, a rotation
+    vector in world) the real limb reaches X_desired carried onto that ground, turned
+    by ground_theta about the pivot: the model's target is then X_desired rotated by
+    R(theta)^T R(ground_theta) about pivot, and only the base sole's tilt relative to
+    the ground moves it (a plane slope the robot stands on moves it not at all)."""
     R_back = rotation_from_vector(theta).T
+    if ground_theta is not None:
+        R_back = R_back @ rotation_from_vector(ground_theta)
     X = np.empty((3, 4))
     X[:, :3] = R_back @ X_desired[:, :3]
     X[:, 3] = pivot + R_back @ (X_desired[:, 3] - pivot)

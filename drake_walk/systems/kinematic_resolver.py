@@ -22,7 +22,14 @@ from drake_walk.kinematics.com_jacobian import contiguous_index
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.kinematics.rotations import rotation_error_fast
-from drake_walk.kinematics.sole_tilt import held_tilt, target_for_tilted_base
+from drake_walk.kinematics.sole_tilt import (
+    SOLE_TILT_REFERENCES,
+    held_tilt,
+    relative_tilt,
+    rotation_from_vector,
+    target_for_tilted_base,
+    vector_from_rotation,
+)
 from drake_walk.kinematics.task_feedback import anchor_floating_base, feedback_twist
 
 
@@ -45,7 +52,12 @@ class KinematicResolver(LeafSystem):
     rotated back about the anchor by the tilt (`kinematics.sole_tilt`), so the real
     swing foot lands where and when planned although the loaded sole rolls on the
     compliant ground; in double support the tilt held from touchdown shrinks with the
-    base sole's planned load (`held_tilt`).
+    base sole's planned load (`held_tilt`). `sole_tilt_reference` says what the tilt is
+    taken against: "anchor", the planned flat sole (flat ground: the whole tilt is the
+    contact's roll, the swing foot lands flat in world); "liftoff", the base sole's
+    tilt measured on its first tick of single support, taken as the ground's own tilt
+    under it (an unknown slope: the swing target is carried onto the slope, and only
+    the roll the loaded sole takes on during the step beyond it is allowed for).
 
     With `foot_force_gain` > 0 the soles' height difference is fed back from the
     measured normal forces (`foot_normal_forces`) to the planned load share
@@ -84,7 +96,8 @@ class KinematicResolver(LeafSystem):
                  gains: ResolverGains | None = None, actuated_v_indices=None,
                  hand_task_arm: int | None = None, sole_sink: float = 0.0,
                  sole_tilt: bool = False, foot_force_gain: float = 0.0,
-                 foot_force_time_constant: float = 0.1):
+                 foot_force_time_constant: float = 0.1,
+                 sole_tilt_reference: str = "anchor"):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
@@ -94,8 +107,12 @@ class KinematicResolver(LeafSystem):
         end-point motion, and its arm_positions/velocities_desired become the
         null-space pull of a redundant arm (the foot gains feed the hand's error
         back). `sole_sink` [m], `sole_tilt`, `foot_force_gain` [m/(N s)] and
-        `foot_force_time_constant` [s]: class docstring."""
+        `foot_force_time_constant` [s], `sole_tilt_reference`: class docstring."""
         super().__init__()
+        if sole_tilt_reference not in SOLE_TILT_REFERENCES:
+            raise ValueError(f"sole_tilt_reference = {sole_tilt_reference!r}: one of "
+                             f"{SOLE_TILT_REFERENCES}")
+        self._tilt_from_liftoff = sole_tilt_reference == "liftoff"
         self._sole_sink = float(sole_sink)
         self._sole_tilt = bool(sole_tilt)
         self._force_gain = float(foot_force_gain)
@@ -148,6 +165,9 @@ class KinematicResolver(LeafSystem):
         if self._sole_tilt:
             # (tilt at touchdown [rad] (3), the base's planned share then; 0: not yet)
             self._held_tilt_index = self.DeclareDiscreteState(4)
+            # (the ground's tilt under the base sole [rad] (3), 1 once sampled in this
+            # single support)
+            self._ground_tilt_index = self.DeclareDiscreteState(4)
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
 
         self._com_port = self.DeclareVectorInputPort("com_velocity_command", 2)
@@ -252,9 +272,10 @@ class KinematicResolver(LeafSystem):
             X_desired = X_desired.copy()
             X_desired[2, 3] -= sinks[other]
         if self._sole_tilt:
-            X_desired = target_for_tilted_base(
-                X_desired, self._base_tilt(context, support, base, share_left,
-                                           discrete_state), anchor.translation())
+            tilt, ground_tilt = self._base_tilt(context, support, base, share_left,
+                                                base_changed, discrete_state)
+            X_desired = target_for_tilted_base(X_desired, tilt, anchor.translation(),
+                                               ground_tilt)
         V_desired = self._sole_velocity_ports[other].Eval(context)  # (omega; v)
         swing_velocity = feedback_twist(
             self._swing_velocity, V_desired[3:], V_desired[:3], X_desired[:, 3],
@@ -316,20 +337,37 @@ class KinematicResolver(LeafSystem):
         return sink_left, sink_right
 
     def _base_tilt(self, context, support: int, base: int, share_left: float,
-                   discrete_state) -> np.ndarray:
-        """The base sole's tilt [rad] the other sole's target allows for: measured in
-        single support; in double support held from touchdown, shrinking with the base
-        sole's planned share (`held_tilt`)."""
+                   base_changed: bool, discrete_state):
+        """(the base sole's tilt [rad] the other sole's target allows for, the
+        ground's tilt under it or None): the tilt is measured in single support; in
+        double support it is held from touchdown, its part beyond the ground's
+        shrinking with the base sole's planned share (`held_tilt`). The ground's tilt
+        (with sole_tilt_reference "liftoff") is the measured tilt on the first tick of
+        single support on which the estimator already measures the new base sole (the
+        tick after the base changed)."""
+        ground = None
+        if self._tilt_from_liftoff:
+            ground_state = context.get_discrete_state(self._ground_tilt_index).value()
+            ground = ground_state[:3]
         if support != SupportPhase.DOUBLE:
             tilt = self._tilt_port.Eval(context)
             discrete_state.set_value(self._held_tilt_index, [*tilt, 0.0])
-            return tilt
+            if ground is not None and ground_state[3] == 0.0 and not base_changed:
+                ground = tilt.copy()
+                discrete_state.set_value(self._ground_tilt_index, [*ground, 1.0])
+            return tilt, ground
         held = context.get_discrete_state(self._held_tilt_index).value()
         base_share = share_left if base == 0 else 1.0 - share_left
         if held[3] == 0.0:  # the first tick of this double support
             held = np.r_[held[:3], max(base_share, 1e-3)]
             discrete_state.set_value(self._held_tilt_index, held)
-        return held_tilt(held[:3], base_share, held[3])
+            if ground is not None:  # sampled again in the next single support
+                discrete_state.set_value(self._ground_tilt_index, [*ground, 0.0])
+        if ground is None:
+            return held_tilt(held[:3], base_share, held[3]), None
+        beyond = held_tilt(relative_tilt(held[:3], ground), base_share, held[3])
+        return vector_from_rotation(
+            rotation_from_vector(beyond) @ rotation_from_vector(ground)), ground
 
     def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
         """The anchor state as a RigidTransform, rebuilt only when it changes."""
