@@ -25,6 +25,7 @@ from drake_walk.errors import InputError
 from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE
 from drake_walk.gait.parameters import GaitParameters, natural_frequency
 from drake_walk.kinematics.resolver_gains import ResolverGains
+from drake_walk.kinematics.sole_tilt import SOLE_TILT_REFERENCES
 from drake_walk.limits import MAX_STEPS
 from drake_walk.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.robots import (
@@ -301,6 +302,71 @@ class RobotConfig:
     # tilt on the compliant ground: the CoM estimate and the swing foot's target allow
     # for it (drake_walk.kinematics.sole_tilt), so the swing foot lands when planned.
     sole_tilt_compensation: bool = False
+    # What the stance sole's measured tilt is taken against when the swing target
+    # allows for it (with sole_tilt_compensation): "anchor", the planned flat sole (the
+    # whole tilt is the compliant contact's roll; the swing foot lands flat in world);
+    # "liftoff", the sole's tilt at the start of its single support, taken as the
+    # ground's own tilt (an unknown slope: the swing foot lands on the slope, and only
+    # the roll the loaded sole takes on during the step is allowed for).
+    sole_tilt_reference: str = "anchor"
+    # Anchor the CoM estimate at the stance sole tilted as the IMU measures it (gravity
+    # in the body frame through the joint encoders; drake_walk.systems.ComEstimator),
+    # not flat at its planned pose: a robot standing on a slope leans with it, and an
+    # estimate anchored flat misses the CoM by the slope times the CoM height (2.4 cm
+    # at 2 degrees), which the controller turns into a downhill CoM offset until the
+    # ZMP reaches the sole's edge. sole_tilt_compensation implies it.
+    com_estimate_sole_tilt: bool = True
+    # The time constant [s] of the low-pass filter on that tilt (ComEstimator): a
+    # slope is constant, while a narrow sole's roll on the compliant ground changes
+    # sign every step and, fed back unfiltered, grows (G1 falls on flat ground). With
+    # sole_tilt_compensation and sole_tilt_reference "anchor" the estimate keeps the
+    # unfiltered tilt, as that compensation was measured with (README).
+    com_estimate_tilt_time_constant: float = 5.0
+    # Below this filtered tilt [degrees] the estimate leaves the tilt out, and from
+    # twice it takes it in full (ComEstimator's min_tilt): on flat ground a loaded
+    # sole's filtered tilt stays within 0.01-0.12 degrees on the bundled robots (the
+    # compliant contact's), and flat walks stay as they were without the IMU. Not
+    # used where the tilt is unfiltered (above).
+    com_estimate_min_tilt_degrees: float = 0.25
+    # Take the measured ZMP on the horizontal plane through the soles' contact (the
+    # normal-force-weighted height of the contact points) rather than on z = 0
+    # (drake_walk.systems.ZmpEstimator): on a slope the soles are above or below z = 0,
+    # and the ZMP on z = 0 is off by that height times F_xy / F_z.
+    zmp_on_contact_surface: bool = True
+
+    def validate(self) -> None:
+        if self.sole_tilt_reference not in SOLE_TILT_REFERENCES:
+            raise InputError(
+                f"robot.sole_tilt_reference = {self.sole_tilt_reference!r}: must be one "
+                f"of {', '.join(SOLE_TILT_REFERENCES)}")
+        value = self.com_estimate_tilt_time_constant
+        if not (math.isfinite(value) and 0.0 <= value <= 100.0):
+            raise InputError(f"robot.com_estimate_tilt_time_constant = {value!r}: must "
+                             f"be in [0, 100] s (0: unfiltered)")
+        value = self.com_estimate_min_tilt_degrees
+        if not (math.isfinite(value) and 0.0 <= value <= 10.0):
+            raise InputError(f"robot.com_estimate_min_tilt_degrees = {value!r}: must "
+                             f"be in [0, 10] degrees")
+
+    @property
+    def estimates_sole_tilt(self) -> bool:
+        """Whether the CoM estimate reads the stance sole's tilt from the IMU."""
+        return self.com_estimate_sole_tilt or self.sole_tilt_compensation
+
+    @property
+    def com_estimate_min_tilt(self) -> float:
+        """The ComEstimator's min_tilt [rad]: 0 (none) with sole_tilt_compensation."""
+        if self.sole_tilt_compensation and self.sole_tilt_reference == "anchor":
+            return 0.0
+        return math.radians(self.com_estimate_min_tilt_degrees)
+
+    @property
+    def com_estimate_tilt_filter_time_constant(self) -> float:
+        """The ComEstimator's tilt_time_constant [s]: 0 (unfiltered) with
+        sole_tilt_compensation."""
+        if self.sole_tilt_compensation and self.sole_tilt_reference == "anchor":
+            return 0.0
+        return self.com_estimate_tilt_time_constant
 
 
 def _default_plant_config() -> MultibodyPlantConfig:
@@ -350,6 +416,7 @@ class Scenario:
         self.walk.validate()
         self.planner.validate()
         robot = self.robot_description()
+        self.robot.validate()
         if self.robot.servos is not None:
             self.robot.servos.validate("robot.servos", legs_must_hold=False)
         self.resolver.validate()

@@ -10,14 +10,21 @@ import pytest
 from humanoid_model import make_humanoid_plant, nominal_posture
 from numpy.testing import assert_allclose
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.analysis import Simulator
 
 from drake_walk.apps.dance import build_dance_diagram
 from drake_walk.gait.parameters import GRAVITY
 from drake_walk.scenario import Scenario
+from drake_walk.kinematics.sole_tilt import rotation_from_vector
 from drake_walk.systems.com_estimator import ComEstimator
-from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE, zmp_on_ground
+from drake_walk.systems.fast_com_estimator import FastComEstimator
+from drake_walk.systems.zmp_estimator import (
+    MIN_NORMAL_FORCE,
+    contact_height,
+    zmp_on_ground,
+    zmp_on_plane,
+)
 
 MASS = 67.68  # [kg], the paper's robot and ours
 
@@ -53,6 +60,28 @@ def test_tangential_force_above_the_ground_moves_the_zmp():
     # point on z = 0 with the same moment is x - h f_x / f_z.
     zmp, _ = zmp_on_ground(np.array([[0.2, 0.0, 0.1]]), np.array([[50.0, 0.0, 500.0]]))
     assert_allclose(zmp, [0.2 - 0.1 * 50.0 / 500.0, 0.0], atol=1e-15)
+
+
+def test_on_the_contact_surface_a_tangential_force_there_does_not_move_the_zmp():
+    # The sole on a slope, 5 mm up: its points' height is the plane's, and the ZMP on
+    # that plane is the center of pressure whatever the tangential force; on z = 0 it
+    # moves by h f_x / f_z.
+    points = np.array([[0.2, 0.05, 0.005], [0.3, -0.05, 0.005]])
+    normal = np.array([[0.0, 0.0, 300.0], [0.0, 0.0, 100.0]])
+    sheared = normal + np.array([[40.0, -20.0, 0.0], [10.0, 30.0, 0.0]])
+    height = contact_height(points, sheared)
+    assert height == pytest.approx(0.005, abs=1e-15)
+    cop = np.array([0.225, 0.025])
+    assert_allclose(zmp_on_plane(points, sheared, height)[0], cop, atol=1e-15)
+    assert_allclose(zmp_on_ground(points, sheared)[0],
+                    cop - 0.005 * np.array([50.0, 10.0]) / 400.0, atol=1e-15)
+    # A tilted surface: the points at their own heights, the force weighting them.
+    tilted = np.array([[0.0, 0.1, 0.004], [0.0, -0.1, -0.004]])
+    assert contact_height(tilted, normal) == pytest.approx(0.002, abs=1e-15)
+    assert_allclose(zmp_on_plane(points, normal, 0.0)[0], zmp_on_ground(points, normal)[0],
+                    atol=0)
+    zmp, fz = zmp_on_plane(points, 0.01 * normal, height)  # below the minimum: NaN
+    assert np.all(np.isnan(zmp)) and fz == pytest.approx(4.0)
 
 
 def test_below_the_minimum_force_the_zmp_is_nan():
@@ -103,6 +132,108 @@ def test_com_estimator_is_anchored_at_the_base_sole(model):
         context, AbstractValue.Make(X_new @ soles[1]))
     assert_allclose(estimator.GetOutputPort("com_measured").Eval(context),
                     X_new @ np.array([0.0, 0.0, 0.687]), atol=1e-6)
+
+
+def _on_a_slope(humanoid, q0, slope):
+    """The humanoid's nominal posture turned by `slope` (rotation vector [rad]) about its
+    right sole, as it stands on a plane slope with stiff joints: (state, the right
+    sole's planned flat pose, the true CoM)."""
+    plant = humanoid.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q0)
+    anchor = humanoid.sole_frames()[1].CalcPoseInWorld(context)
+    R = RotationMatrix(rotation_from_vector(slope))
+    p = anchor.translation()
+    body = humanoid.body_center()
+    plant.SetFreeBodyPose(context, body, RigidTransform(R, p - R.matrix() @ p)
+                          @ plant.EvalBodyPoseInWorld(context, body))
+    state = np.concatenate([plant.GetPositions(context), np.zeros(plant.num_velocities())])
+    return state, anchor, plant.CalcCenterOfMassPositionInWorld(context)
+
+
+@pytest.mark.parametrize("estimator_class", [ComEstimator, FastComEstimator])
+def test_com_estimator_sees_a_side_slope_through_the_imu(estimator_class, model):
+    """3 degrees about x under the base sole: anchored flat, the estimate misses the CoM
+    by about c_z sin(3 deg) = 3.6 cm; with the IMU's tilt it is the true CoM, and the
+    filtered tilt starts at the first measurement, then moves a = 1 - exp(-h / T) of the
+    way to each new one."""
+    humanoid, q0 = model
+    plant = humanoid.plant
+    slope = np.radians([3.0, 0.0, 0.0])
+    state, anchor, true_com = _on_a_slope(humanoid, q0, slope)
+    period, time_constant = 0.005, 5.0
+
+    def fixed(system, state):
+        context = system.CreateDefaultContext()
+        system.GetInputPort("plant_state").FixValue(context, state)
+        system.GetInputPort("base_limb").FixValue(context, [1.0])
+        system.GetInputPort("base_sole_pose").FixValue(context, AbstractValue.Make(anchor))
+        return context
+
+    flat = estimator_class(humanoid, plant.num_positions(), plant.num_velocities())
+    miss = flat.GetOutputPort("com_measured").Eval(fixed(flat, state)) - true_com
+    assert abs(miss[1]) == pytest.approx(0.687 * np.sin(slope[0]), rel=0.05)
+
+    estimator = estimator_class(humanoid, plant.num_positions(), plant.num_velocities(),
+                                sole_tilt=True, tilt_time_constant=time_constant,
+                                period=period)
+    context = fixed(estimator, state)
+    com = estimator.GetOutputPort("com_measured")
+    assert_allclose(com.Eval(context), true_com, atol=1e-9)  # not yet filtered
+    context.SetDiscreteState(estimator.EvalUniquePeriodicDiscreteUpdate(context).value())
+    assert_allclose(context.get_discrete_state().get_vector().value(),
+                    [*slope, 1.0], atol=1e-12)  # started at the measured tilt
+    assert_allclose(com.Eval(context), true_com, atol=1e-9)
+    assert_allclose(estimator.GetOutputPort("base_sole_tilt").Eval(context), slope,
+                    atol=1e-12)
+    # The robot level again: the unfiltered tilt output follows at once, the estimate's
+    # tilt by a = 1 - exp(-h / T) a tick.
+    level = np.concatenate([q0, np.zeros(plant.num_velocities())])
+    estimator.GetInputPort("plant_state").FixValue(context, level)
+    assert_allclose(estimator.GetOutputPort("base_sole_tilt").Eval(context), np.zeros(3),
+                    atol=1e-12)
+    context.SetDiscreteState(estimator.EvalUniquePeriodicDiscreteUpdate(context).value())
+    a = 1.0 - np.exp(-period / time_constant)
+    assert_allclose(context.get_discrete_state().get_vector().value()[:3],
+                    (1.0 - a) * slope, atol=1e-12)
+
+
+@pytest.mark.parametrize("estimator_class", [ComEstimator, FastComEstimator])
+def test_com_estimator_leaves_a_tilt_below_min_tilt_to_the_encoders(estimator_class,
+                                                                   model):
+    """min_tilt d: a tilt below d (a compliant contact's) is left out, one from 2 d is
+    taken in full, between they are blended linearly (1.5 d: half)."""
+    humanoid, q0 = model
+    plant = humanoid.plant
+    d = np.radians(0.25)
+    estimates = {}
+    for degrees in (0.1, 0.375, 1.0):
+        slope = np.radians([degrees, 0.0, 0.0])
+        state, anchor, true_com = _on_a_slope(humanoid, q0, slope)
+        for min_tilt in (0.0, d):
+            estimator = estimator_class(humanoid, plant.num_positions(),
+                                        plant.num_velocities(), sole_tilt=True,
+                                        min_tilt=min_tilt)
+            context = estimator.CreateDefaultContext()
+            estimator.GetInputPort("plant_state").FixValue(context, state)
+            estimator.GetInputPort("base_limb").FixValue(context, [1.0])
+            estimator.GetInputPort("base_sole_pose").FixValue(
+                context, AbstractValue.Make(anchor))
+            estimates[degrees, min_tilt] = estimator.GetOutputPort(
+                "com_measured").Eval(context)
+        flat = ComEstimator(humanoid, plant.num_positions(), plant.num_velocities())
+        context = flat.CreateDefaultContext()
+        flat.GetInputPort("plant_state").FixValue(context, state)
+        flat.GetInputPort("base_limb").FixValue(context, [1.0])
+        flat.GetInputPort("base_sole_pose").FixValue(context, AbstractValue.Make(anchor))
+        estimates[degrees, "flat"] = flat.GetOutputPort("com_measured").Eval(context)
+        assert_allclose(estimates[degrees, 0.0], true_com, atol=1e-9)
+    assert_allclose(estimates[0.1, d], estimates[0.1, "flat"], atol=1e-12)
+    assert_allclose(estimates[1.0, d], estimates[1.0, 0.0], atol=1e-12)
+    # Half the tilt: the midpoint of the two estimates to first order in the angle (the
+    # second, c_z theta^2 / 8 with theta = 6.5 mrad, is 4e-6 m, in height).
+    assert_allclose(estimates[0.375, d],
+                    0.5 * (estimates[0.375, 0.0] + estimates[0.375, "flat"]), atol=1e-5)
 
 
 # ----- both estimators while standing (closed loop) ---------------------------------

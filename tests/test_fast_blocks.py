@@ -11,7 +11,7 @@ evaluates the reference system on the same values in a context of its own:
   the ticks the bound is checked over the whole plan by `test_com_plan_between_ticks`;
 - walking_controller, zmp_desired_filter: round-off (1e-12 m/s, m);
 - zmp_estimator: round-off (1e-12 m, 1e-9 N), the same NaNs;
-- com_estimator: round-off (1e-12 m).
+- com_estimator: round-off (1e-12 m, 1e-12 rad), on the fast one's filtered tilt.
 
 The short walk runs in CI; the whole default walk (10 steps) is slow.
 """
@@ -84,9 +84,14 @@ class _Referee:
                 gains.k_p, gains.k_c, natural_frequency(scenario.gait.com_height)),
             zmp_desired_filter=ZmpFilter(gains.zmp_filter_time_constant, self.period,
                                          walk.footsteps.initial_midpoint()[:2]),
-            zmp_estimator=ZmpEstimator(plant, walk.robot.foot_body_names()),
-            com_estimator=ComEstimator(model, plant.num_positions(),
-                                       plant.num_velocities()),
+            zmp_estimator=ZmpEstimator(
+                plant, walk.robot.foot_body_names(),
+                on_contact_surface=scenario.robot.zmp_on_contact_surface),
+            com_estimator=ComEstimator(
+                model, plant.num_positions(), plant.num_velocities(),
+                sole_tilt=scenario.robot.estimates_sole_tilt,
+                tilt_time_constant=scenario.robot.com_estimate_tilt_filter_time_constant,
+                period=self.period, min_tilt=scenario.robot.com_estimate_min_tilt),
         )
         self.contexts = {name: system.CreateDefaultContext()
                          for name, system in self.reference.items()}
@@ -140,6 +145,13 @@ class _Referee:
         for name in ("zmp_planner", "com_planner"):
             self._compare(name, self._fast_outputs(root, name),
                           self._reference_outputs(name, time=t))
+        # The CoM estimator's filtered tilt: the reference reads the fast one's state
+        # (the update is one implementation, inherited), then both outputs are compared.
+        name = "com_estimator"
+        fast = self.fast[name]
+        if fast.num_discrete_state_groups() > 0:
+            self.contexts[name].SetDiscreteState(
+                fast.GetMyContextFromRoot(root).get_discrete_state().Clone())
         for name in ("walking_controller", "zmp_estimator", "com_estimator"):
             self._compare(name, self._fast_outputs(root, name),
                           self._reference_outputs(name, time=t,
@@ -182,7 +194,7 @@ TOLERANCES = {
     "zmp_estimator.zmp_measured": 1e-12, "zmp_estimator.zmp_valid": 0.0,
     "zmp_estimator.left_cop": 1e-12, "zmp_estimator.right_cop": 1e-12,
     "zmp_estimator.foot_normal_forces": 1e-9,
-    "com_estimator.com_measured": 1e-12,
+    "com_estimator.com_measured": 1e-12, "com_estimator.base_sole_tilt": 1e-12,
 }
 
 

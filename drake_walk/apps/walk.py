@@ -139,19 +139,24 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         sole_sink=measure_sole_sink(scenario) if scenario.robot.sole_sink_compensation
         else 0.0, sole_tilt=scenario.robot.sole_tilt_compensation,
         foot_force_gain=gains.foot_force_difference_gain,
-        foot_force_time_constant=gains.foot_force_difference_time_constant))
+        foot_force_time_constant=gains.foot_force_difference_time_constant,
+        sole_tilt_reference=scenario.robot.sole_tilt_reference))
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
     com_estimator = builder.AddNamedSystem("com_estimator", blocks.com_estimator(
         model, plant.num_positions(), plant.num_velocities(),
-        sole_tilt=scenario.robot.sole_tilt_compensation))
+        sole_tilt=scenario.robot.estimates_sole_tilt,
+        tilt_time_constant=scenario.robot.com_estimate_tilt_filter_time_constant,
+        min_tilt=scenario.robot.com_estimate_min_tilt))
     feet = sim.robot.foot_body_names()
     sensors = scenario.sensors
+    on_surface = scenario.robot.zmp_on_contact_surface
     zmp_estimator = builder.AddNamedSystem("zmp_estimator", blocks.zmp_estimator(
-        plant, feet) if sensors.contact_force_noise == 0 else
+        plant, feet, on_surface) if sensors.contact_force_noise == 0 else
         perturbations.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
-                                          scenario.control_period, sensors.seed))
+                                          scenario.control_period, sensors.seed,
+                                          on_surface))
     for port, source in (("base_sole_tilt", com_estimator),
                          ("foot_normal_forces", zmp_estimator)):
         if resolver.HasInputPort(port):

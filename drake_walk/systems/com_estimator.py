@@ -4,8 +4,12 @@ The paper's robot knows its joint angles, not its floating-base pose (Sec. V, Fi
 the CoM comes from forward kinematics of the measured joints, with the floating base
 placed so the base (support) sole sits where it was planted. With `sole_tilt` the
 robot's IMU (the body orientation against gravity) also tells how the base sole is
-tilted on compliant ground, and the anchor is tilted with it (issue 14).
+tilted (a compliant contact's roll, a slope the robot stands on), and the anchor is
+tilted with it; low-pass filtered, the tilt the estimate uses follows a slope and
+leaves out the step-by-step roll of a narrow sole.
 """
+
+import math
 
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
@@ -28,6 +32,21 @@ class ComEstimator(LeafSystem):
     the direction of gravity in the body frame is read from the base (what an IMU
     holds without drift): not its position, not its yaw.
 
+    With `tilt_time_constant` T > 0 [s] the estimate uses the measured tilt low-pass
+    filtered, theta_f[k+1] = theta_f[k] + a (theta[k] - theta_f[k]),
+    a = 1 - exp(-period / T), updated every `period` [s] and started at the first
+    measured tilt: a slope (constant) is seen in full after a few T, while the roll of
+    a narrow sole on the compliant ground, which changes sign every step, is mostly
+    filtered out (fed back unfiltered, G1's 5 cm sole rolls further every step and it
+    falls on flat ground). The `base_sole_tilt` output stays the unfiltered tilt.
+
+    With `min_tilt` d > 0 [rad] the estimate's tilt theta_e is scaled by
+    w = clip(|theta_e| / d - 1, 0, 1): none below d, in full from 2 d. Below d the
+    tilt is what a loaded sole pitches and rolls on average on the compliant ground
+    (its filtered tilt stays within 0.01-0.12 degrees on the bundled robots' flat
+    walks), which the estimate leaves to the encoders, as without the IMU; a slope of a
+    degree or more is seen in full.
+
     .. pydrake_system::
 
         name: ComEstimator
@@ -38,12 +57,16 @@ class ComEstimator(LeafSystem):
         output_ports:
         - com_measured     # [m], (x, y, z) in world
         - base_sole_tilt   # (with sole_tilt) [rad], rotation vector in world
+
+    State (with sole_tilt and T > 0): theta_f [rad] (3) and a flag, 1 once started.
     """
 
     def __init__(self, robot, plant_num_positions: int, plant_num_velocities: int,
-                 sole_tilt: bool = False):
+                 sole_tilt: bool = False, tilt_time_constant: float = 0.0,
+                 period: float = 0.005, min_tilt: float = 0.0):
         """`robot` lives in a kinematic plant of its own with the simulated plant's q
-        layout. `sole_tilt`: see the class docstring."""
+        layout. `sole_tilt`, `tilt_time_constant` [s], `period` [s], `min_tilt` [rad]:
+        see the class docstring."""
         super().__init__()
         self._plant = robot.plant
         self._context = self._plant.CreateDefaultContext()
@@ -58,6 +81,12 @@ class ComEstimator(LeafSystem):
         self._nq = plant_num_positions
         self._sole_tilt = sole_tilt
         self.DeclareVectorOutputPort("com_measured", 3, self._calc_com)
+        self._min_tilt = float(min_tilt)
+        self._filtered = sole_tilt and tilt_time_constant > 0
+        if self._filtered:
+            self._filter_gain = 1.0 - math.exp(-period / tilt_time_constant)
+            self._tilt_index = self.DeclareDiscreteState(4)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update_tilt)
         if sole_tilt:
             self.DeclareVectorOutputPort("base_sole_tilt", 3, self._calc_tilt)
 
@@ -73,9 +102,23 @@ class ComEstimator(LeafSystem):
         if not self._sole_tilt:
             return anchor
         R = anchor.rotation().matrix()
-        tilt = tilt_vector(R, self._up_in_sole(base, R_WS))
+        filtered = (context.get_discrete_state(self._tilt_index).value()
+                    if self._filtered else None)
+        if filtered is not None and filtered[3] > 0.0:
+            tilt = filtered[:3]
+        else:
+            tilt = self._measured_tilt(context, base, R_WS)
+        if self._min_tilt > 0.0:
+            tilt = tilt * min(max(math.sqrt(float(tilt @ tilt)) / self._min_tilt - 1.0,
+                                  0.0), 1.0)
         return RigidTransform(RotationMatrix(rotation_from_vector(tilt) @ R),
                               anchor.translation())
+
+    def _measured_tilt(self, context, base: int, R_WS=None):
+        """The base sole's tilt [rad] against its anchor as the IMU and the encoders
+        measure it (model at the measured q; R_WS as in _anchor)."""
+        return tilt_vector(self._anchor_port.Eval(context).rotation().matrix(),
+                           self._up_in_sole(base, R_WS))
 
     def _up_in_sole(self, base: int, R_WS=None):
         """The world's up in the base sole's frame (model at the measured q): the IMU's
@@ -94,7 +137,12 @@ class ComEstimator(LeafSystem):
         plant.SetFreeBodyPose(self._context, self._body_center, anchor @ X_PS.inverse())
         output.SetFromVector(plant.CalcCenterOfMassPositionInWorld(self._context))
 
+    def _update_tilt(self, context, discrete_state):
+        tilt = self._measured_tilt(context, self._set_measured(context))
+        filtered = context.get_discrete_state(self._tilt_index).value()
+        if filtered[3] > 0.0:
+            tilt = filtered[:3] + self._filter_gain * (tilt - filtered[:3])
+        discrete_state.set_value(self._tilt_index, [*tilt, 1.0])
+
     def _calc_tilt(self, context, output):
-        base = self._set_measured(context)
-        output.SetFromVector(tilt_vector(
-            self._anchor_port.Eval(context).rotation().matrix(), self._up_in_sole(base)))
+        output.SetFromVector(self._measured_tilt(context, self._set_measured(context)))

@@ -66,10 +66,16 @@ class WalkBlocks:
             return make_fast_zmp_filter(time_constant, period, initial_zmp, name)
         return ZmpFilter(time_constant, period, initial_zmp)
 
-    def zmp_estimator(self, plant, sole_body_names):
-        return (FastZmpEstimator if self.fast else ZmpEstimator)(plant, sole_body_names)
+    def zmp_estimator(self, plant, sole_body_names, on_contact_surface: bool = False):
+        return (FastZmpEstimator if self.fast else ZmpEstimator)(
+            plant, sole_body_names, on_contact_surface=on_contact_surface)
 
     def com_estimator(self, robot, plant_num_positions: int, plant_num_velocities: int,
-                      sole_tilt: bool = False):
+                      sole_tilt: bool = False, tilt_time_constant: float = 0.0,
+                      min_tilt: float = 0.0):
+        """`tilt_time_constant` [s], `min_tilt` [rad]: ComEstimator's, the filter
+        updated every control period."""
         return (FastComEstimator if self.fast else ComEstimator)(
-            robot, plant_num_positions, plant_num_velocities, sole_tilt=sole_tilt)
+            robot, plant_num_positions, plant_num_velocities, sole_tilt=sole_tilt,
+            tilt_time_constant=tilt_time_constant, period=self.control_period,
+            min_tilt=min_tilt)
