@@ -354,19 +354,24 @@ class RobotConfig:
         return self.com_estimate_sole_tilt or self.sole_tilt_compensation
 
     @property
+    def _estimate_tilt_unfiltered(self) -> bool:
+        """The tilt compensation as it was measured on flat ground: the estimate with
+        the unfiltered tilt."""
+        return self.sole_tilt_compensation and self.sole_tilt_reference == "anchor"
+
+    @property
     def com_estimate_min_tilt(self) -> float:
-        """The ComEstimator's min_tilt [rad]: 0 (none) with sole_tilt_compensation."""
-        if self.sole_tilt_compensation and self.sole_tilt_reference == "anchor":
-            return 0.0
-        return math.radians(self.com_estimate_min_tilt_degrees)
+        """The ComEstimator's min_tilt [rad]: 0 (none) with sole_tilt_compensation on
+        the "anchor" reference."""
+        return (0.0 if self._estimate_tilt_unfiltered
+                else math.radians(self.com_estimate_min_tilt_degrees))
 
     @property
     def com_estimate_tilt_filter_time_constant(self) -> float:
         """The ComEstimator's tilt_time_constant [s]: 0 (unfiltered) with
-        sole_tilt_compensation."""
-        if self.sole_tilt_compensation and self.sole_tilt_reference == "anchor":
-            return 0.0
-        return self.com_estimate_tilt_time_constant
+        sole_tilt_compensation on the "anchor" reference."""
+        return (0.0 if self._estimate_tilt_unfiltered
+                else self.com_estimate_tilt_time_constant)
 
 
 def _default_plant_config() -> MultibodyPlantConfig:

@@ -24,12 +24,12 @@ from drake_walk.control.foot_force_difference import (
 )
 from drake_walk.errors import InputError
 from drake_walk.kinematics.sole_tilt import (
+    composed_tilt,
     held_tilt,
     relative_tilt,
     rotation_from_vector,
     target_for_tilted_base,
     tilt_vector,
-    vector_from_rotation,
 )
 from drake_walk.paths import scenarios_dir
 from drake_walk.robots import bundled_robots
@@ -201,7 +201,7 @@ def test_from_liftoff_the_swing_target_allows_only_for_the_tilt_beyond_the_groun
     soles = run(support=2, zmp=right, tilt=slope)  # the ground sampled on tick one
     assert_allclose(soles[0].translation(), planned[0].translation(), atol=1e-6)
     # The loaded sole rolls TILT further on the slope.
-    tilt = vector_from_rotation(rotation_from_vector(TILT) @ rotation_from_vector(slope))
+    tilt = composed_tilt(TILT, slope)
     soles = run(support=2, zmp=right, tilt=tilt)
     expected = target_for_tilted_base(planned[0].GetAsMatrix34(), tilt, pivot, slope)
     assert_allclose(soles[0].translation(), expected[:, 3], atol=1e-6)
@@ -215,19 +215,20 @@ def test_from_liftoff_the_swing_target_allows_only_for_the_tilt_beyond_the_groun
     # slope shrinks to a third, the slope stays.
     run(support=0, zmp=right + 0.25 * (left - right), tilt=-TILT)
     soles = run(support=0, zmp=right + 0.75 * (left - right), tilt=-TILT)
-    third = vector_from_rotation(rotation_from_vector(TILT / 3) @ rotation_from_vector(slope))
+    third = composed_tilt(TILT / 3, slope)
     expected = target_for_tilted_base(planned[0].GetAsMatrix34(), third, pivot, slope)
     assert_allclose(soles[0].translation(), expected[:, 3], atol=1e-6)
     with pytest.raises(ValueError, match="sole_tilt_reference"):
         resolver_rig(sole_tilt=True, sole_tilt_reference="ground")
 
 
-def test_rotation_vectors_and_relative_tilts_invert_each_other():
-    theta = np.array([0.3, -0.2, 0.5])
-    assert_allclose(vector_from_rotation(rotation_from_vector(theta)), theta, atol=1e-14)
-    assert_allclose(vector_from_rotation(np.eye(3)), np.zeros(3), atol=0)
+def test_composed_and_relative_tilts_invert_each_other():
+    theta, first = np.array([0.3, -0.2, 0.5]), np.array([0.05, 0.02, 0.0])
+    assert_allclose(relative_tilt(composed_tilt(theta, first), first), theta, atol=1e-14)
+    assert_allclose(composed_tilt(relative_tilt(theta, first), first), theta, atol=1e-14)
     assert_allclose(relative_tilt(theta, theta), np.zeros(3), atol=1e-14)
     assert_allclose(relative_tilt(TILT, np.zeros(3)), TILT, atol=1e-15)
+    assert_allclose(composed_tilt(TILT, np.zeros(3)), TILT, atol=1e-15)
 
 
 def test_the_force_feedback_raises_the_overloaded_sole():

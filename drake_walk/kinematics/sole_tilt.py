@@ -16,6 +16,8 @@ import math
 
 import numpy as np
 
+from drake_walk.kinematics.rotations import rotation_error
+
 # What a base sole's measured tilt is taken against when a swing target allows for it:
 # the planned flat sole, or the sole's own tilt at the start of its single support (the
 # ground's). See drake_walk.systems.KinematicResolver.
@@ -50,23 +52,18 @@ def rotation_from_vector(theta: np.ndarray) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
 
 
-def vector_from_rotation(R: np.ndarray) -> np.ndarray:
-    """The rotation vector [rad] (angle times axis) of the rotation matrix R: the
-    inverse of rotation_from_vector for angles below pi."""
-    R = np.asarray(R, dtype=float)
-    axis_sin = 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    sin_angle = float(np.linalg.norm(axis_sin))
-    cos_angle = 0.5 * (float(np.trace(R)) - 1.0)
-    if sin_angle < 1e-15:
-        return np.zeros(3)
-    return axis_sin * (math.atan2(sin_angle, cos_angle) / sin_angle)
-
-
 def relative_tilt(theta: np.ndarray, theta_reference: np.ndarray) -> np.ndarray:
     """The rotation vector [rad] of R(theta) R(theta_reference)^T: how far a sole
     tilted by `theta` is turned beyond a reference tilt (e.g. the ground's), in world."""
-    return vector_from_rotation(
-        rotation_from_vector(theta) @ rotation_from_vector(theta_reference).T)
+    return rotation_error(rotation_from_vector(theta),
+                          rotation_from_vector(theta_reference))
+
+
+def composed_tilt(theta: np.ndarray, theta_first: np.ndarray) -> np.ndarray:
+    """The rotation vector [rad] of R(theta) R(theta_first): the tilt theta beyond
+    theta_first (the inverse of relative_tilt)."""
+    R = rotation_from_vector(theta) @ rotation_from_vector(theta_first)
+    return rotation_error(R, np.eye(3))
 
 
 def target_for_tilted_base(X_desired: np.ndarray, theta: np.ndarray,

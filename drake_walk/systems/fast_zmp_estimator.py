@@ -1,13 +1,14 @@
 """A faster ZmpEstimator: the same ports and numbers, fewer calls per control tick.
 
 `ZmpEstimator` (the reference) gathers each foot's contact points and forces into numpy
-arrays and calls `zmp_on_ground` per foot and for both: about 150 us a tick, mostly
+arrays and calls `zmp_on_plane` per foot and for both: about 150 us a tick, mostly
 numpy's per-call overhead on 3-vectors. This one reads each contact once (its bodies,
 force and point, as Python floats), sums the foot's force and its moment about the
 world origin on the fly, and forms the same quotients p_x = -M_y / F_z,
 p_y = M_x / F_z (on the contact surface, at h = sum(f_z z) / F_z:
-p_x = (h F_x - M_y) / F_z, p_y = (M_x + h F_y) / F_z). The sums run in another order than numpy's dot products, so the
-results agree to round-off (tests/test_fast_blocks.py holds it to the reference).
+p_x = (h F_x - M_y) / F_z, p_y = (M_x + h F_y) / F_z). The sums run in another order
+than numpy's dot products, so the results agree to round-off (tests/test_fast_blocks.py
+holds it to the reference).
 """
 
 import math
@@ -33,7 +34,8 @@ def _zmp(force_z: float, moment_x: float, moment_y: float, force_x: float,
     if on_surface:
         height = height_moment / force_z
         if height != 0.0:
-            zmp = (zmp[0] + height * force_x / force_z, zmp[1] + height * force_y / force_z)
+            zmp = (zmp[0] + height * force_x / force_z,
+                   zmp[1] + height * force_y / force_z)
     return zmp, force_z
 
 

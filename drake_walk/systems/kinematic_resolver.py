@@ -24,11 +24,10 @@ from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.kinematics.rotations import rotation_error_fast
 from drake_walk.kinematics.sole_tilt import (
     SOLE_TILT_REFERENCES,
+    composed_tilt,
     held_tilt,
     relative_tilt,
-    rotation_from_vector,
     target_for_tilted_base,
-    vector_from_rotation,
 )
 from drake_walk.kinematics.task_feedback import anchor_floating_base, feedback_twist
 
@@ -366,8 +365,7 @@ class KinematicResolver(LeafSystem):
         if ground is None:
             return held_tilt(held[:3], base_share, held[3]), None
         beyond = held_tilt(relative_tilt(held[:3], ground), base_share, held[3])
-        return vector_from_rotation(
-            rotation_from_vector(beyond) @ rotation_from_vector(ground)), ground
+        return composed_tilt(beyond, ground), ground
 
     def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
         """The anchor state as a RigidTransform, rebuilt only when it changes."""
