@@ -22,7 +22,7 @@ from drake_walk.robots import (
 )
 from drake_walk.robots import ServoGains
 from drake_walk.config.perturbations import GroundConfig
-from drake_walk.plant.ground import add_ground
+from drake_walk.plant.ground import add_ground, stand_on_ground
 
 @dataclass
 class SimulatedRobot:
@@ -94,12 +94,16 @@ def add_simulated_robot(builder: DiagramBuilder, description: RobotDescription,
 
 
 def make_simulator(diagram, plant, initial_q: np.ndarray,
-                   simulator_config: SimulatorConfig) -> Simulator:
-    """A Simulator of `diagram` under `simulator_config`, the plant at
-    `initial_q` (at rest); not yet initialized (a caller may set up the context or a
-    monitor first)."""
+                   simulator_config: SimulatorConfig,
+                   ground: GroundConfig | None = None) -> Simulator:
+    """A Simulator of `diagram` under `simulator_config`, the plant at `initial_q` (at
+    rest; a posture with its soles on z = 0, turned onto a tilted `ground`,
+    `drake_walk.plant.ground.stand_on_ground`); not yet initialized (a caller may set
+    up the context or a monitor first)."""
     simulator = Simulator(diagram)
     ApplySimulatorConfig(simulator_config, simulator)
-    plant.SetPositions(plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()),
-                       initial_q)
+    context = plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+    plant.SetPositions(context, initial_q)
+    if ground is not None:
+        stand_on_ground(plant, context, ground)
     return simulator

@@ -85,7 +85,8 @@ class _StepSampler:
 def _sampled_run(diagram, plant, initial_q, duration: float, scenario: Scenario,
                  setup=None) -> PlantInputRecording:
     step = plant.time_step()
-    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator)
+    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator,
+                               scenario.ground)
     if setup is not None:
         setup(simulator.get_mutable_context())
     sampler = _StepSampler(plant, step)

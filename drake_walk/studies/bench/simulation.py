@@ -106,7 +106,7 @@ def build_stand_in(scenario: Scenario, reason: str) -> dict:
 
 
 def _simulator(diagram, plant, q0, scenario: Scenario) -> Simulator:
-    simulator = make_simulator(diagram, plant, q0, scenario.simulator)
+    simulator = make_simulator(diagram, plant, q0, scenario.simulator, scenario.ground)
     simulator.Initialize()
     return simulator
 
