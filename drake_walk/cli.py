@@ -317,8 +317,8 @@ def _make_parser() -> argparse.ArgumentParser:
 
 
 def _print_model_warnings() -> None:
-    """The models' held-back parser warnings, one line each, once the run is done (a
-    refused input gets its one line alone)."""
+    """The models' held-back parser warnings, one line each, once a run has succeeded
+    (a refused input or a failed run gets its one line alone)."""
     from drake_walk.robots.model_loading import parser_warning_summary
 
     for line in parser_warning_summary():
@@ -358,12 +358,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = _make_parser().parse_args(argv)
         command = args.command
-        if args.verbose:
-            from drake_walk.robots.model_loading import VERBOSE_ENV
-            os.environ[VERBOSE_ENV] = "1"  # campaign workers inherit it
         from drake_walk.runs.output_folder import signals_held
         with signals_held():  # a signal now would only reach pydrake's own init, which
             import pydrake.common  # noqa: F401  logs it as a CRITICAL error: it waits
+        from drake_walk.robots.model_loading import VERBOSE_ENV, parser_warning_summary
+        parser_warning_summary()  # what earlier calls in this process loaded is theirs
+        if args.verbose:
+            os.environ[VERBOSE_ENV] = "1"  # campaign workers inherit it
         try:
             if getattr(args, "out", None) == "":
                 raise InputError("--out '': the name is empty; name a folder "
@@ -384,7 +385,6 @@ def main(argv: list[str] | None = None) -> int:
             print(f"drake-walk {command}: error: {where}"
                   f"{_one_line(e.strerror or e or type(e).__name__)}", file=sys.stderr)
             return EXIT_USAGE
-        _print_model_warnings()
         if isinstance(metrics, dict):
             from drake_walk.analysis.verdict import run_failures
             failures = run_failures(metrics)
@@ -392,6 +392,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"drake-walk {command}: the run failed: {'; '.join(failures)}",
                       file=sys.stderr)
                 return EXIT_FAILED
+        _print_model_warnings()
         return 0
     except (KeyboardInterrupt, Exception):
         if isinstance(sys.exc_info()[1], KeyboardInterrupt) and not _received:

@@ -701,12 +701,15 @@ _WARNING_COUNTS: dict = {}
 
 
 def parser_warning_summary() -> list[str]:
-    """One line per model loaded so far whose parsing Drake warned about (held back
-    unless DRAKE_WALK_VERBOSE is set): what a command prints once its run is done."""
-    return [f"{PurePosixPath(model.split('://', 1)[-1]).name}: Drake's parser warned "
-            f"{count} time{'' if count == 1 else 's'} (--verbose shows "
-            f"{'it' if count == 1 else 'them'})"
-            for model, count in _WARNING_COUNTS.items()]
+    """One line per model loaded since the last call whose parsing Drake warned about
+    (held back unless DRAKE_WALK_VERBOSE is set), and forgets them: what a command
+    prints once its run is done."""
+    lines = [f"{PurePosixPath(model.split('://', 1)[-1]).name}: Drake's parser warned "
+             f"{count} time{'' if count == 1 else 's'} (--verbose shows "
+             f"{'it' if count == 1 else 'them'})"
+             for model, count in _WARNING_COUNTS.items()]
+    _WARNING_COUNTS.clear()
+    return lines
 
 
 @contextlib.contextmanager
