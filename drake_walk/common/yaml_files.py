@@ -10,7 +10,10 @@ typed loader converts such text to the float field it fills; the check here acce
 a float field what YAML 1.2 calls a float (`1e-3`, `1e6`, `.5`), and refuses other text.
 A key given twice is refused (YAML keeps the last silently); bytes that are not UTF-8,
 and files larger than MAX_FILE_BYTES, are refused in one line; a file of comments only
-is an empty file (all defaults).
+is an empty file (all defaults). Aliases are counted as what they expand to, before any
+loader expands them: a file whose nodes, aliases expanded, pass MAX_EXPANDED_NODES (a
+"billion laughs" of nested aliases, a few hundred bytes that expand to 10^9 nodes) is
+refused, where Drake's loader would run until killed.
 """
 
 import dataclasses
@@ -48,6 +51,9 @@ _SCALAR_KINDS = {float: "a number", int: "a whole number", bool: "true or false"
 # A float in the YAML 1.2 core schema (what `1e-3` is; Drake's loader reads it too).
 _YAML12_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 MAX_FILE_BYTES = 1_000_000
+# The largest file, in YAML nodes with its aliases expanded: a robot description has a
+# few hundred, a campaign a few thousand; one of MAX_FILE_BYTES has at most ~5e5.
+MAX_EXPANDED_NODES = 1_000_000
 
 
 def show(value, limit: int = 60) -> str:
@@ -95,6 +101,39 @@ def check_value(value, field_type, name: str, what: str = "scenario") -> None:
             check_value(item, item_type, f"{name}.{key}", what)
     elif isinstance(field_type, type):
         check_keys(value, field_type, name, what)
+
+
+def expanded_size(text: str) -> int | None:
+    """The number of nodes of the YAML `text` with every alias expanded (an anchored
+    node counted once per use), computed on PyYAML's node graph without expanding it;
+    None if PyYAML cannot compose the text (Drake's loader then judges it)."""
+    try:
+        import yaml
+        nodes = list(yaml.compose_all(text, Loader=yaml.SafeLoader))
+    except Exception:
+        return None
+    sizes: dict[int, int] = {}  # id(node) -> its expanded size
+    for root in nodes:
+        # Post-order without recursion: a deep nesting must not hit Python's stack limit.
+        stack = [(root, False)]
+        while stack:
+            node, children_done = stack.pop()
+            if id(node) in sizes:
+                continue
+            if isinstance(node, yaml.SequenceNode):
+                children = node.value
+            elif isinstance(node, yaml.MappingNode):
+                children = [item for pair in node.value for item in pair]
+            else:
+                sizes[id(node)] = 1
+                continue
+            if children_done:
+                sizes[id(node)] = 1 + sum(sizes.get(id(child), 1) for child in children)
+            else:
+                stack.append((node, True))
+                stack.extend((child, False) for child in children
+                             if id(child) not in sizes)
+    return sum(sizes[id(root)] for root in nodes)
 
 
 def duplicate_key(text: str) -> str | None:
@@ -185,6 +224,11 @@ def _read_checked(path: str | Path, schema, what: str) -> tuple[str, dict]:
     text = read_text_file(path, what)
     if "\0" in text:
         raise InputError(f"{what} file '{path}' holds a NUL character: not YAML text")
+    size = expanded_size(text)
+    if size is not None and size > MAX_EXPANDED_NODES:
+        raise InputError(f"{what} file '{path}': its aliases expand to {size:.3g} YAML "
+                         f"nodes; a {what} file is at most {MAX_EXPANDED_NODES} (are "
+                         f"anchors (&) and aliases (*) nested on purpose?)")
     try:
         raw = yaml_load(data=text) if text.strip() else None
     except Exception as e:
