@@ -45,9 +45,4 @@ class DanceConfig:
         if self.hand_task is not None:
             self.hand_task.validate()
         for i, wave in enumerate(self.waves or []):
-            if not (math.isfinite(wave.period) and wave.period > 0):
-                raise InputError(
-                    f"dance.waves[{i}].period = {wave.period!r}: must be > 0 s")
-            for name in ("offset", "amplitude", "phase"):
-                if not math.isfinite(getattr(wave, name)):
-                    raise InputError(f"dance.waves[{i}].{name} must be finite")
+            wave.validate(f"dance.waves[{i}]")

@@ -24,6 +24,17 @@ class ArmJointWave:
     period: float = 2.0  # [s]
     phase: float = 0.0  # [rad]
 
+    def validate(self, where: str) -> None:
+        """InputError naming the first field of the wave at `where` (`dance.waves[0]`)
+        that no joint can follow: a period that is not a positive time (the wave
+        divides by it), an angle that is not finite."""
+        if not (math.isfinite(self.period) and self.period > 0):
+            raise InputError(f"{where}.period = {self.period!r}: must be > 0 s")
+        for name in ("offset", "amplitude", "phase"):
+            if not math.isfinite(getattr(self, name)):
+                raise InputError(f"{where}.{name} = {getattr(self, name)!r}: must be "
+                                 f"finite")
+
 
 def envelope(t: np.ndarray, duration: float, ramp_time: float):
     """s(t) and ds/dt: 0 -> 1 over the first ramp_time, 1 -> 0 over the last (quintic)."""

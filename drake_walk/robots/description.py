@@ -13,13 +13,70 @@ Frames: world z up; a sole frame sits at the center of its sole rectangle, on th
 plane, x forward, z up.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 from drake_walk.dance.arm_waves import ArmJointWave
 from drake_walk.common.errors import InputError
+from drake_walk.common.yaml_files import show
 from drake_walk.gait.parameters import GaitParameters
 from drake_walk.robots.model_loading import PackageSpec
+
+
+# Physical ranges of a description's numbers, checked before the model is loaded.
+# Drake's PD-controlled actuators are integrated implicitly (SAP), so no gain is
+# unstable; but each one adds h^2 kp + h kd to its joint's inertia in the solver's
+# Hessian (h the plant step, 1 ms by default). At MAX_SERVO_KP that is 10 kg m^2, 1e3
+# to 1e5 times a bundled joint's own inertia and still well conditioned; far beyond (a
+# gain of 1e300) the Hessian overflows or the arm's joints are lost in rounding.
+SERVO_TIME_STEP = 1e-3  # [s], the plant step the bounds are set for
+MAX_SERVO_KP = 1e7  # [N m / rad]: h^2 kp = 10 kg m^2
+MAX_SERVO_KD = 1e4  # [N m s / rad]: h kd = 10 kg m^2
+# A humanoid's CoM stands between these heights [m] (the model's leg reach then bounds
+# it better, drake_walk.robots.robot.make_robot).
+MIN_COM_HEIGHT, MAX_COM_HEIGHT = 0.1, 3.0
+MAX_SOLE_SIZE = 1.0  # [m], a sole's length or width
+MAX_FRAME_OFFSET = 2.0  # [m], a frame from the body it is fixed to
+MAX_JOINT_ANGLE = 2 * math.pi  # [rad], a held position or an initial guess
+MAX_NAME_LENGTH = 200  # characters of a name (robot, limb, joint, frame, body)
+
+
+def _check_text(value, where: str) -> None:
+    """Every string inside `value` (a description or a part of one) is a printable
+    name, so a message that quotes it stays one readable line (no newline, no
+    terminal escape codes)."""
+    if isinstance(value, str):
+        if not value.isprintable() or len(value) > MAX_NAME_LENGTH:
+            raise InputError(f"{where} = {show(value)}: must be printable text of at "
+                             f"most {MAX_NAME_LENGTH} characters (no control "
+                             f"characters)")
+    elif isinstance(value, dict):
+        for key, item in value.items():
+            _check_text(key, f"{where} key")
+            _check_text(item, f"{where}.{key}")
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            _check_text(item, f"{where}[{i}]")
+    elif dataclasses.is_dataclass(value):
+        for f in dataclasses.fields(value):
+            _check_text(getattr(value, f.name), f"{where}.{f.name}" if where else f.name)
+
+
+def _check_finite(value, where: str) -> None:
+    """Every number inside `value` is finite (a NaN passes every comparison of a
+    range check, and would only show up as a posture that cannot be found)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise InputError(f"{where} = {value!r}: must be a finite number")
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _check_finite(item, f"{where}.{key}")
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            _check_finite(item, f"{where}[{i}]")
+    elif dataclasses.is_dataclass(value):
+        for f in dataclasses.fields(value):
+            _check_finite(getattr(value, f.name), f"{where}.{f.name}" if where else f.name)
 
 
 @dataclass
@@ -39,8 +96,12 @@ class FrameDescription:
         for name in ("position", "rpy"):
             value = getattr(self, name)
             if len(value) != 3 or not all(math.isfinite(x) for x in value):
-                raise InputError(f"{where}.{name} = {value!r}: must be three finite "
+                raise InputError(f"{where}.{name} = {show(value)}: must be three finite "
                                  f"numbers")
+        if any(abs(x) > MAX_FRAME_OFFSET for x in self.position):
+            raise InputError(f"{where}.position = {show(self.position)}: each "
+                             f"coordinate must be within +-{MAX_FRAME_OFFSET:g} m of "
+                             f"its body (a frame on the robot)")
 
 
 @dataclass
@@ -60,8 +121,9 @@ class SoleDescription(FrameDescription):
         super().validate(where)
         for name in ("length", "width"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise InputError(f"{where}.{name} = {value!r}: must be > 0 m")
+            if not (math.isfinite(value) and 0 < value <= MAX_SOLE_SIZE):
+                raise InputError(f"{where}.{name} = {value!r}: must be in (0, "
+                                 f"{MAX_SOLE_SIZE:g}] m (a foot)")
         radius = self.contact_sphere_radius
         if not (math.isfinite(radius) and 0 <= radius <= min(self.length, self.width) / 2):
             raise InputError(f"{where}.contact_sphere_radius = {radius!r}: must be >= 0 "
@@ -111,6 +173,13 @@ class ServoGains:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise InputError(f"{where}.{name} = {value!r}: must be >= 0")
+            limit = MAX_SERVO_KP if name.endswith("kp") else MAX_SERVO_KD
+            if value > limit:
+                raise InputError(
+                    f"{where}.{name} = {value!r}: must be at most {limit:g} "
+                    f"{'N m / rad' if name.endswith('kp') else 'N m s / rad'} (what "
+                    f"the plant's implicit servo model integrates at its "
+                    f"{SERVO_TIME_STEP:g} s step)")
         if legs_must_hold and self.leg_kp <= 0:
             raise InputError(f"{where}.leg_kp = {self.leg_kp!r}: must be > 0 (the legs "
                              f"carry the robot)")
@@ -160,6 +229,14 @@ class RobotDescription:
         the model when it is loaded, by drake_walk.robots.robot.make_robot)."""
         if not self.name:
             raise InputError("robot description: 'name' is missing")
+        try:
+            _check_text(self, "")
+        except InputError as e:
+            raise InputError(f"robot description: {e}") from None
+        try:
+            _check_finite(self, "")
+        except InputError as e:
+            raise InputError(f"robot '{self.name}': {e}") from None
         if not self.model:
             raise InputError(f"robot '{self.name}': 'model' is missing (a package:// "
                              f"URL or a file)")
@@ -193,15 +270,48 @@ class RobotDescription:
                 len(arm.joints) != len(self.arm_joint_labels) for arm in self.arms):
             raise InputError(f"robot '{self.name}': arm_joint_labels must name every "
                              f"joint of each arm chain, in order")
+        limb_of = {}
+        for kind, limbs in (("legs", self.legs), ("arms", self.arms)):
+            for i, limb in enumerate(limbs):
+                for joint in limb.joints:
+                    if joint in limb_of:
+                        raise InputError(f"robot '{self.name}': joint '{joint}' is in "
+                                         f"both {limb_of[joint]}.joints and "
+                                         f"{kind}[{i}].joints (a joint moves one limb)")
+                    limb_of[joint] = f"{kind}[{i}]"
+        for joint, position in self.held_joints.items():
+            if joint in limb_of:
+                raise InputError(f"robot '{self.name}': held_joints.{joint}: '{joint}' "
+                                 f"is a joint of {limb_of[joint]} (a limb's joints are "
+                                 f"moved by the controller, not held)")
+        for name, angles in (("held_joints", self.held_joints),
+                             ("initial_guess", self.initial_guess)):
+            for joint, angle in angles.items():
+                if abs(angle) > MAX_JOINT_ANGLE:
+                    raise InputError(f"robot '{self.name}': {name}.{joint} = "
+                                     f"{angle!r}: must be within +-2 pi rad")
+        if self.dance and not self.arms:
+            raise InputError(f"robot '{self.name}': dance has {len(self.dance)} waves "
+                             f"but arms is empty: there is no arm joint to move (leave "
+                             f"dance out, or describe the arms)")
         for i, wave in enumerate(self.dance):
             if wave.joint not in self.arm_joint_labels:
                 raise InputError(f"robot '{self.name}': dance[{i}].joint = "
                                  f"{wave.joint!r}: must be one of arm_joint_labels")
+            wave.validate(f"robot '{self.name}': dance[{i}]")
         self.servos.validate(f"robot '{self.name}': servos")
         try:
             self.gait.validate()
         except InputError as e:
             raise InputError(f"robot '{self.name}': {e}") from None
-        if not (math.isfinite(self.nominal_com_height) and self.nominal_com_height > 0):
-            raise InputError(f"robot '{self.name}': nominal_com_height = "
-                             f"{self.nominal_com_height!r}: must be > 0 m")
+        height = self.nominal_com_height
+        if not MIN_COM_HEIGHT <= height <= MAX_COM_HEIGHT:
+            raise InputError(f"robot '{self.name}': nominal_com_height = {height!r}: "
+                             f"must be in [{MIN_COM_HEIGHT:g}, {MAX_COM_HEIGHT:g}] m (a "
+                             f"humanoid's standing CoM height)")
+        if not abs(self.body_center_height_above_com) < height:
+            raise InputError(
+                f"robot '{self.name}': body_center_height_above_com = "
+                f"{self.body_center_height_above_com!r}: must be within "
+                f"+-nominal_com_height = +-{height:g} m (the body center stands above "
+                f"the soles)")
