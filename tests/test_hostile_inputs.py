@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hostile import FAST, HOSTILE, one_line_error, run_main, subprocess_env, write
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from drake_walk import cli
@@ -44,41 +45,8 @@ from drake_walk.runs.output_folder import (
 from drake_walk.config.scenario import MAX_STEPS, Scenario, load_scenario
 from drake_walk.common.yaml_files import load_yaml_file
 
-REPO = Path(__file__).resolve().parent.parent
-# Derandomized (the same examples on every CI run) and without an example database (no
-# .hypothesis folder in the repository).
-FAST = settings(max_examples=40, deadline=None, derandomize=True, database=None,
-                suppress_health_check=[HealthCheck.function_scoped_fixture])
 # The legs go limp: the robot falls within half a second (a run of a few seconds).
 LIMP = "robot: {servos: {leg_kp: 0.0, leg_kd: 0.0}}\n"
-
-
-def run_main(argv, capfd):
-    """(exit status, stdout, stderr) of the CLI's main, in this process."""
-    try:
-        code = cli.main([str(a) for a in argv])
-    except SystemExit as e:
-        code = e.code
-    out, err = capfd.readouterr()
-    return code, out, err
-
-
-def one_line_error(code, err, *says, status=2):
-    assert code == status, err
-    assert "Traceback" not in err
-    assert err.count("\n") == 1 and err.endswith("\n"), repr(err)
-    for text in says:
-        assert text in err, f"{text!r} not in {err!r}"
-
-
-def write(tmp_path, text, name="s.yaml"):
-    path = tmp_path / name
-    path.write_text(text)
-    return path
-
-
-def subprocess_env():
-    return {**os.environ, "PYTHONPATH": str(REPO), "MPLBACKEND": "Agg"}
 
 
 # ----- 1. the output location ------------------------------------------------------------
@@ -454,9 +422,6 @@ def _leaf_fields(schema, prefix=""):
 
 
 SCALAR_FIELDS = sorted(_leaf_fields(Scenario))
-HOSTILE = [".nan", ".inf", "-.inf", "-1.0", "0", "1e300", "-1e300", "1.0e-300",
-           "99999999999999999999", "''", "fast", "true", "null", "[]", "{}", "[1, 2, 3]",
-           "[.nan, 1.0]", "1e6"]
 
 
 def _nested(path, value):

@@ -452,7 +452,11 @@ def _resolve_uri(uri: str, package_map, base_dir: Path | None) -> Path:
         name, _, rest = uri[len("package://"):].partition("/")
         if not package_map.Contains(name):
             raise ValueError(f"mesh {uri}: package {name!r} is not registered")
-        return Path(package_map.GetPath(name)) / rest
+        folder = Path(package_map.GetPath(name)).resolve()
+        path = (folder / rest).resolve()
+        if not path.is_relative_to(folder):
+            raise ValueError(f"mesh {uri}: the URL leaves its package's folder {folder}")
+        return path
     if uri.startswith("file://"):
         return Path(uri[len("file://"):])
     path = Path(uri)
@@ -470,9 +474,15 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
     file_type = file_type.lower().lstrip(".")
     if file_type not in ("urdf", "sdf"):
         raise ValueError(f"unsupported model type {file_type!r} (urdf or sdf)")
-    for prefix, uri in _namespaces(text).items():
-        ET.register_namespace(prefix, uri)
-    root = ET.fromstring(text)
+    try:
+        for prefix, uri in _namespaces(text).items():
+            ET.register_namespace(prefix, uri)
+        root = ET.fromstring(text)
+    except ET.ParseError as error:
+        line, column = error.position
+        raise ValueError(f"not a well-formed {file_type.upper()} (XML) file: "
+                         f"{' '.join(str(error).split(':')[0].split())} at line {line}, "
+                         f"column {column + 1}") from None
     prepared = PreparedModel(text="", file_type=file_type)
     notes = prepared.notes
     base_dir = Path(base_dir) if base_dir is not None else None
@@ -570,7 +580,7 @@ def _patch_urdf(robot, prepared: PreparedModel) -> None:
     for joint in joints:
         limit = joint.find("limit")
         if joint.get("type") != "fixed" and limit is not None and limit.get("effort"):
-            effort = float(limit.get("effort"))
+            effort = _urdf_number(limit, "effort", f"joint '{joint.get('name')}': <limit>")
             if effort > 0:
                 prepared.effort_limits[joint.get("name")] = effort
 
@@ -583,9 +593,14 @@ def _patch_urdf(robot, prepared: PreparedModel) -> None:
         element = inertial.find("mass") if inertial is not None else None
         return float(element.get("value", "0")) if element is not None else 0.0
 
+    _check_urdf_inertias(links)
+
     children_of: dict[str, list] = {}
     parent_of: dict[str, object] = {}
     for joint in joints:
+        if joint.find("parent") is None or joint.find("child") is None:
+            raise ValueError(f"joint '{joint.get('name')}': needs a <parent link=...> "
+                             f"and a <child link=...>")
         parent, child = joint.find("parent").get("link"), joint.find("child").get("link")
         children_of.setdefault(parent, []).append(joint)
         parent_of[child] = joint
@@ -613,6 +628,74 @@ def _patch_urdf(robot, prepared: PreparedModel) -> None:
         ET.SubElement(inertial, "inertia", ixx=i, iyy=i, izz=i, ixy="0", ixz="0", iyz="0")
         notes.append(f"gave the massless body {name!r} {SMALL_MASS} kg and "
                      f"{SMALL_INERTIA} kg m^2 (a singular mass matrix otherwise)")
+
+
+def _urdf_number(element, attribute: str, where: str) -> float:
+    text = element.get(attribute, "0")
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"{where} {attribute}={text!r}: not a number") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{where} {attribute}={text!r}: must be a finite number")
+    return value
+
+
+def _check_urdf_inertias(links: dict) -> None:
+    """Every link's <mass> is a finite number >= 0 and its <inertia> finite, and the
+    model has some mass: Drake takes a NaN mass without a word (and fails at the first
+    step), and the massless-body patch would turn a model without any mass into one of
+    milligrams that the servos fling about."""
+    total = 0.0
+    for name, link in links.items():
+        inertial = link.find("inertial")
+        if inertial is None:
+            continue
+        where = f"link '{name}': <inertial>"
+        element = inertial.find("mass")
+        if element is not None:
+            mass = _urdf_number(element, "value", f"{where}<mass>")
+            if mass < 0:
+                raise ValueError(f"{where}<mass> value={element.get('value')!r}: a mass "
+                                 f"must be >= 0 kg")
+            total += mass
+        inertia = inertial.find("inertia")
+        if inertia is not None:
+            moments = [_urdf_number(inertia, key, f"{where}<inertia>")
+                       for key in ("ixx", "iyy", "izz")]
+            for key in ("ixy", "ixz", "iyz"):
+                _urdf_number(inertia, key, f"{where}<inertia>")
+            if min(moments) < 0:
+                raise ValueError(f"{where}<inertia>: the moments ixx, iyy, izz = "
+                                 f"{moments} must be >= 0 kg m^2")
+    if not total > 0:
+        raise ValueError(f"every link has zero mass ({len(links)} links): a robot "
+                         f"needs the masses of its links (<inertial><mass value=...>)")
+
+
+def check_inertias(plant, model_instance) -> None:
+    """After parsing: every body's mass is finite and >= 0, its spatial inertia
+    physically valid, and the model's total mass > 0 (what an SDF, whose text is not
+    checked, or a URDF's inertia Drake accepts, must still satisfy). ValueError naming
+    the body."""
+    total = 0.0
+    for index in plant.GetBodyIndices(model_instance):
+        body = plant.get_body(index)
+        mass = body.default_mass()
+        if not (math.isfinite(mass) and mass >= 0):
+            raise ValueError(f"body '{body.name()}': mass {mass!r}: must be a finite "
+                             f"number >= 0 kg")
+        total += mass
+        inertia = body.default_spatial_inertia()
+        if mass > 0 and not inertia.IsPhysicallyValid():
+            moments = np.diag(inertia.CalcRotationalInertia().CopyToFullMatrix3())
+            raise ValueError(f"body '{body.name()}': its inertia (moments about its "
+                             f"origin {np.round(moments, 6).tolist()} kg m^2) is not "
+                             f"physically valid (positive moments, each at most the "
+                             f"sum of the other two)")
+    if not total > 0:
+        raise ValueError("every body has zero mass: a robot needs the masses of its "
+                         "links")
 
 
 def _read_sdf_limits(root, prepared: PreparedModel) -> None:
@@ -662,12 +745,63 @@ def add_missing_actuators(plant, model_instance, prepared: PreparedModel) -> lis
 def read_model(model: str, package_map) -> tuple[str, str, Path]:
     """(text, file type, folder) of a model given as a package:// or file:// URL or a
     path."""
+    path = model_path(model, package_map)
+    return read_model_text(path), path.suffix.lstrip(".").lower(), path.parent
+
+
+MODEL_SUFFIXES = (".urdf", ".sdf")
+
+
+def model_path(model: str, package_map) -> Path:
+    """The file a model's package:// or file:// URL or path names, resolved. A
+    package URL must stay inside its package's folder (`package://p/../../x` names
+    no file of p). ValueError saying what is wrong with the URL."""
+    if model.startswith("package://"):
+        package, _, rest = model[len("package://"):].partition("/")
+        if not package_map.Contains(package):
+            raise ValueError(f"the package '{package}' is not registered (add it "
+                             f"under 'packages')")
+        folder = Path(package_map.GetPath(package)).resolve()
+        path = (folder / rest).resolve()
+        if not path.is_relative_to(folder):
+            raise ValueError(f"the URL leaves its package's folder {folder} (a "
+                             f"package URL names a file inside its package)")
+        return path
+    if model.startswith("file://"):
+        return Path(model[len("file://"):]).resolve()
     if "://" in model:
-        path = Path(package_map.ResolveUrl(model))
-    else:
-        path = Path(model).expanduser()
-    path = path.resolve()
-    return path.read_text(), path.suffix.lstrip(".").lower(), path.parent
+        raise ValueError(f"'{model.split('://')[0]}://' URLs are not supported "
+                         f"(package://, file:// or a path)")
+    return Path(model).expanduser().resolve()
+
+
+def read_model_text(path: Path) -> str:
+    """The text of the model file at `path`; ValueError saying what it is otherwise
+    (missing, a folder, not readable, not UTF-8, not a .urdf or .sdf)."""
+    if path.is_dir():
+        raise ValueError(f"{path} is a folder, not a model file (.urdf or .sdf)")
+    if not path.exists():
+        raise ValueError(f"no such file ({path})")
+    if path.suffix.lower() not in MODEL_SUFFIXES:
+        raise ValueError(f"{path}: a model is a .urdf or .sdf file")
+    if not os.access(path, os.R_OK):
+        raise ValueError(f"{path}: cannot read it (permission denied)")
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ValueError(f"{path}: cannot read it ({error.strerror or error})") from None
+    except UnicodeDecodeError as error:
+        raise ValueError(f"{path} is not UTF-8 text (byte {error.start})") from None
+
+
+def drake_error_line(error: Exception) -> str:
+    """The first sentence of a Drake error, on one line, without the file name Drake
+    gives a model parsed from a string."""
+    text = " ".join(str(error).split())
+    for prefix in ("<literal-string>.urdf:", "<literal-string>.sdf:",
+                   "<literal-string>:"):
+        text = text.replace(prefix, "")
+    return text.strip()[:300]
 
 
 # Set (to anything but "" or "0") to let Drake's model-loading warnings through as they
@@ -739,8 +873,13 @@ def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
     prepared = prepare_model(text, file_type, parser.package_map(), base_dir=base_dir,
                              cache_dir=cache_dir, hull=hull)
     with _parser_warnings_summarised(model):
-        instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
+        try:
+            instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
+        except RuntimeError as error:
+            raise ValueError(f"Drake cannot parse it: {drake_error_line(error)}"
+                             ) from None
     if len(instances) != 1:
         raise ValueError(f"{model}: expected one model, found {len(instances)}")
+    check_inertias(plant, instances[0])
     notes = prepared.notes + add_missing_actuators(plant, instances[0], prepared)
     return instances[0], notes

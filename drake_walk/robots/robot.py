@@ -23,6 +23,8 @@ from drake_walk.common.paths import MODELS_PACKAGE_NAME, models_dir
 from drake_walk.robots.description import FrameDescription, RobotDescription
 from drake_walk.robots.model_loading import (
     load_model,
+    model_path,
+    read_model_text,
     register_package,
     resolve_package_folder,
 )
@@ -148,16 +150,13 @@ def _end_frames(description: RobotDescription):
 
 
 def resolve_model_file(description: RobotDescription, parser: Parser) -> str:
-    """The model's file on this machine, from its package:// URL or its path."""
-    model = description.model
-    if model.startswith("package://"):
-        package, _, rest = model[len("package://"):].partition("/")
-        if not parser.package_map().Contains(package):
-            raise InputError(
-                f"robot '{description.name}': model = '{model}': the package "
-                f"'{package}' is not registered (add it under 'packages')")
-        return str(Path(parser.package_map().GetPath(package)) / rest)
-    return model
+    """The model's file on this machine, from its package:// or file:// URL or its
+    path (InputError naming `model` for a URL that names no file of its package)."""
+    try:
+        return str(model_path(description.model, parser.package_map()))
+    except ValueError as e:
+        raise InputError(f"robot '{description.name}': model = "
+                         f"'{description.model}': {e}") from None
 
 
 def add_robot(plant: MultibodyPlant, description: RobotDescription,
@@ -186,10 +185,8 @@ def add_robot(plant: MultibodyPlant, description: RobotDescription,
         except ValueError as e:
             raise InputError(f"robot '{description.name}': packages[{i}]: {e}") from None
     model_file = resolve_model_file(description, parser)
-    if not Path(model_file).is_file():
-        raise InputError(f"robot '{description.name}': model = "
-                         f"'{description.model}': no such file ({model_file})")
     try:
+        read_model_text(Path(model_file))  # a folder, an unreadable file: said so
         model_instance, load_notes = load_model(plant, model_file, parser=parser)
     except (ValueError, OSError) as e:
         raise InputError(f"robot '{description.name}': model = "
@@ -326,8 +323,33 @@ def make_robot(plant: MultibodyPlant, model_instance: ModelInstanceIndex,
         require_joint(joint, "held_joints")
     for joint in description.initial_guess:
         require_joint(joint, "initial_guess")
-    return Robot(plant=plant, model_instance=model_instance, description=description,
-                 limbs=limbs, model_file=model_file)
+    robot = Robot(plant=plant, model_instance=model_instance, description=description,
+                  limbs=limbs, model_file=model_file)
+    reach = leg_reach(robot)
+    if description.nominal_com_height > reach:
+        raise InputError(f"robot '{name}': nominal_com_height = "
+                         f"{description.nominal_com_height!r}: beyond the legs' reach "
+                         f"({reach:.3f} m: the CoM's distance from the hip plus the "
+                         f"leg's links end to end)")
+    return robot
+
+
+def leg_reach(robot: Robot) -> float:
+    """An upper bound on the CoM's height above a sole [m], over every posture of the
+    legs: by the triangle inequality, the CoM's distance from the leg's first joint
+    (in the model's zero posture) plus the lengths of the leg's links, joint to joint
+    and on to the sole, end to end; the smaller of the two legs."""
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    com = plant.CalcCenterOfMassPositionInWorld(context, [robot.model_instance])
+    reaches = []
+    for leg in robot.legs:
+        points = [plant.GetJointByName(joint, robot.model_instance).frame_on_child()
+                  .CalcPoseInWorld(context).translation() for joint in leg.joint_names]
+        points.append(robot.end_frame(leg.name).CalcPoseInWorld(context).translation())
+        chain = sum(np.linalg.norm(b - a) for a, b in zip(points, points[1:]))
+        reaches.append(np.linalg.norm(com - points[0]) + chain)
+    return float(min(reaches))
 
 
 def _check_chain(plant, center, joints, end_body, where: str,
