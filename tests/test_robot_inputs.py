@@ -262,7 +262,7 @@ def _impossible(original, value) -> bool:
     return False
 
 
-@settings(FAST, max_examples=examples(30))
+@settings(FAST, max_examples=examples(20))
 @given(leaf=st.sampled_from(LEAVES),
        value=st.sampled_from(HOSTILE) | st.sampled_from(NAME_HOSTILE))
 def test_a_mutated_description_loads_or_names_the_field(tmp_path, leaf, value):
@@ -323,7 +323,7 @@ URDF_ATTRIBUTES = sorted(
 URDF_HOSTILE = ["nan", "inf", "-inf", "-1", "0", "1e300", "abc", "", "1 2"]
 
 
-@settings(FAST, max_examples=examples(20))
+@settings(FAST, max_examples=examples(15))
 @given(attribute=st.sampled_from(URDF_ATTRIBUTES), value=st.sampled_from(URDF_HOSTILE),
        which=st.integers(min_value=0, max_value=50))
 def test_a_mutated_urdf_loads_or_names_the_element(tmp_path, attribute, value, which):

@@ -561,6 +561,7 @@ def _meshcat_cannot_show(path: Path) -> bool:
 
 def _patch_urdf(robot, prepared: PreparedModel) -> None:
     notes = prepared.notes
+    _check_urdf_numbers(robot)
     joints = robot.findall("joint")
     for joint in joints:
         mimic = joint.find("mimic")
@@ -639,6 +640,50 @@ def _urdf_number(element, attribute: str, where: str) -> float:
     if not math.isfinite(value):
         raise ValueError(f"{where} {attribute}={text!r}: must be a finite number")
     return value
+
+
+# The numbers of a URDF's elements: (tag, attribute) -> (how many, the least value or
+# None). A plant without a SceneGraph (the controller's, preflight's) never reads the
+# geometry, so a NaN box would only fail the simulation, far from its cause.
+_URDF_NUMBERS = {
+    ("origin", "xyz"): (3, None), ("origin", "rpy"): (3, None),
+    ("axis", "xyz"): (3, None), ("box", "size"): (3, 0.0),
+    ("sphere", "radius"): (1, 0.0), ("cylinder", "radius"): (1, 0.0),
+    ("cylinder", "length"): (1, 0.0), ("capsule", "radius"): (1, 0.0),
+    ("capsule", "length"): (1, 0.0), ("mesh", "scale"): (3, None),
+    ("limit", "lower"): (1, None), ("limit", "upper"): (1, None),
+    ("limit", "effort"): (1, 0.0), ("limit", "velocity"): (1, 0.0),
+    ("dynamics", "damping"): (1, 0.0), ("dynamics", "friction"): (1, 0.0),
+}
+
+
+def _check_urdf_numbers(robot) -> None:
+    """Every number of the URDF's elements (origins, axes, shapes, limits) is finite,
+    as many as the element takes, and not below its least value (a size, an effort);
+    ValueError naming the link or joint and the element."""
+    for owner in list(robot.iter("link")) + list(robot.iter("joint")):
+        for element in owner.iter():
+            for attribute, text in element.attrib.items():
+                rule = _URDF_NUMBERS.get((element.tag, attribute))
+                if rule is None:
+                    continue
+                count, least = rule
+                where = f"{owner.tag} '{owner.get('name')}': <{element.tag} {attribute}"
+                try:
+                    values = [float(x) for x in text.split()]
+                except ValueError:
+                    values = []
+                if len(values) != count or not all(math.isfinite(v) for v in values):
+                    raise ValueError(f"{where}={text!r}>: must be {count} finite "
+                                     f"number{'s' if count > 1 else ''}")
+                if least is not None and min(values) < least:
+                    raise ValueError(f"{where}={text!r}>: must be >= {least:g}")
+        limit = owner.find("limit") if owner.tag == "joint" else None
+        if limit is not None and limit.get("lower") and limit.get("upper") and \
+                float(limit.get("lower")) > float(limit.get("upper")):
+            raise ValueError(f"joint '{owner.get('name')}': <limit lower="
+                             f"{limit.get('lower')!r} upper={limit.get('upper')!r}>: "
+                             f"lower must be <= upper")
 
 
 def _check_urdf_inertias(links: dict) -> None:
