@@ -16,6 +16,7 @@ a refusal or a failure was due) or wrong (any other mismatch).
 import argparse
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -35,7 +36,7 @@ class Case:
     """One input: the command's arguments (after `drake-walk`) and what must happen."""
 
     name: str
-    group: int  # the issue's class (1-8)
+    group: int  # the class of input (1-8: scenarios and the command line, 9: robots)
     argv: list
     expect: int = 2
     # Text the stderr line must hold (the field as the user wrote it), if any.
@@ -240,6 +241,96 @@ def _env():
 
 LONG = "n" * 250
 FALLING = "robot: {servos: {leg_kp: 0.0, leg_kd: 0.0}}\n"  # the legs go limp
+
+
+HUMANOID_YAML = (REPO / "models" / "humanoid" / "robot.yaml").read_text()
+HUMANOID_URDF = (REPO / "models" / "humanoid" / "humanoid.urdf").read_text()
+HUMANOID_MODEL = "package://drake_walk_models/humanoid/humanoid.urdf"
+
+
+def replace_once(old, new, text=HUMANOID_YAML):
+    """`text` with its first `old` replaced by `new` (which must be there)."""
+    assert old in text, old
+    return text.replace(old, new, 1)
+
+
+def _billion_laughs():
+    lines = ['a: &a ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
+    for previous, name in zip("abcdefgh", "bcdefghi"):
+        lines.append(f"{name}: &{name} [" + ", ".join([f"*{previous}"] * 9) + "]")
+    return "\n".join(lines) + "\nname: humanoid\n"
+
+
+def _without_arms():
+    start, end = HUMANOID_YAML.index("arms:"), HUMANOID_YAML.index("held_joints:")
+    return HUMANOID_YAML[:start] + "arms: []\n" + HUMANOID_YAML[end:]
+
+
+def _all_masses(value):
+    return re.sub(r'<mass value="[^"]*"/>', f'<mass value="{value}"/>', HUMANOID_URDF)
+
+
+PELVIS_MASS = '<mass value="10.5"/>'
+
+
+def broken_robots() -> dict:
+    """The issue's broken robot descriptions and models: name -> (description text or
+    None for the humanoid's, model text or None for the bundled URDF, the command
+    that loads it, what its refusal must say)."""
+    pelvis = lambda mass: replace_once(PELVIS_MASS, f'<mass value="{mass}"/>',  # noqa
+                                       HUMANOID_URDF)
+    return {
+        "urdf that is not XML": (None, "this is not <xml", "plan",
+                                 "not a well-formed URDF"),
+        "nan mass": (None, pelvis("nan"), "plan",
+                     "link 'pelvis': <inertial><mass> value='nan'"),
+        "negative mass": (None, pelvis("-10.5"), "plan",
+                          "link 'pelvis': <inertial><mass> value='-10.5'"),
+        "every mass zero": (None, _all_masses("0"), "plan", "every link has zero mass"),
+        "dance period 0": (replace_once("period: 1.6", "period: 0.0"), None, "dance",
+                           "dance[2].period = 0.0"),
+        "billion laughs": (_billion_laughs(), None, "plan", "aliases expand to"),
+        "nominal_com_height 1000": (
+            replace_once("nominal_com_height: 0.687", "nominal_com_height: 1000.0"),
+            None, "plan", "nominal_com_height = 1000.0"),
+        "nominal_com_height beyond the legs": (
+            replace_once("nominal_com_height: 0.687", "nominal_com_height: 2.5"), None,
+            "plan", "nominal_com_height = 2.5: beyond the legs' reach"),
+        "body_center_height_above_com -5": (
+            replace_once("body_center_height_above_com: 0.06",
+                         "body_center_height_above_com: -5.0"), None, "plan",
+            "body_center_height_above_com = -5.0"),
+        "body_center_height_above_com nan": (
+            replace_once("body_center_height_above_com: 0.06",
+                         "body_center_height_above_com: .nan"), None, "plan",
+            "body_center_height_above_com = nan"),
+        "leg_kp 1e300": (replace_once("leg_kp: 20000.0", "leg_kp: 1.0e300"), None,
+                         "plan", "servos.leg_kp = 1e+300"),
+        "name with a newline and escape codes": (
+            replace_once("name: humanoid", 'name: "hu\\nman\\e[31moid"'), None, "plan",
+            "name = 'hu\\nman\\x1b[31moid'"),
+        "arms [] with a dance": (_without_arms(), None, "dance", "arms is empty"),
+        "held_joints naming a leg joint": (
+            replace_once("held_joints: {}", "held_joints: {left_knee: 0.0}"), None,
+            "plan", "held_joints.left_knee"),
+        "nan initial_guess": (replace_once("left_knee: 0.9", "left_knee: .nan"), None,
+                              "plan", "initial_guess.left_knee = nan"),
+        "package URL climbing out": (
+            replace_once(HUMANOID_MODEL, "package://drake_walk_models/../../../etc/x.urdf"),
+            None, "plan", "leaves its package's folder"),
+    }
+
+
+def write_robot(folder: Path, description: str | None, model: str | None) -> Path:
+    """A description file in `folder` (the humanoid's if None) whose model is `model`'s
+    text written beside it (the bundled humanoid.urdf if None)."""
+    text = HUMANOID_YAML if description is None else description
+    if model is not None:
+        (folder / "m.urdf").write_text(model)
+        text = replace_once(HUMANOID_MODEL, "m.urdf", text)
+    path = folder / "robot.yaml"
+    path.write_text(text)
+    return path
 
 
 def cases() -> list[Case]:
@@ -653,6 +744,23 @@ def cases() -> list[Case]:
             ("gait: {double_support_change_time: 0.5}\n",
              "gait.double_support_change_time")):
         add(f"scenario {text.strip()[:70]!r}", 8, says=says, **plan(scenario=text))
+    # 9. Robot descriptions (--robot FILE.yaml) and the models they point to.
+    for name, (description, model, command, says) in broken_robots().items():
+        argv = ([command, "--steps", "1", "--dt", "0.1"] if command == "plan"
+                else [command, "--duration", "1", "--no-replay"])
+        add(f"--robot: {name}", 9, says=says, argv=argv + ["--robot", "robot.yaml",
+                                                           "--out", "out"],
+            setup=lambda d, t=description, m=model: write_robot(d, t, m),
+            quick=name == "billion laughs")
+    add("--robot: a model that is a folder", 9, says="is a folder",
+        setup=lambda d: ((d / "f.urdf").mkdir(), write_robot(
+            d, replace_once(HUMANOID_MODEL, "f.urdf"), None)),
+        argv=["plan", "--robot", "robot.yaml", "--out", "out"])
+    add("--robot: an unreadable file:// model", 9, says="cannot read it", as_nobody=True,
+        setup=lambda d: (write_robot(d, None, HUMANOID_URDF), (d / "m.urdf").chmod(0),
+                         write_robot(d, replace_once(HUMANOID_MODEL, (d / "m.urdf")
+                                                     .as_uri()), None)),
+        argv=["plan", "--robot", "robot.yaml", "--out", "out"])
     add("walk --steps 2 with walk.footsteps", 8, says="--steps", scenario=(
         "walk:\n  footsteps:\n    - {side: left, x: 0.1, y: 0.09}\n"),
         argv=["plan", "--steps", "2", "--scenario", "s.yaml", "--out", "out"])

@@ -38,87 +38,17 @@ from hypothesis import strategies as st
 from drake_walk.common.errors import InputError
 from drake_walk.runs.preflight import load_runnable_scenario
 
-HUMANOID_YAML = (REPO / "models" / "humanoid" / "robot.yaml").read_text()
-HUMANOID_URDF = (REPO / "models" / "humanoid" / "humanoid.urdf").read_text()
-HUMANOID_MODEL = "package://drake_walk_models/humanoid/humanoid.urdf"
+sys.path.insert(0, str(REPO / "scripts"))
+from hostile_inputs import (  # noqa: E402  (the one table of broken robots)
+    HUMANOID_MODEL,
+    HUMANOID_URDF,
+    HUMANOID_YAML,
+    broken_robots,
+    replace_once as _replace,
+    write_robot as _write_robot,
+)
 
-
-def _replace(old, new, text=HUMANOID_YAML):
-    assert old in text, old
-    return text.replace(old, new, 1)
-
-
-def _billion_laughs():
-    lines = ['a: &a ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
-    for previous, name in zip("abcdefgh", "bcdefghi"):
-        lines.append(f"{name}: &{name} [" + ", ".join([f"*{previous}"] * 9) + "]")
-    return "\n".join(lines) + "\nname: humanoid\n"
-
-
-def _without_arms():
-    start, end = HUMANOID_YAML.index("arms:"), HUMANOID_YAML.index("held_joints:")
-    return HUMANOID_YAML[:start] + "arms: []\n" + HUMANOID_YAML[end:]
-
-
-def _all_masses(value):
-    return re.sub(r'<mass value="[^"]*"/>', f'<mass value="{value}"/>', HUMANOID_URDF)
-
-
-PELVIS_MASS = '<mass value="10.5"/>'
-# name: (description text, model text or None for the bundled one, command, says)
-CASES = {
-    "urdf that is not XML": (None, "this is not <xml", "plan", "not a well-formed URDF"),
-    "nan mass": (None, _replace(PELVIS_MASS, '<mass value="nan"/>', HUMANOID_URDF),
-                 "plan", "link 'pelvis': <inertial><mass> value='nan'"),
-    "negative mass": (None, _replace(PELVIS_MASS, '<mass value="-10.5"/>',
-                                     HUMANOID_URDF),
-                      "plan", "link 'pelvis': <inertial><mass> value='-10.5'"),
-    "every mass zero": (None, _all_masses("0"), "plan", "every link has zero mass"),
-    "dance period 0": (_replace("period: 1.6", "period: 0.0"), None, "dance",
-                       "dance[2].period = 0.0"),
-    "billion laughs": (_billion_laughs(), None, "plan", "aliases expand to"),
-    "nominal_com_height 1000": (
-        _replace("nominal_com_height: 0.687", "nominal_com_height: 1000.0"), None,
-        "plan", "nominal_com_height = 1000.0"),
-    "nominal_com_height beyond the legs": (
-        _replace("nominal_com_height: 0.687", "nominal_com_height: 2.5"), None, "plan",
-        "nominal_com_height = 2.5: beyond the legs' reach"),
-    "body_center_height_above_com -5": (
-        _replace("body_center_height_above_com: 0.06",
-                 "body_center_height_above_com: -5.0"), None, "plan",
-        "body_center_height_above_com = -5.0"),
-    "body_center_height_above_com nan": (
-        _replace("body_center_height_above_com: 0.06",
-                 "body_center_height_above_com: .nan"), None, "plan",
-        "body_center_height_above_com = nan"),
-    "leg_kp 1e300": (_replace("leg_kp: 20000.0", "leg_kp: 1.0e300"), None, "plan",
-                     "servos.leg_kp = 1e+300"),
-    "name with a newline and escape codes": (
-        _replace("name: humanoid", 'name: "hu\\nman\\e[31moid"'), None, "plan",
-        "name = 'hu\\nman\\x1b[31moid'"),
-    "arms [] with a dance": (_without_arms(), None, "dance", "arms is empty"),
-    "held_joints naming a leg joint": (
-        _replace("held_joints: {}", "held_joints: {left_knee: 0.0}"), None, "plan",
-        "held_joints.left_knee"),
-    "nan initial_guess": (_replace("left_knee: 0.9", "left_knee: .nan"), None, "plan",
-                          "initial_guess.left_knee = nan"),
-    "package URL climbing out": (
-        _replace(HUMANOID_MODEL, "package://drake_walk_models/../../../etc/x.urdf"),
-        None, "plan", "leaves its package's folder"),
-}
-
-
-def _write_robot(folder: Path, description: str | None, model: str | None) -> Path:
-    """A description file in `folder` (the humanoid's if None) whose model is `model`'s
-    text written beside it (the bundled humanoid.urdf if None)."""
-    text = HUMANOID_YAML if description is None else description
-    if model is not None:
-        (folder / "m.urdf").write_text(model)
-        text = _replace(HUMANOID_MODEL, "m.urdf", text)
-    path = folder / "robot.yaml"
-    path.write_text(text)
-    return path
-
+CASES = broken_robots()
 
 def _refused(tmp_path, capfd, robot, command, *says):
     out = tmp_path / "out"
