@@ -18,6 +18,7 @@ from drake_walk.robots import (
     RobotDescription,
     add_robot,
     apply_contact_filters,
+    finalize,
     make_robot,
 )
 from drake_walk.robots import ServoGains
@@ -75,7 +76,7 @@ def add_simulated_robot(builder: DiagramBuilder, description: RobotDescription,
     add_ground(plant, ground, footsteps,
                [(leg.sole.length, leg.sole.width) for leg in description.legs])
     model_instance, model_file = add_robot(plant, description)
-    plant.Finalize()
+    finalize(plant, description)
     robot = make_robot(plant, model_instance, description, model_file)
     apply_contact_filters(plant, scene_graph, robot)  # the soles' corner spheres
     leg_joints = {name for leg in robot.legs for name in leg.joint_names}

@@ -11,7 +11,8 @@ Public API:
 - `load_robot_description(name_or_file)`, `bundled_robots()`, `DEFAULT_ROBOT`;
   `description_yaml` / `description_from_yaml`: a description as a run log keeps it.
 - `Robot`, `Limb`, `SoleSize`: handles on a robot inside a finalized plant.
-- `add_robot(plant, description)`, `make_robot(plant, instance, description)`,
+- `add_robot(plant, description)`, `finalize(plant, description)` (Drake's refusal of
+  the model as an InputError), `make_robot(plant, instance, description)`,
   `make_robot_plant(description)`: loading (through `model_loading`: real models'
   meshes converted, mimic and inertia patched, actuators added);
   `apply_contact_filters(plant, scene_graph, robot)` after Finalize (soles with corner
@@ -43,6 +44,7 @@ from drake_walk.robots.robot import (
     Robot,
     SoleSize,
     add_robot,
+    finalize,
     apply_contact_filters,
     make_robot,
     make_robot_plant,
@@ -53,5 +55,5 @@ __all__ = [
     "description_yaml", "load_robot_description",
     "ArmDescription", "FrameDescription", "LegDescription", "PackageDescription",
     "RobotDescription", "ServoGains", "SoleDescription", "nominal_arm_positions", "nominal_posture",
-    "Limb", "Robot", "SoleSize", "add_robot", "apply_contact_filters", "make_robot", "make_robot_plant",
+    "Limb", "Robot", "SoleSize", "add_robot", "apply_contact_filters", "finalize", "make_robot", "make_robot_plant",
 ]

@@ -294,6 +294,10 @@ class RobotDescription:
             raise InputError(f"robot '{self.name}': dance has {len(self.dance)} waves "
                              f"but arms is empty: there is no arm joint to move (leave "
                              f"dance out, or describe the arms)")
+        if self.arm_joint_labels and not self.arms:
+            raise InputError(f"robot '{self.name}': arm_joint_labels names "
+                             f"{len(self.arm_joint_labels)} arm joints but arms is "
+                             f"empty (leave the labels out, or describe the arms)")
         for i, wave in enumerate(self.dance):
             if wave.joint not in self.arm_joint_labels:
                 raise InputError(f"robot '{self.name}': dance[{i}].joint = "

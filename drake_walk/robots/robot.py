@@ -399,5 +399,18 @@ def make_robot_plant(description: RobotDescription, time_step: float = 0.0
     """A finalized plant holding only the robot, without SceneGraph (kinematics use)."""
     plant = MultibodyPlant(time_step)
     instance, model_file = add_robot(plant, description)
-    plant.Finalize()
+    finalize(plant, description)
     return plant, make_robot(plant, instance, description, model_file)
+
+
+def finalize(plant: MultibodyPlant, description: RobotDescription) -> None:
+    """plant.Finalize(), with Drake's refusal of the model (a kinematic loop, a body
+    on two parents) as an InputError naming the model."""
+    from drake_walk.robots.model_loading import drake_error_line
+
+    try:
+        plant.Finalize()
+    except RuntimeError as e:
+        raise InputError(f"robot '{description.name}': model = '{description.model}': "
+                         f"Drake cannot build the robot: {drake_error_line(e)}"
+                         ) from None
