@@ -287,6 +287,18 @@ def broken_robots() -> dict:
         "negative mass": (None, pelvis("-10.5"), "plan",
                           "link 'pelvis': <inertial><mass> value='-10.5'"),
         "every mass zero": (None, _all_masses("0"), "plan", "every link has zero mass"),
+        "an inertia no body has": (
+            None, replace_once('ixx="0.07175"', 'ixx="100"', HUMANOID_URDF), "plan",
+            "link 'pelvis': <inertial><inertia>: principal moments"),
+        "XML that is not a URDF": (None, "<foo/>", "plan", "not a URDF's <robot>"),
+        "a joint to a link that is not there": (
+            None, replace_once('<parent link="pelvis"/>', '<parent link="nowhere"/>',
+                               HUMANOID_URDF), "plan",
+            "Drake cannot parse it: Could not find link named 'nowhere'"),
+        "<box size='nan'>": (
+            None, replace_once('<box size="0.18 0.26 0.12"/>', '<box size="nan"/>',
+                               HUMANOID_URDF), "plan",
+            "link 'pelvis': <box size='nan'>"),
         "dance period 0": (replace_once("period: 1.6", "period: 0.0"), None, "dance",
                            "dance[2].period = 0.0"),
         "billion laughs": (_billion_laughs(), None, "plan", "aliases expand to"),

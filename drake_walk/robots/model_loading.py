@@ -68,6 +68,7 @@ import importlib.metadata
 import logging
 import math
 import os
+import re
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -528,6 +529,8 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
                          f"{len(done) - hits} new) in {folder}")
 
     if file_type == "urdf":
+        if root.tag != "robot":
+            raise ValueError(f"the root element is <{root.tag}>, not a URDF's <robot>")
         _patch_urdf(root, prepared)
     else:
         _read_sdf_limits(root, prepared)
@@ -706,13 +709,22 @@ def _check_urdf_inertias(links: dict) -> None:
             total += mass
         inertia = inertial.find("inertia")
         if inertia is not None:
-            moments = [_urdf_number(inertia, key, f"{where}<inertia>")
-                       for key in ("ixx", "iyy", "izz")]
-            for key in ("ixy", "ixz", "iyz"):
-                _urdf_number(inertia, key, f"{where}<inertia>")
-            if min(moments) < 0:
-                raise ValueError(f"{where}<inertia>: the moments ixx, iyy, izz = "
-                                 f"{moments} must be >= 0 kg m^2")
+            i = {key: _urdf_number(inertia, key, f"{where}<inertia>")
+                 for key in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")}
+            matrix = np.array([[i["ixx"], i["ixy"], i["ixz"]],
+                               [i["ixy"], i["iyy"], i["iyz"]],
+                               [i["ixz"], i["iyz"], i["izz"]]])
+            principal = np.linalg.eigvalsh(matrix)
+            # Drake warns of an inertia that fails these (the warning is held back)
+            # and puts another in its place: the robot simulated would not be the
+            # model's.
+            slack = 1e-9 * max(1.0, float(np.abs(principal).max()))
+            if principal.min() < -slack or \
+                    principal.max() > principal.sum() - principal.max() + slack:
+                raise ValueError(
+                    f"{where}<inertia>: principal moments "
+                    f"{np.round(principal, 9).tolist()} kg m^2 are not a body's (each "
+                    f">= 0 and at most the sum of the other two)")
     if not total > 0:
         raise ValueError(f"every link has zero mass ({len(links)} links): a robot "
                          f"needs the masses of its links (<inertial><mass value=...>)")
@@ -843,9 +855,7 @@ def drake_error_line(error: Exception) -> str:
     """The first sentence of a Drake error, on one line, without the file name Drake
     gives a model parsed from a string."""
     text = " ".join(str(error).split())
-    for prefix in ("<literal-string>.urdf:", "<literal-string>.sdf:",
-                   "<literal-string>:"):
-        text = text.replace(prefix, "")
+    text = re.sub(r"<literal-string>(\.\w+)?:(\d+:)?\s*(error:)?\s*", "", text)
     return text.strip()[:300]
 
 
