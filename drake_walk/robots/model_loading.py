@@ -60,6 +60,19 @@ Patches (all by code, each one reported in the notes)
 
 URDF models get every patch; SDF models get the mesh conversion, absolute paths and
 actuators (SDF mimic and inertia patches, and SDF <include>s, are not handled).
+
+Checks (each a ValueError of one line naming the element; drake_walk.robots.add_robot
+makes it an InputError naming the model file)
+-------------------------------------------------------------------------------------
+- The file: a package:// URL names a file inside its package's folder; a folder, an
+  unreadable file, text that is not UTF-8 or not XML, a suffix other than .urdf/.sdf
+  is said to be so.
+- A URDF, before Drake reads it: its root is <robot>; every number of an origin, axis,
+  shape or limit is finite, as many as the element takes, and sizes and limits are not
+  negative; every mass is finite and >= 0, not all zero, and every inertia one a body
+  can have (Drake would warn and put another in its place).
+- After parsing (an SDF too): every body's mass finite and >= 0, its spatial inertia
+  physically valid, the total mass > 0. Drake's own parse errors become one line.
 """
 
 import contextlib
