@@ -358,6 +358,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = _make_parser().parse_args(argv)
         command = args.command
+        from drake_walk.robots.model_loading import forget_parser_warnings
+        forget_parser_warnings()
         if args.verbose:
             from drake_walk.robots.model_loading import VERBOSE_ENV
             os.environ[VERBOSE_ENV] = "1"  # campaign workers inherit it

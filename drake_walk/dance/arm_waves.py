@@ -31,9 +31,12 @@ class ArmJointWave:
         if not (math.isfinite(self.period) and self.period > 0):
             raise InputError(f"{where}.period = {self.period!r}: must be > 0 s")
         for name in ("offset", "amplitude", "phase"):
-            if not math.isfinite(getattr(self, name)):
-                raise InputError(f"{where}.{name} = {getattr(self, name)!r}: must be "
-                                 f"finite")
+            # An angle beyond a turn is no joint's motion; a phase of 1e300 rad is
+            # rounding noise in sin().
+            value = getattr(self, name)
+            if not (math.isfinite(value) and abs(value) <= 2 * math.pi):
+                raise InputError(f"{where}.{name} = {value!r}: must be a finite angle "
+                                 f"within +-2 pi rad")
 
 
 def envelope(t: np.ndarray, duration: float, ramp_time: float):

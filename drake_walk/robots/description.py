@@ -262,6 +262,10 @@ class RobotDescription:
                 raise InputError(
                     f"{where}.nominal_positions has {len(arm.nominal_positions)} "
                     f"values for {len(arm.joints)} joints")
+            for k, angle in enumerate(arm.nominal_positions):
+                if abs(angle) > MAX_JOINT_ANGLE:
+                    raise InputError(f"{where}.nominal_positions[{k}] = {angle!r}: must "
+                                     f"be within +-2 pi rad")
             if arm.mirror_signs and (len(arm.mirror_signs) != len(arm.joints) or any(
                     s not in (-1.0, 1.0) for s in arm.mirror_signs)):
                 raise InputError(f"{where}.mirror_signs = {arm.mirror_signs!r}: must "

@@ -902,6 +902,12 @@ class _ParserWarnings(logging.Filter):
 _WARNING_COUNTS: dict = {}
 
 
+def forget_parser_warnings() -> None:
+    """Starts a new summary: a command run in-process after another (a test, a script)
+    reports the warnings of the models it loaded itself, not those of earlier runs."""
+    _WARNING_COUNTS.clear()
+
+
 def parser_warning_summary() -> list[str]:
     """One line per model loaded so far whose parsing Drake warned about (held back
     unless DRAKE_WALK_VERBOSE is set): what a command prints once its run is done."""

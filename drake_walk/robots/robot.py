@@ -306,6 +306,16 @@ def make_robot(plant: MultibodyPlant, model_instance: ModelInstanceIndex,
             if joint.num_positions() != 1 or joint.num_velocities() != 1:
                 raise InputError(f"robot '{name}': {where}.joints: '{joint.name()}' is "
                                  f"not a 1-DOF joint")
+            if not joint.velocity_upper_limits()[0] > 0:
+                raise InputError(f"robot '{name}': {where}.joints: '{joint.name()}' has "
+                                 f"a velocity limit of {joint.velocity_upper_limits()[0]:g}"
+                                 f" rad/s in the model '{model_file or description.model}'"
+                                 f": a limb's joint must move")
+            if not joint.position_lower_limits()[0] < joint.position_upper_limits()[0]:
+                raise InputError(f"robot '{name}': {where}.joints: '{joint.name()}' has "
+                                 f"no range of motion in the model (its limits "
+                                 f"[{joint.position_lower_limits()[0]:g}, "
+                                 f"{joint.position_upper_limits()[0]:g}] rad)")
         frame_name = _end_frame_name(limb.name, frame)
         if not plant.HasFrameNamed(frame_name, model_instance):
             raise InputError(f"robot '{name}': {where}: frame '{frame_name}' is not in "
