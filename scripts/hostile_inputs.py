@@ -285,7 +285,7 @@ def broken_robots() -> dict:
         "nan mass": (None, pelvis("nan"), "plan",
                      "link 'pelvis': <inertial><mass> value='nan'"),
         "negative mass": (None, pelvis("-10.5"), "plan",
-                          "link 'pelvis': <inertial><mass> value='-10.5'"),
+                          "link 'pelvis': <inertial><mass> value='-10.5': a mass must be in"),
         "every mass zero": (None, _all_masses("0"), "plan", "every link has zero mass"),
         "an inertia no body has": (
             None, replace_once('ixx="0.07175"', 'ixx="100"', HUMANOID_URDF), "plan",

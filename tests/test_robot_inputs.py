@@ -268,7 +268,10 @@ def test_a_mutated_urdf_loads_or_names_the_element(tmp_path, attribute, value, w
     number = value not in ("abc", "", "1 2") and math.isfinite(float(value))
     if message is None:
         assert number, f"<{tag} {key}={value!r}> accepted"
-        if tag == "mass":
-            assert float(value) >= 0, f"<mass value={value!r}> accepted"
+        if tag == "mass" or (tag, key) in (("box", "size"), ("sphere", "radius"),
+                                           ("cylinder", "radius")):
+            assert float(value) >= 0, f"<{tag} {key}={value!r}> accepted"
+        if tag in ("mass", "box", "sphere", "cylinder") or (tag, key) == ("origin", "xyz"):
+            assert float(value) < 1e300, f"<{tag} {key}={value!r}> accepted"
         return
     assert "m.urdf" in message or "robot 'humanoid'" in message, message

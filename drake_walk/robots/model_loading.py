@@ -671,6 +671,12 @@ _URDF_NUMBERS = {
     ("limit", "effort"): (1, 0.0), ("limit", "velocity"): (1, 0.0),
     ("dynamics", "damping"): (1, 0.0), ("dynamics", "friction"): (1, 0.0),
 }
+# Lengths on a robot [m]: an origin or a shape beyond this is no humanoid's part.
+MAX_URDF_LENGTH = 100.0
+MAX_LINK_MASS = 1e5  # [kg]
+_LENGTHS = {("origin", "xyz"), ("box", "size"), ("sphere", "radius"),
+            ("cylinder", "radius"), ("cylinder", "length"), ("capsule", "radius"),
+            ("capsule", "length")}
 
 
 def _check_urdf_numbers(robot) -> None:
@@ -694,6 +700,10 @@ def _check_urdf_numbers(robot) -> None:
                                      f"number{'s' if count > 1 else ''}")
                 if least is not None and min(values) < least:
                     raise ValueError(f"{where}={text!r}>: must be >= {least:g}")
+                if (element.tag, attribute) in _LENGTHS and \
+                        max(abs(v) for v in values) > MAX_URDF_LENGTH:
+                    raise ValueError(f"{where}={text!r}>: must be within "
+                                     f"+-{MAX_URDF_LENGTH:g} m (a part of a robot)")
         limit = owner.find("limit") if owner.tag == "joint" else None
         if limit is not None and limit.get("lower") and limit.get("upper") and \
                 float(limit.get("lower")) > float(limit.get("upper")):
@@ -716,9 +726,9 @@ def _check_urdf_inertias(links: dict) -> None:
         element = inertial.find("mass")
         if element is not None:
             mass = _urdf_number(element, "value", f"{where}<mass>")
-            if mass < 0:
+            if not 0 <= mass <= MAX_LINK_MASS:
                 raise ValueError(f"{where}<mass> value={element.get('value')!r}: a mass "
-                                 f"must be >= 0 kg")
+                                 f"must be in [0, {MAX_LINK_MASS:g}] kg")
             total += mass
         inertia = inertial.find("inertia")
         if inertia is not None:
