@@ -31,12 +31,14 @@ class ArmJointWave:
         if not (math.isfinite(self.period) and self.period > 0):
             raise InputError(f"{where}.period = {self.period!r}: must be > 0 s")
         for name in ("offset", "amplitude", "phase"):
-            # An angle beyond a turn is no joint's motion; a phase of 1e300 rad is
-            # rounding noise in sin().
             value = getattr(self, name)
-            if not (math.isfinite(value) and abs(value) <= 2 * math.pi):
-                raise InputError(f"{where}.{name} = {value!r}: must be a finite angle "
-                                 f"within +-2 pi rad")
+            if not math.isfinite(value):
+                raise InputError(f"{where}.{name} = {value!r}: must be finite")
+        # (Offset and amplitude are judged against the joints' limits before a dance;
+        # a phase beyond a turn is rounding noise in sin(): 1e300 rad is no phase.)
+        if abs(self.phase) > 2 * math.pi:
+            raise InputError(f"{where}.phase = {self.phase!r}: must be within +-2 pi "
+                             f"rad")
 
 
 def envelope(t: np.ndarray, duration: float, ramp_time: float):
