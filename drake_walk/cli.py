@@ -361,8 +361,8 @@ def main(argv: list[str] | None = None) -> int:
         from drake_walk.runs.output_folder import signals_held
         with signals_held():  # a signal now would only reach pydrake's own init, which
             import pydrake.common  # noqa: F401  logs it as a CRITICAL error: it waits
-        from drake_walk.robots.model_loading import VERBOSE_ENV, parser_warning_summary
-        parser_warning_summary()  # what earlier calls in this process loaded is theirs
+        from drake_walk.robots.model_loading import VERBOSE_ENV, forget_parser_warnings
+        forget_parser_warnings()  # what earlier calls in this process loaded is theirs
         if args.verbose:
             os.environ[VERBOSE_ENV] = "1"  # campaign workers inherit it
         try:

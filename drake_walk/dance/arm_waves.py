@@ -24,6 +24,22 @@ class ArmJointWave:
     period: float = 2.0  # [s]
     phase: float = 0.0  # [rad]
 
+    def validate(self, where: str) -> None:
+        """InputError naming the first field of the wave at `where` (`dance.waves[0]`)
+        that no joint can follow: a period that is not a positive time (the wave
+        divides by it), an angle that is not finite."""
+        if not (math.isfinite(self.period) and self.period > 0):
+            raise InputError(f"{where}.period = {self.period!r}: must be > 0 s")
+        for name in ("offset", "amplitude", "phase"):
+            value = getattr(self, name)
+            if not math.isfinite(value):
+                raise InputError(f"{where}.{name} = {value!r}: must be finite")
+        # (Offset and amplitude are judged against the joints' limits before a dance;
+        # a phase beyond a turn is rounding noise in sin(): 1e300 rad is no phase.)
+        if abs(self.phase) > 2 * math.pi:
+            raise InputError(f"{where}.phase = {self.phase!r}: must be within +-2 pi "
+                             f"rad")
+
 
 def envelope(t: np.ndarray, duration: float, ramp_time: float):
     """s(t) and ds/dt: 0 -> 1 over the first ramp_time, 1 -> 0 over the last (quintic)."""

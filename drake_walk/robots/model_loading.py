@@ -60,6 +60,19 @@ Patches (all by code, each one reported in the notes)
 
 URDF models get every patch; SDF models get the mesh conversion, absolute paths and
 actuators (SDF mimic and inertia patches, and SDF <include>s, are not handled).
+
+Checks (each a ValueError of one line naming the element; drake_walk.robots.add_robot
+makes it an InputError naming the model file)
+-------------------------------------------------------------------------------------
+- The file: a package:// URL names a file inside its package's folder; a folder, an
+  unreadable file, text that is not UTF-8 or not XML, a suffix other than .urdf/.sdf
+  is said to be so.
+- A URDF, before Drake reads it: its root is <robot>; every number of an origin, axis,
+  shape or limit is finite, as many as the element takes, and sizes and limits are not
+  negative; every mass is finite and >= 0, not all zero, and every inertia one a body
+  can have (Drake would warn and put another in its place).
+- After parsing (an SDF too): every body's mass finite and >= 0, its spatial inertia
+  physically valid, the total mass > 0. Drake's own parse errors become one line.
 """
 
 import contextlib
@@ -68,6 +81,7 @@ import importlib.metadata
 import logging
 import math
 import os
+import re
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
@@ -452,7 +466,11 @@ def _resolve_uri(uri: str, package_map, base_dir: Path | None) -> Path:
         name, _, rest = uri[len("package://"):].partition("/")
         if not package_map.Contains(name):
             raise ValueError(f"mesh {uri}: package {name!r} is not registered")
-        return Path(package_map.GetPath(name)) / rest
+        folder = Path(package_map.GetPath(name)).resolve()
+        path = (folder / rest).resolve()
+        if not path.is_relative_to(folder):
+            raise ValueError(f"mesh {uri}: the URL leaves its package's folder {folder}")
+        return path
     if uri.startswith("file://"):
         return Path(uri[len("file://"):])
     path = Path(uri)
@@ -470,9 +488,15 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
     file_type = file_type.lower().lstrip(".")
     if file_type not in ("urdf", "sdf"):
         raise ValueError(f"unsupported model type {file_type!r} (urdf or sdf)")
-    for prefix, uri in _namespaces(text).items():
-        ET.register_namespace(prefix, uri)
-    root = ET.fromstring(text)
+    try:
+        for prefix, uri in _namespaces(text).items():
+            ET.register_namespace(prefix, uri)
+        root = ET.fromstring(text)
+    except ET.ParseError as error:
+        line, column = error.position
+        raise ValueError(f"not a well-formed {file_type.upper()} (XML) file: "
+                         f"{' '.join(str(error).split(':')[0].split())} at line {line}, "
+                         f"column {column + 1}") from None
     prepared = PreparedModel(text="", file_type=file_type)
     notes = prepared.notes
     base_dir = Path(base_dir) if base_dir is not None else None
@@ -518,6 +542,8 @@ def prepare_model(text: str, file_type: str, package_map, base_dir: Path | None 
                          f"{len(done) - hits} new) in {folder}")
 
     if file_type == "urdf":
+        if root.tag != "robot":
+            raise ValueError(f"the root element is <{root.tag}>, not a URDF's <robot>")
         _patch_urdf(root, prepared)
     else:
         _read_sdf_limits(root, prepared)
@@ -551,6 +577,7 @@ def _meshcat_cannot_show(path: Path) -> bool:
 
 def _patch_urdf(robot, prepared: PreparedModel) -> None:
     notes = prepared.notes
+    _check_urdf_numbers(robot)
     joints = robot.findall("joint")
     for joint in joints:
         mimic = joint.find("mimic")
@@ -570,7 +597,7 @@ def _patch_urdf(robot, prepared: PreparedModel) -> None:
     for joint in joints:
         limit = joint.find("limit")
         if joint.get("type") != "fixed" and limit is not None and limit.get("effort"):
-            effort = float(limit.get("effort"))
+            effort = _urdf_number(limit, "effort", f"joint '{joint.get('name')}': <limit>")
             if effort > 0:
                 prepared.effort_limits[joint.get("name")] = effort
 
@@ -583,9 +610,14 @@ def _patch_urdf(robot, prepared: PreparedModel) -> None:
         element = inertial.find("mass") if inertial is not None else None
         return float(element.get("value", "0")) if element is not None else 0.0
 
+    _check_urdf_inertias(links)
+
     children_of: dict[str, list] = {}
     parent_of: dict[str, object] = {}
     for joint in joints:
+        if joint.find("parent") is None or joint.find("child") is None:
+            raise ValueError(f"joint '{joint.get('name')}': needs a <parent link=...> "
+                             f"and a <child link=...>")
         parent, child = joint.find("parent").get("link"), joint.find("child").get("link")
         children_of.setdefault(parent, []).append(joint)
         parent_of[child] = joint
@@ -613,6 +645,137 @@ def _patch_urdf(robot, prepared: PreparedModel) -> None:
         ET.SubElement(inertial, "inertia", ixx=i, iyy=i, izz=i, ixy="0", ixz="0", iyz="0")
         notes.append(f"gave the massless body {name!r} {SMALL_MASS} kg and "
                      f"{SMALL_INERTIA} kg m^2 (a singular mass matrix otherwise)")
+
+
+def _urdf_number(element, attribute: str, where: str) -> float:
+    text = element.get(attribute, "0")
+    try:
+        value = float(text)
+    except ValueError:
+        raise ValueError(f"{where} {attribute}={text!r}: not a number") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{where} {attribute}={text!r}: must be a finite number")
+    return value
+
+
+# The numbers of a URDF's elements: (tag, attribute) -> (how many, the least value or
+# None). A plant without a SceneGraph (the controller's, preflight's) never reads the
+# geometry, so a NaN box would only fail the simulation, far from its cause.
+_URDF_NUMBERS = {
+    ("origin", "xyz"): (3, None), ("origin", "rpy"): (3, None),
+    ("axis", "xyz"): (3, None), ("box", "size"): (3, 0.0),
+    ("sphere", "radius"): (1, 0.0), ("cylinder", "radius"): (1, 0.0),
+    ("cylinder", "length"): (1, 0.0), ("capsule", "radius"): (1, 0.0),
+    ("capsule", "length"): (1, 0.0), ("mesh", "scale"): (3, None),
+    ("limit", "lower"): (1, None), ("limit", "upper"): (1, None),
+    ("limit", "effort"): (1, 0.0), ("limit", "velocity"): (1, 0.0),
+    ("dynamics", "damping"): (1, 0.0), ("dynamics", "friction"): (1, 0.0),
+}
+# Lengths on a robot [m]: an origin or a shape beyond this is no humanoid's part.
+MAX_URDF_LENGTH = 100.0
+MAX_LINK_MASS = 1e5  # [kg]
+_LENGTHS = {("origin", "xyz"), ("box", "size"), ("sphere", "radius"),
+            ("cylinder", "radius"), ("cylinder", "length"), ("capsule", "radius"),
+            ("capsule", "length")}
+
+
+def _check_urdf_numbers(robot) -> None:
+    """Every number of the URDF's elements (origins, axes, shapes, limits) is finite,
+    as many as the element takes, and not below its least value (a size, an effort);
+    ValueError naming the link or joint and the element."""
+    for owner in list(robot.iter("link")) + list(robot.iter("joint")):
+        for element in owner.iter():
+            for attribute, text in element.attrib.items():
+                rule = _URDF_NUMBERS.get((element.tag, attribute))
+                if rule is None:
+                    continue
+                count, least = rule
+                where = f"{owner.tag} '{owner.get('name')}': <{element.tag} {attribute}"
+                try:
+                    values = [float(x) for x in text.split()]
+                except ValueError:
+                    values = []
+                if len(values) != count or not all(math.isfinite(v) for v in values):
+                    raise ValueError(f"{where}={text!r}>: must be {count} finite "
+                                     f"number{'s' if count > 1 else ''}")
+                if least is not None and min(values) < least:
+                    raise ValueError(f"{where}={text!r}>: must be >= {least:g}")
+                if (element.tag, attribute) in _LENGTHS and \
+                        max(abs(v) for v in values) > MAX_URDF_LENGTH:
+                    raise ValueError(f"{where}={text!r}>: must be within "
+                                     f"+-{MAX_URDF_LENGTH:g} m (a part of a robot)")
+        limit = owner.find("limit") if owner.tag == "joint" else None
+        if limit is not None and limit.get("lower") and limit.get("upper") and \
+                float(limit.get("lower")) > float(limit.get("upper")):
+            raise ValueError(f"joint '{owner.get('name')}': <limit lower="
+                             f"{limit.get('lower')!r} upper={limit.get('upper')!r}>: "
+                             f"lower must be <= upper")
+
+
+def _check_urdf_inertias(links: dict) -> None:
+    """Every link's <mass> is a finite number >= 0 and its <inertia> finite, and the
+    model has some mass: Drake takes a NaN mass without a word (and fails at the first
+    step), and the massless-body patch would turn a model without any mass into one of
+    milligrams that the servos fling about."""
+    total = 0.0
+    for name, link in links.items():
+        inertial = link.find("inertial")
+        if inertial is None:
+            continue
+        where = f"link '{name}': <inertial>"
+        element = inertial.find("mass")
+        if element is not None:
+            mass = _urdf_number(element, "value", f"{where}<mass>")
+            if not 0 <= mass <= MAX_LINK_MASS:
+                raise ValueError(f"{where}<mass> value={element.get('value')!r}: a mass "
+                                 f"must be in [0, {MAX_LINK_MASS:g}] kg")
+            total += mass
+        inertia = inertial.find("inertia")
+        if inertia is not None:
+            i = {key: _urdf_number(inertia, key, f"{where}<inertia>")
+                 for key in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")}
+            matrix = np.array([[i["ixx"], i["ixy"], i["ixz"]],
+                               [i["ixy"], i["iyy"], i["iyz"]],
+                               [i["ixz"], i["iyz"], i["izz"]]])
+            principal = np.linalg.eigvalsh(matrix)
+            # Drake warns of an inertia that fails these (the warning is held back)
+            # and puts another in its place: the robot simulated would not be the
+            # model's.
+            slack = 1e-9 * max(1.0, float(np.abs(principal).max()))
+            if principal.min() < -slack or \
+                    principal.max() > principal.sum() - principal.max() + slack:
+                raise ValueError(
+                    f"{where}<inertia>: principal moments "
+                    f"{np.round(principal, 9).tolist()} kg m^2 are not a body's (each "
+                    f">= 0 and at most the sum of the other two)")
+    if not total > 0:
+        raise ValueError(f"every link has zero mass ({len(links)} links): a robot "
+                         f"needs the masses of its links (<inertial><mass value=...>)")
+
+
+def check_inertias(plant, model_instance) -> None:
+    """After parsing: every body's mass is finite and >= 0, its spatial inertia
+    physically valid, and the model's total mass > 0 (what an SDF, whose text is not
+    checked, or a URDF's inertia Drake accepts, must still satisfy). ValueError naming
+    the body."""
+    total = 0.0
+    for index in plant.GetBodyIndices(model_instance):
+        body = plant.get_body(index)
+        mass = body.default_mass()
+        if not (math.isfinite(mass) and mass >= 0):
+            raise ValueError(f"body '{body.name()}': mass {mass!r}: must be a finite "
+                             f"number >= 0 kg")
+        total += mass
+        inertia = body.default_spatial_inertia()
+        if mass > 0 and not inertia.IsPhysicallyValid():
+            moments = np.diag(inertia.CalcRotationalInertia().CopyToFullMatrix3())
+            raise ValueError(f"body '{body.name()}': its inertia (moments about its "
+                             f"origin {np.round(moments, 6).tolist()} kg m^2) is not "
+                             f"physically valid (positive moments, each at most the "
+                             f"sum of the other two)")
+    if not total > 0:
+        raise ValueError("every body has zero mass: a robot needs the masses of its "
+                         "links")
 
 
 def _read_sdf_limits(root, prepared: PreparedModel) -> None:
@@ -662,12 +825,61 @@ def add_missing_actuators(plant, model_instance, prepared: PreparedModel) -> lis
 def read_model(model: str, package_map) -> tuple[str, str, Path]:
     """(text, file type, folder) of a model given as a package:// or file:// URL or a
     path."""
+    path = model_path(model, package_map)
+    return read_model_text(path), path.suffix.lstrip(".").lower(), path.parent
+
+
+MODEL_SUFFIXES = (".urdf", ".sdf")
+
+
+def model_path(model: str, package_map) -> Path:
+    """The file a model's package:// or file:// URL or path names, resolved. A
+    package URL must stay inside its package's folder (`package://p/../../x` names
+    no file of p). ValueError saying what is wrong with the URL."""
+    if model.startswith("package://"):
+        package, _, rest = model[len("package://"):].partition("/")
+        if not package_map.Contains(package):
+            raise ValueError(f"the package '{package}' is not registered (add it "
+                             f"under 'packages')")
+        folder = Path(package_map.GetPath(package)).resolve()
+        path = (folder / rest).resolve()
+        if not path.is_relative_to(folder):
+            raise ValueError(f"the URL leaves its package's folder {folder} (a "
+                             f"package URL names a file inside its package)")
+        return path
+    if model.startswith("file://"):
+        return Path(model[len("file://"):]).resolve()
     if "://" in model:
-        path = Path(package_map.ResolveUrl(model))
-    else:
-        path = Path(model).expanduser()
-    path = path.resolve()
-    return path.read_text(), path.suffix.lstrip(".").lower(), path.parent
+        raise ValueError(f"'{model.split('://')[0]}://' URLs are not supported "
+                         f"(package://, file:// or a path)")
+    return Path(model).expanduser().resolve()
+
+
+def read_model_text(path: Path) -> str:
+    """The text of the model file at `path`; ValueError saying what it is otherwise
+    (missing, a folder, not readable, not UTF-8, not a .urdf or .sdf)."""
+    if path.is_dir():
+        raise ValueError(f"{path} is a folder, not a model file (.urdf or .sdf)")
+    if not path.exists():
+        raise ValueError(f"no such file ({path})")
+    if path.suffix.lower() not in MODEL_SUFFIXES:
+        raise ValueError(f"{path}: a model is a .urdf or .sdf file")
+    if not os.access(path, os.R_OK):
+        raise ValueError(f"{path}: cannot read it (permission denied)")
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise ValueError(f"{path}: cannot read it ({error.strerror or error})") from None
+    except UnicodeDecodeError as error:
+        raise ValueError(f"{path} is not UTF-8 text (byte {error.start})") from None
+
+
+def drake_error_line(error: Exception) -> str:
+    """The first sentence of a Drake error, on one line, without the file name Drake
+    gives a model parsed from a string."""
+    text = " ".join(str(error).split())
+    text = re.sub(r"<literal-string>(\.\w+)?:(\d+:)?\s*(error:)?\s*", "", text)
+    return text.strip()[:300]
 
 
 # Set (to anything but "" or "0") to let Drake's model-loading warnings through as they
@@ -698,6 +910,12 @@ class _ParserWarnings(logging.Filter):
 
 # model -> how many warnings Drake's parser gave while it loaded, in this process.
 _WARNING_COUNTS: dict = {}
+
+
+def forget_parser_warnings() -> None:
+    """Starts a new summary: a command run in-process after another (a test, a script)
+    reports the warnings of the models it loaded itself, not those of earlier runs."""
+    _WARNING_COUNTS.clear()
 
 
 def parser_warning_summary() -> list[str]:
@@ -742,8 +960,13 @@ def load_model(plant, model: str, packages=(), cache_dir=None, parser=None,
     prepared = prepare_model(text, file_type, parser.package_map(), base_dir=base_dir,
                              cache_dir=cache_dir, hull=hull)
     with _parser_warnings_summarised(model):
-        instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
+        try:
+            instances = parser.AddModelsFromString(prepared.text, prepared.file_type)
+        except RuntimeError as error:
+            raise ValueError(f"Drake cannot parse it: {drake_error_line(error)}"
+                             ) from None
     if len(instances) != 1:
         raise ValueError(f"{model}: expected one model, found {len(instances)}")
+    check_inertias(plant, instances[0])
     notes = prepared.notes + add_missing_actuators(plant, instances[0], prepared)
     return instances[0], notes
