@@ -75,6 +75,13 @@ def _step_start_zmp_desired(builder, zmp_planner, plant):
     return hold.get_output_port()
 
 
+def swing_sole_size(robot) -> tuple[float, float]:
+    """(length, width) [m] of the larger sole rectangle, the one a swing's corners are
+    checked with (gait.swing)."""
+    return (max(size.length for size in robot.sole_sizes),
+            max(size.width for size in robot.sole_sizes))
+
+
 def scenario_sole_sink(scenario: Scenario) -> float:
     """The depth [m] the scenario's robot sinks into flat ground of its friction under
     its whole weight (drake_walk.plant.measure_sole_sink)."""
@@ -119,7 +126,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         zmp_planner = builder.AddNamedSystem("zmp_planner", blocks.zmp_planner(plan))
         com_planner = builder.AddNamedSystem("com_planner", blocks.com_planner(plan))
         foot_planner = builder.AddNamedSystem(
-            "swing_foot_planner", SwingFootPlanner(footsteps, scenario.walk.step_height))
+            "swing_foot_planner", SwingFootPlanner(
+                footsteps, scenario.walk.step_height, *swing_sole_size(model)))
     gains = scenario.controller
     controller = builder.AddNamedSystem("walking_controller", blocks.walking_controller(
         [0.0, 0.0] if feedforward_only else gains.k_p,
@@ -134,7 +142,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         sole_sink=scenario_sole_sink(scenario) if scenario.robot.sole_sink_compensation
         else 0.0, sole_tilt=scenario.robot.sole_tilt_compensation,
         foot_force_gain=gains.foot_force_difference_gain,
-        foot_force_time_constant=gains.foot_force_difference_time_constant))
+        foot_force_time_constant=gains.foot_force_difference_time_constant,
+        com_height_input=True))
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
@@ -166,6 +175,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     connect = builder.Connect
     for port in ("com_desired", "com_velocity_desired"):
         connect(com_planner.GetOutputPort(port), controller.GetInputPort(port))
+        # The planned CoM height (constant on flat ground, rising up stairs).
+        connect(com_planner.GetOutputPort(port), resolver.GetInputPort(port))
     connect(zmp_planner.GetOutputPort("zmp_desired"),
             zmp_filters["zmp_desired"].GetInputPort("zmp_measured"))
     connect(zmp_filters["zmp_desired"].GetOutputPort("zmp_filtered"),

@@ -48,6 +48,13 @@ class KinematicResolver(LeafSystem):
     compliant ground; in double support the tilt held from touchdown shrinks with the
     base sole's planned load (`held_tilt`).
 
+    With `com_height_input` the CoM height follows the plan: the input ports
+    `com_desired` and `com_velocity_desired` (the CoM planner's) give c_z^d and its
+    rate, and the CoM's vertical velocity is cdot_z^d + k (c_z^d - c_z) (k:
+    gains.com_height); without it c_z^d is the constant `com_height` and its rate 0,
+    which is what the plan gives on flat ground. The base sole's anchor height is the
+    planned sole's (its footprint's surface: a stair, a ramp), less the sink.
+
     With `foot_force_gain` > 0 the soles' height difference is fed back from the
     measured normal forces (`foot_normal_forces`) to the planned load share
     (`control.foot_force_difference`, time constant `foot_force_time_constant`).
@@ -57,6 +64,8 @@ class KinematicResolver(LeafSystem):
         name: KinematicResolver
         input_ports:
         - com_velocity_command          # [m/s], (x, y); z holds the CoM height
+        - com_desired                   # (with com_height_input) [m], z is read
+        - com_velocity_desired          # (with com_height_input) [m/s], z is read
         - body_orientation_desired      # [rad], roll, pitch, yaw of the body center
         - left_sole_pose_desired        # RigidTransform, in world
         - left_sole_velocity_desired    # [rad/s, m/s], (omega; v) in world
@@ -85,7 +94,7 @@ class KinematicResolver(LeafSystem):
                  gains: ResolverGains | None = None, actuated_v_indices=None,
                  hand_task_arm: int | None = None, sole_sink: float = 0.0,
                  sole_tilt: bool = False, foot_force_gain: float = 0.0,
-                 foot_force_time_constant: float = 0.1):
+                 foot_force_time_constant: float = 0.1, com_height_input: bool = False):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
@@ -95,7 +104,7 @@ class KinematicResolver(LeafSystem):
         end-point motion, and its arm_positions/velocities_desired become the
         null-space pull of a redundant arm (the foot gains feed the hand's error
         back). `sole_sink` [m], `sole_tilt`, `foot_force_gain` [m/(N s)] and
-        `foot_force_time_constant` [s]: class docstring."""
+        `foot_force_time_constant` [s], `com_height_input`: class docstring."""
         super().__init__()
         self._sole_sink = float(sole_sink)
         self._sole_tilt = bool(sole_tilt)
@@ -152,6 +161,11 @@ class KinematicResolver(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(control_period, 0.0, self._update)
 
         self._com_port = self.DeclareVectorInputPort("com_velocity_command", 2)
+        self._com_height_input = bool(com_height_input)
+        if self._com_height_input:
+            self._com_desired_port = self.DeclareVectorInputPort("com_desired", 3)
+            self._com_velocity_desired_port = self.DeclareVectorInputPort(
+                "com_velocity_desired", 3)
         self._rpy_port = self.DeclareVectorInputPort("body_orientation_desired", 3)
         self._sole_pose_ports, self._sole_velocity_ports = [], []
         for side in ("left", "right"):
@@ -235,13 +249,21 @@ class KinematicResolver(LeafSystem):
             share_left = self._share_left(context, support)
             sinks = self._sinks(context, share_left, discrete_state)
             anchor_vector = anchor_vector.copy()
-            # The anchor's height: every planned sole rests on z = 0 (gait.swing).
-            anchor_vector[11] = -sinks[base]
+            # The anchor's height: the planned sole's, on its footprint's surface (z = 0
+            # on flat ground), less its sink.
+            planned_z = self._sole_pose_ports[base].Eval(context).translation()[2]
+            anchor_vector[11] = planned_z - sinks[base]
         anchor = self._anchor_pose(anchor_vector)
 
         u = self._com_port.Eval(context)
-        com_velocity = np.array(
-            [u[0], u[1], gains.com_height * (self._com_height - kin.com[2])])
+        if self._com_height_input:
+            com_z = self._com_desired_port.Eval(context)[2]
+            com_z_rate = self._com_velocity_desired_port.Eval(context)[2]
+            com_velocity = np.array(
+                [u[0], u[1], com_z_rate + gains.com_height * (com_z - kin.com[2])])
+        else:
+            com_velocity = np.array(
+                [u[0], u[1], gains.com_height * (self._com_height - kin.com[2])])
         R_body = RollPitchYaw(self._rpy_port.Eval(context)).ToRotationMatrix().matrix()
         body_angular_velocity = gains.body_orientation * rotation_error_fast(
             R_body, kin.body_rotation)

@@ -6,13 +6,19 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_walk.gait.footsteps import FootstepPlan, Side
-from drake_walk.gait.swing import SwingFootTrajectory
+from drake_walk.gait.swing import SwingFootTrajectory, rotation_rpy
 from drake_walk.systems.time_cache import time_cache
 
 
 class SwingFootPlanner(LeafSystem):
     """Desired pose and spatial velocity of both soles (swing arcs and planted feet),
     and the body center's heading, which follows the feet (mean of the soles' yaw).
+
+    On terrain (footprints with height, roll or pitch: a ramp, stairs) each sole's
+    rotation is R_WS = Rz(yaw) Ry(pitch) Rx(roll) and its angular velocity follows the
+    three angle rates; the body center stays upright (roll and pitch 0): the legs take
+    up the slope. `sole_length`, `sole_width` [m] let a swing between tilted footprints
+    clear their raised corners (gait.swing); flat plans give exactly the level poses.
 
     .. pydrake_system::
 
@@ -25,9 +31,12 @@ class SwingFootPlanner(LeafSystem):
         - body_orientation_desired     # [rad], roll, pitch, yaw of the body center
     """
 
-    def __init__(self, plan: FootstepPlan, step_height: float):
+    def __init__(self, plan: FootstepPlan, step_height: float, sole_length: float = 0.0,
+                 sole_width: float = 0.0):
         super().__init__()
-        self._trajectories = [SwingFootTrajectory(plan, side, step_height)
+        self._trajectories = [SwingFootTrajectory(plan, side, step_height,
+                                                  sole_length=sole_length,
+                                                  sole_width=sole_width)
                               for side in (Side.LEFT, Side.RIGHT)]
         # Both feet at one time come from one evaluation of their trajectories.
         self._samples = time_cache(self, lambda t: [
@@ -54,10 +63,22 @@ class SwingFootPlanner(LeafSystem):
 
     @staticmethod
     def _pose(state):
-        # The rotation about z by the yaw: RollPitchYaw(0, 0, yaw)'s matrix, built
-        # directly (half the pybind11 calls).
-        return RigidTransform(RotationMatrix.MakeZRotation(state.yaw), state.position)
+        if state.roll == 0.0 and state.pitch == 0.0:
+            # The rotation about z by the yaw: RollPitchYaw(0, 0, yaw)'s matrix, built
+            # directly (half the pybind11 calls).
+            return RigidTransform(RotationMatrix.MakeZRotation(state.yaw), state.position)
+        return RigidTransform(RotationMatrix(rotation_rpy(state.roll, state.pitch,
+                                                          state.yaw)), state.position)
 
     @staticmethod
     def _velocity(state):
-        return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
+        if state.roll == 0.0 and state.pitch == 0.0 and state.roll_rate == 0.0 \
+                and state.pitch_rate == 0.0:
+            return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
+        # omega = yaw_rate e_z + pitch_rate Rz e_y + roll_rate Rz Ry e_x (world).
+        cy, sy = np.cos(state.yaw), np.sin(state.yaw)
+        cp, sp = np.cos(state.pitch), np.sin(state.pitch)
+        omega = (-sy * state.pitch_rate + cy * cp * state.roll_rate,
+                 cy * state.pitch_rate + sy * cp * state.roll_rate,
+                 state.yaw_rate - sp * state.roll_rate)
+        return np.array([*omega, *state.velocity])
