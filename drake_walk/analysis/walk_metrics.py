@@ -101,6 +101,14 @@ def _ground_tilt(log: dict) -> list[float]:
     return list((scenario.get("ground") or {}).get("tilt_degrees", [0.0, 0.0]))
 
 
+def _has_features(log: dict) -> bool:
+    """Whether the run's ground has ramps, stairs or steps (scenario.ground)."""
+    if "scenario_yaml" not in log:
+        return False
+    ground = (yaml_load(data=str(log["scenario_yaml"])) or {}).get("ground") or {}
+    return any(ground.get(kind) for kind in ("ramps", "stairs", "steps"))
+
+
 def _rms(error: np.ndarray) -> list[float]:
     return np.sqrt(np.nanmean(error**2, axis=0)).tolist()
 
@@ -121,6 +129,10 @@ def walk_metrics(log: dict, description) -> dict:
     floating = robot.floating_q_indices()
     height = q[:, floating[6]] - ground_height(_ground_tilt(log), q[:, floating[4]],
                                                q[:, floating[5]])
+    if _has_features(log):
+        # Up stairs or a ramp the body center rises with the planned CoM height: what
+        # it must keep is its height above that plan.
+        height = height - (com_desired[:, 2] - com_desired[0, 2])
     height_deviation = np.abs(height - height[0])
     non_sole = log["non_sole_contacts"][:, 0] > 0
     stopped_early = float(log["sim_time_s"]) < float(log["planned_duration_s"]) - 1e-6

@@ -11,6 +11,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from drake_walk.common.errors import InputError
+from drake_walk.config.terrain import (
+    RampConfig,
+    StairsConfig,
+    StepConfig,
+    validate_features,
+)
 
 
 def _finite(name: str, value, minimum: float | None = None) -> None:
@@ -67,7 +73,9 @@ class SensorConfig:
 
 @dataclass
 class GroundConfig:
-    """The ground under the robot."""
+    """The ground under the robot: a floor at z = 0 (tilted, with tiles: both unknown to
+    the controller) and features along x (ramps, stairs, steps; known to the planners
+    unless their `known` is false; drake_walk.config.terrain)."""
 
     friction: float = 1.0  # Coulomb coefficient (static and dynamic)
     # The ground's tilt about world x then y, through the origin [degrees].
@@ -76,6 +84,9 @@ class GroundConfig:
     # [0, unevenness] [m], from `seed` (0: flat).
     unevenness: float = 0.0
     seed: int = 0
+    ramps: list[RampConfig] = field(default_factory=list)
+    stairs: list[StairsConfig] = field(default_factory=list)
+    steps: list[StepConfig] = field(default_factory=list)
 
     def validate(self) -> None:
         _finite("ground.friction", self.friction, 0.0)
@@ -89,6 +100,7 @@ class GroundConfig:
         if self.unevenness > 0.1:
             raise InputError(f"ground.unevenness = {self.unevenness!r}: must be <= "
                              f"0.1 m (small steps under the soles)")
+        validate_features(self)
 
 
 def ground_height(tilt_degrees, x, y):

@@ -1,20 +1,144 @@
-"""A scenario's gait plan: its footsteps and their exact ZMP and CoM plan (compensated
-for the robot's multibody ZMP error when the scenario's planner says so)."""
+"""A scenario's gait plan: its footsteps on the known terrain and their exact ZMP and
+CoM plan (compensated for the robot's multibody ZMP error when the scenario's planner
+says so)."""
 
+import dataclasses
+import math
+
+from drake_walk.common.errors import InputError
+from drake_walk.config.scenario import Scenario
+from drake_walk.config.terrain import TerrainProfile, terrain_profile
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
 from drake_walk.gait.footsteps import (
     FootstepPlan,
     Side,
     footstep_plan_from_list,
+    place_on_terrain,
     sideways_walk,
     straight_walk,
     turning_walk,
 )
-from drake_walk.config.scenario import Scenario
+from drake_walk.gait.swing import EDGE_CLEARANCE, SwingFootTrajectory, swing_clearance
+
+# A sole moved off an edge keeps this much tread [m] between its rim and each edge.
+TREAD_MARGIN = 0.01
+# A swing must clear every edge it passes over by this much [m].
+SWING_EDGE_MARGIN = EDGE_CLEARANCE
+
+
+def known_terrain(scenario: Scenario) -> TerrainProfile | None:
+    """The profile of the scenario's known terrain features, or None on flat ground."""
+    profile = terrain_profile(scenario.ground, known_only=True)
+    return None if profile.flat else profile
+
+
+def _sole_size(scenario: Scenario, side: Side) -> tuple[float, float]:
+    sole = scenario.robot_description().legs[int(side)].sole
+    return sole.length, sole.width
+
+
+def move_onto_tread(profile: TerrainProfile, x: float, y: float, yaw: float,
+                    length: float, width: float, max_shift: float) -> float | None:
+    """The shift d [m] along the heading (cos yaw, sin yaw) that puts a sole across an
+    edge wholly on the nearest surface, TREAD_MARGIN from its edges (centered on a
+    surface too short for that margin); 0 if it already lies on one surface; None if
+    no surface within max_shift [m] holds it, or the heading runs along the edges."""
+    if profile.sole_surface(x, y, yaw, length, width) is not None:
+        return 0.0
+    c = math.cos(yaw)
+    if abs(c) < 1e-6:
+        return None
+    half = 0.5 * (abs(c) * length + abs(math.sin(yaw)) * width)
+    best = None
+    for surface in profile.surfaces:
+        low, high = surface.x0 + half + TREAD_MARGIN, surface.x1 - half - TREAD_MARGIN
+        if low > high:
+            low = high = 0.5 * (surface.x0 + surface.x1)
+            if surface.x1 - surface.x0 < 2 * half:
+                continue
+        target = min(max(x, low), high)
+        d = (target - x) / c
+        if abs(d) <= max_shift and (best is None or abs(d) < abs(best)):
+            best = d
+    return best
+
+
+def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
+                           profile: TerrainProfile) -> FootstepPlan:
+    """The plan's footsteps on the known terrain.
+
+    Rule: a footstep whose sole rectangle lies across an edge of the terrain (a stair's
+    nosing, a ramp's crease, a platform's rim) is moved along its own heading to the
+    nearest position where a single surface holds the whole sole, TREAD_MARGIN from
+    that surface's edges; the shift may be at most |gait.half_step_length| (a quarter
+    of a stride: the feet keep their order and most of their spacing), otherwise the
+    step is refused (InputError naming it). The initial feet must stand on one surface as
+    they are. Then every sole takes the height and tilt of its surface
+    (`place_on_terrain`), and every swing must clear the edges it passes over by
+    SWING_EDGE_MARGIN (`swing_clearance`), or the step is refused.
+    """
+    max_shift = abs(scenario.gait.half_step_length)
+    for name, pose in (("initial_left", plan.initial_left),
+                       ("initial_right", plan.initial_right)):
+        side = Side.LEFT if name == "initial_left" else Side.RIGHT
+        if profile.sole_surface(*pose, *_sole_size(scenario, side)) is None:
+            raise InputError(f"{_start_name(scenario)}: the {name[8:]} foot at x = "
+                             f"{pose[0]:.3f} m starts across an edge of the terrain; "
+                             f"start the features ahead of the feet")
+    steps = []
+    for j, step in enumerate(plan.steps):
+        length, width = _sole_size(scenario, step.side)
+        d = move_onto_tread(profile, step.x, step.y, step.yaw, length, width, max_shift)
+        if d is None:
+            raise InputError(
+                f"{_step_name(scenario, j)}: the {step.side.name.lower()} sole at x = "
+                f"{step.x:.3f} m lands across an edge of the terrain and no surface "
+                f"within {max_shift:.3g} m along its heading holds it; fit "
+                f"gait.half_step_length to the stairs' run or move the feature")
+        if d != 0.0:
+            step = dataclasses.replace(step, x=step.x + d * math.cos(step.yaw),
+                                       y=step.y + d * math.sin(step.yaw))
+        steps.append(step)
+    moved = dataclasses.replace(plan, steps=tuple(steps))
+    placed = place_on_terrain(moved, profile.height, profile.normal)
+    check_swing_clearance(scenario, placed, profile)
+    return placed
+
+
+def check_swing_clearance(scenario: Scenario, plan: FootstepPlan,
+                          profile: TerrainProfile) -> None:
+    """InputError naming the first step whose swing passes less than SWING_EDGE_MARGIN
+    over an edge of the terrain or goes into it."""
+    for side in (Side.LEFT, Side.RIGHT):
+        length, width = _sole_size(scenario, side)
+        trajectory = SwingFootTrajectory(plan, side, scenario.walk.step_height,
+                                         sole_length=length, sole_width=width)
+        clearance = swing_clearance(trajectory, profile.height, length, width)
+        if not clearance.clears(SWING_EDGE_MARGIN):
+            raise InputError(
+                f"{_step_name(scenario, clearance.step)}: its swing passes "
+                f"{min(clearance.edge_clearance, clearance.penetration):.3f} m over the "
+                f"terrain (at t = {clearance.time:.2f} s), less than the "
+                f"{SWING_EDGE_MARGIN:g} m margin; raise walk.step_height")
+
+
+def _step_name(scenario: Scenario, j: int) -> str:
+    return f"walk.footsteps[{j}]" if scenario.walk.footsteps else f"step {j} of walk.steps"
+
+
+def _start_name(scenario: Scenario) -> str:
+    return "walk.footsteps" if scenario.walk.footsteps else "walk.steps"
 
 
 def make_footstep_plan(scenario: Scenario, steps: int | None = None) -> FootstepPlan:
-    """The scenario's footstep plan; `steps` overrides the scenario's step count."""
+    """The scenario's footstep plan on its known terrain (`place_on_known_terrain`);
+    `steps` overrides the scenario's step count."""
+    plan = _flat_footstep_plan(scenario, steps)
+    profile = known_terrain(scenario)
+    return plan if profile is None else place_on_known_terrain(scenario, plan, profile)
+
+
+def _flat_footstep_plan(scenario: Scenario, steps: int | None) -> FootstepPlan:
     walk, gait = scenario.walk, scenario.gait
     first_swing = Side.LEFT if walk.first_swing == "left" else Side.RIGHT
     timing = dict(initial_standing_time=walk.initial_standing_time,
