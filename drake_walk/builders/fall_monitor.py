@@ -17,6 +17,8 @@ def fall_monitor(walk):
     # measured above the ground under it (a tilted ground rises under the robot).
     x_index, y_index, height_index = walk.robot.floating_q_indices()[4:7]
     tilt = walk.ground_tilt_degrees
+    # Up stairs or a ramp the body center rises with the planned CoM height.
+    plan = walk.plan if not getattr(walk.plan, "flat", True) else None
     nominal_height = None
 
     def monitor(root_context):
@@ -25,6 +27,8 @@ def fall_monitor(walk):
         q = plant.GetPositions(context)
         height = q[height_index] - (ground_height(tilt, q[x_index], q[y_index])
                                     if any(tilt) else 0.0)
+        if plan is not None:
+            height -= plan.com(float(root_context.get_time()))[0, 2]
         if nominal_height is None:
             nominal_height = height
         if abs(height - nominal_height) > FALL_HEIGHT_DEVIATION:

@@ -150,6 +150,7 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
                               f"walk.initial_standing_time = "
                               f"{walk.initial_standing_time!r} s and "
                               f"walk.final_standing_time = {walk.final_standing_time!r} s")
+    _check_terrain(scenario, robot, q0)
     footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
@@ -159,6 +160,55 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
             f"{plan.duration:.4g} s, so the push (walk.push.force = "
             f"{scenario.walk.push.force!r} N) would never happen; push earlier")
     return plan.duration
+
+
+def leg_reach(robot, q0: np.ndarray) -> tuple[float, float]:
+    """(H, L) [m]: the body center's height above the sole at the nominal posture q0,
+    and its distance from the sole with the leg's joints at zero (straight, in the
+    bundled descriptions' convention), for the first leg."""
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    sole, body = robot.sole_frames()[0], robot.body_center_frame()
+    plant.SetPositions(context, q0)
+    nominal = plant.CalcRelativeTransform(context, sole, body).translation()
+    q = q0.copy()
+    q[robot.legs[0].q_indices] = 0.0
+    plant.SetPositions(context, q)
+    straight = plant.CalcRelativeTransform(context, sole, body).translation()
+    return float(nominal[2]), float(np.linalg.norm(straight))
+
+
+def _check_terrain(scenario: Scenario, robot, q0: np.ndarray) -> None:
+    """The known terrain's features against the robot: a stair's tread holds a whole
+    sole, and in the double support between two treads (a riser of `rise`, the feet
+    `run` apart) the lower leg reaches the body center held at its nominal height H
+    above the upper sole: sqrt((H + rise)^2 + (run / 2)^2) <= L, the straight leg's
+    length (`leg_reach`); a platform likewise with the feet a stride half
+    (2 |gait.half_step_length|) apart."""
+    ground = scenario.ground
+    if not (ground.stairs or ground.steps):
+        return
+    sole = max(size.length for size in robot.sole_sizes)
+    H, L = leg_reach(robot, q0)
+    name = f"robot '{robot.description.name}' at gait.com_height = " \
+           f"{scenario.gait.com_height!r}"
+    for i, stairs in enumerate(ground.stairs):
+        if stairs.run < sole:
+            raise InputError(f"ground.stairs[{i}].run = {stairs.run!r}: shorter than the "
+                             f"sole ({sole:g} m) of robot '{robot.description.name}'")
+    features = [(f"ground.stairs[{i}].rise", f.rise, f.run)
+                for i, f in enumerate(ground.stairs) if f.known]
+    features += [(f"ground.steps[{i}].height", f.height,
+                  2 * abs(scenario.gait.half_step_length))
+                 for i, f in enumerate(ground.steps) if f.known]
+    for field_name, rise, spacing in features:
+        need = math.hypot(H + rise, 0.5 * spacing)
+        if need > L:
+            highest = math.sqrt(max(L ** 2 - (0.5 * spacing) ** 2, 0.0)) - H
+            raise InputError(
+                f"{field_name} = {rise!r}: beyond what the legs of {name} reach (the "
+                f"lower leg would need {need:.3f} m of its {L:.3f} m; at most "
+                f"{max(highest, 0.0):.3f} m; lower gait.com_height)")
 
 
 def _step_label(scenario: Scenario, j: int) -> str:
