@@ -1,0 +1,285 @@
+"""Known terrain (ramps, stairs, platforms): the scenario's fields and their refusals,
+the surface queries, footsteps placed on the surfaces, the plant's geometry, the
+resolver and swing planner on terrain, and closed-loop walks up a step and a ramp."""
+
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from pydrake.common.yaml import yaml_load_typed
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.framework import DiagramBuilder
+
+from drake_walk.common.errors import InputError
+from drake_walk.common.paths import scenarios_dir
+from drake_walk.config.perturbations import GroundConfig
+from drake_walk.config.scenario import Scenario, load_scenario
+from drake_walk.config.terrain import (
+    RampConfig,
+    StairsConfig,
+    StepConfig,
+    check_flat_for_steering,
+    terrain_profile,
+)
+from drake_walk.gait.footsteps import Side
+from drake_walk.planning.gait_plan import (
+    TREAD_MARGIN,
+    make_footstep_plan,
+    move_onto_tread,
+)
+from drake_walk.plant.ground import add_ground, feature_boxes
+from drake_walk.runs.preflight import check_runnable
+from drake_walk.systems import SwingFootPlanner
+
+SCENARIOS = scenarios_dir()
+SOLE = (0.22, 0.12)  # the humanoid's sole [m]
+
+
+def stairs_ground(**overrides) -> GroundConfig:
+    stairs = dict(start=1.0, rise=0.1, run=0.25, count=3, direction="up", landing=1.0)
+    stairs.update(overrides)
+    return GroundConfig(stairs=[StairsConfig(**stairs)])
+
+
+# ----- the scenario's fields --------------------------------------------------------------
+
+
+def test_features_load_from_yaml_as_nested_lists():
+    ground = yaml_load_typed(schema=GroundConfig, data="""
+ramps:
+  - {start: 3.0, length: 1.0, angle_degrees: -5, known: false}
+stairs:
+  - {start: 0.5, rise: 0.1, run: 0.25, count: 3}
+steps:
+  - {start: 5.0, length: 0.5, height: 0.04}
+""")
+    ground.validate()
+    assert ground.ramps[0] == RampConfig(3.0, 1.0, -5.0, known=False)
+    assert ground.stairs[0].direction == "up" and ground.stairs[0].known
+    assert ground.steps[0] == StepConfig(5.0, 0.5, 0.04)
+
+
+@pytest.mark.parametrize("ground, message", [
+    (GroundConfig(ramps=[RampConfig(angle_degrees=25.0)]),
+     "ground.ramps[0].angle_degrees = 25.0: must be nonzero and within +-20"),
+    (GroundConfig(friction=0.1, ramps=[RampConfig(angle_degrees=8.0)]),
+     "ground.ramps[0].angle_degrees = 8.0: steeper than ground.friction = 0.1"),
+    (GroundConfig(ramps=[RampConfig(length=0.0)]),
+     "ground.ramps[0].length = 0.0: must be > 0"),
+    (stairs_ground(direction="sideways"),
+     "ground.stairs[0].direction = 'sideways': must be 'up' or 'down'"),
+    (stairs_ground(rise=-0.1), "ground.stairs[0].rise = -0.1: must be >= 0"),
+    (stairs_ground(count=0), "ground.stairs[0].count = 0: must be an integer"),
+    (GroundConfig(steps=[StepConfig(height=0.0)]),
+     "ground.steps[0].height = 0.0: must be > 0"),
+    (GroundConfig(stairs=[StairsConfig(start=1.0)], steps=[StepConfig(start=2.0)]),
+     "ground.steps[0].start = 2.0: overlaps ground.stairs[0] (from 1 to 3 m)"),
+])
+def test_a_bad_feature_is_refused_naming_its_field(ground, message):
+    with pytest.raises(InputError) as error:
+        ground.validate()
+    assert message in str(error.value)
+    assert "\n" not in str(error.value)
+
+
+def test_preflight_refuses_a_run_shorter_than_the_sole():
+    scenario = load_scenario(SCENARIOS / "stairs.yaml")
+    scenario.ground.stairs[0].run = 0.2
+    with pytest.raises(InputError, match=r"ground.stairs\[0\].run = 0.2: shorter than "
+                                         r"the sole \(0.22 m\)"):
+        check_runnable(scenario, "walk")
+
+
+def test_preflight_refuses_a_rise_the_legs_do_not_reach():
+    scenario = load_scenario(SCENARIOS / "stairs.yaml")
+    scenario.gait.com_height = 0.687  # the default: the knees nearly straight
+    with pytest.raises(InputError, match=r"ground.stairs\[0\].rise = 0.12: beyond what "
+                                         r"the legs of robot 'humanoid'"):
+        check_runnable(scenario, "walk")
+    scenario.gait.com_height = 0.62  # the scenario's: it reaches
+    check_runnable(scenario, "walk")
+
+
+def test_a_steered_walk_on_known_terrain_is_refused():
+    with pytest.raises(InputError, match=r"ground.stairs\[0\].known = True: a steered "
+                                         r"walk"):
+        check_flat_for_steering(stairs_ground())
+    check_flat_for_steering(stairs_ground(known=False))  # a surprise: allowed
+
+
+# ----- the surface queries ----------------------------------------------------------------
+
+
+def test_stairs_height_normal_and_sole_surface():
+    profile = terrain_profile(stairs_ground())
+    assert_allclose(profile.height(np.array([0.0, 0.99, 1.0, 1.3, 1.6, 9.0])),
+                    [0.0, 0.0, 0.1, 0.2, 0.3, 0.3], atol=1e-12)
+    assert_allclose(profile.normal(1.1, 0.0), [0.0, 0.0, 1.0])
+    assert profile.edges() == [1.0, 1.25, 1.5]
+    assert profile.sole_surface(1.125, 0.0, 0.0, *SOLE) == 1  # the first tread
+    assert profile.sole_surface(1.15, 0.0, 0.0, *SOLE) is None  # across the nosing
+    # Turned 90 degrees the sole's width lies along x: it fits on a tread.
+    assert profile.sole_surface(1.15, 0.0, math.pi / 2, *SOLE) == 1
+
+
+def test_ramp_height_and_normal_and_the_flat_top():
+    profile = terrain_profile(GroundConfig(ramps=[RampConfig(1.0, 2.0, 10.0)]))
+    slope = math.tan(math.radians(10.0))
+    assert_allclose(profile.height([0.5, 2.0, 3.0, 5.0]),
+                    [0.0, slope, 2 * slope, 2 * slope], atol=1e-12)
+    n = profile.normal(2.0)
+    assert_allclose(n, [-math.sin(math.radians(10)), 0.0, math.cos(math.radians(10))],
+                    atol=1e-12)
+    assert_allclose(profile.normal(5.0), [0.0, 0.0, 1.0])
+
+
+def test_down_stairs_and_a_platform_return_to_their_levels():
+    profile = terrain_profile(GroundConfig(
+        stairs=[StairsConfig(start=1.0, rise=0.05, count=2, direction="down",
+                             landing=0.5)],
+        steps=[StepConfig(start=3.0, length=0.5, height=0.04)]))
+    assert_allclose(profile.height([0.5, 1.1, 1.4, 3.2, 4.0]),
+                    [0.0, -0.05, -0.1, -0.06, -0.1], atol=1e-12)
+
+
+def test_unknown_features_are_left_out_of_the_known_profile():
+    ground = stairs_ground(known=False)
+    assert terrain_profile(ground).flat
+    assert not terrain_profile(ground, known_only=False).flat
+
+
+def test_zero_rise_stairs_are_flat_ground():
+    assert terrain_profile(stairs_ground(rise=0.0)).flat
+
+
+# ----- footsteps on the terrain -----------------------------------------------------------
+
+
+def test_a_footstep_across_an_edge_moves_to_the_nearest_tread():
+    profile = terrain_profile(stairs_ground())
+    # 1.0 is an edge: the sole (0.22 m) moves back onto the floor, TREAD_MARGIN from it.
+    # Across the first riser (x = 1): forward onto the first tread, TREAD_MARGIN from
+    # the riser (0.09 m), nearer than back onto the floor (0.15 m).
+    d = move_onto_tread(profile, 1.03, 0.0, 0.0, *SOLE, max_shift=0.1)
+    assert_allclose(1.03 + d, 1.0 + 0.11 + TREAD_MARGIN)
+    d = move_onto_tread(profile, 0.97, 0.0, 0.0, *SOLE, max_shift=0.1)
+    assert_allclose(0.97 + d, 1.0 - 0.11 - TREAD_MARGIN)
+    assert move_onto_tread(profile, 1.125, 0.0, 0.0, *SOLE, max_shift=0.1) == 0.0
+    assert move_onto_tread(profile, 1.03, 0.0, 0.0, *SOLE, max_shift=0.05) is None
+
+
+def test_the_stairs_scenario_puts_a_sole_on_every_tread():
+    scenario = load_scenario(SCENARIOS / "stairs.yaml")
+    plan = make_footstep_plan(scenario)
+    assert_allclose([s.x for s in plan.steps[3:8]], [0.875, 1.125, 1.375, 1.625, 1.875])
+    assert_allclose([s.z for s in plan.steps[3:8]], [0.0, 0.12, 0.24, 0.36, 0.48],
+                    atol=1e-12)
+    assert all(s.roll == 0 and s.pitch == 0 for s in plan.steps)
+
+
+def test_ramp_footsteps_are_moved_off_its_creases_and_tilted_with_it():
+    scenario = load_scenario(SCENARIOS / "ramp.yaml")
+    ramp = scenario.ground.ramps[0]
+    profile = terrain_profile(scenario.ground)
+    plan = make_footstep_plan(scenario)
+    for step in plan.steps:
+        assert profile.sole_surface(step.x, step.y, step.yaw, *SOLE) is not None
+        assert_allclose(step.z, profile.height(step.x), atol=1e-12)
+    on_ramp = [s for s in plan.steps if ramp.start < s.x < ramp.start + ramp.length]
+    assert on_ramp
+    for step in on_ramp:  # R_WS = Rz Ry(pitch): a rising slope pitches the sole -angle
+        assert_allclose(step.pitch, -math.radians(ramp.angle_degrees), atol=1e-12)
+
+
+def test_a_footstep_no_tread_holds_is_refused_naming_the_step():
+    scenario = load_scenario(SCENARIOS / "stairs.yaml")
+    # 0.04 m steps: soles land across the nosings and may move 0.02 m only.
+    scenario.gait.half_step_length = 0.02
+    scenario.ground.stairs[0].start = 0.3
+    with pytest.raises(InputError, match=r"step \d+ of walk.steps: the \w+ sole at x = "
+                                         r"[\d.]+ m lands across an edge"):
+        make_footstep_plan(scenario)
+
+
+def test_a_swing_that_clips_an_edge_is_refused():
+    # A kerb 0.2 m high, too short to stand on, that the floor's swings step over with
+    # an apex of 0.05 m.
+    scenario = Scenario()
+    scenario.gait.half_step_length = 0.2
+    scenario.ground.steps = [StepConfig(start=0.62, length=0.12, height=0.2)]
+    with pytest.raises(InputError, match=r"step \d+ of walk.steps: its swing passes "
+                                         r"-?[\d.]+ m over the terrain .* less than the "
+                                         r"0.03 m margin"):
+        make_footstep_plan(scenario)
+
+
+def test_flat_ground_plans_are_unchanged():
+    flat = make_footstep_plan(Scenario())
+    unknown = Scenario()
+    unknown.ground = stairs_ground(known=False)
+    assert make_footstep_plan(unknown) == flat
+
+
+# ----- the plant's geometry ---------------------------------------------------------------
+
+
+def test_each_surface_is_a_box_whose_top_is_the_surface():
+    ground = GroundConfig(stairs=[StairsConfig(start=1.0, rise=0.1, run=0.25, count=2)],
+                          ramps=[RampConfig(start=3.0, length=1.0, angle_degrees=10.0)])
+    profile = terrain_profile(ground)
+    boxes = feature_boxes(ground)
+    assert len(boxes) == len(profile.surfaces)
+    for (X, size), surface in zip(boxes, profile.surfaces):
+        # The top face's center, in world: on the surface.
+        top = X @ np.array([0.0, 0.0, size[2] / 2])
+        assert_allclose(top[2], profile.height(top[0]), atol=1e-12)
+        if surface.slope != 0:  # the ramp box spans it exactly
+            assert_allclose(size[0], 1.0 / math.cos(math.radians(10.0)))
+    assert feature_boxes(GroundConfig()) == []
+
+
+def test_add_ground_registers_collision_and_visual_geometry_per_surface():
+    plant, scene_graph = AddMultibodyPlantSceneGraph(DiagramBuilder(), 0.001)
+    add_ground(plant, stairs_ground())
+    plant.Finalize()
+    # The floor and three treads (the last goes on), each drawn too.
+    assert len(plant.GetCollisionGeometriesForBody(plant.world_body())) == 4
+    inspector = scene_graph.model_inspector()
+    names = [inspector.GetName(g) for g in inspector.GetAllGeometryIds()]
+    assert sorted(names).count("ground_surface_0") == 2  # collision and visual
+
+
+# ----- systems on terrain -----------------------------------------------------------------
+
+
+def test_the_swing_foot_planner_tilts_the_soles_with_the_ramp():
+    scenario = load_scenario(SCENARIOS / "ramp.yaml")
+    plan = make_footstep_plan(scenario)
+    planner = SwingFootPlanner(plan, scenario.walk.step_height, *SOLE)
+    context = planner.CreateDefaultContext()
+    context.SetTime(plan.duration)
+    for side, name in ((Side.LEFT, "left"), (Side.RIGHT, "right")):
+        last = [s for s in plan.steps if s.side == side][-1]
+        X = planner.GetOutputPort(f"{name}_sole_pose_desired").Eval(context)
+        assert_allclose(X.translation(), last.position, atol=1e-12)
+        normal = X.rotation().matrix()[:, 2]
+        assert_allclose(normal, terrain_profile(scenario.ground).normal(last.x),
+                        atol=1e-12)
+        assert_allclose(planner.GetOutputPort(f"{name}_sole_velocity_desired").Eval(
+            context), np.zeros(6), atol=1e-12)
+
+
+# ----- closed loop ------------------------------------------------------------------------
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["step", "ramp"])
+def test_the_humanoid_walks_onto_a_platform_and_up_a_ramp(name, tmp_path):
+    from drake_walk.runs.walk import run_walk
+
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    metrics = run_walk(scenario, tmp_path / name, replay=False)
+    assert not metrics["fell"]
+    assert metrics["steps_completed"] == metrics["steps_planned"]
+    assert max(metrics["zmp_rms_error_m"]) < 0.05
