@@ -283,3 +283,23 @@ def test_the_humanoid_walks_onto_a_platform_and_up_a_ramp(name, tmp_path):
     assert not metrics["fell"]
     assert metrics["steps_completed"] == metrics["steps_planned"]
     assert max(metrics["zmp_rms_error_m"]) < 0.05
+
+
+def test_the_zmp_on_the_contacts_plane_is_the_same_in_both_estimators():
+    from drake_walk.systems.fast_zmp_estimator import _moved_up
+    from drake_walk.systems.zmp_estimator import zmp_on_ground
+
+    # A sole at z = 0.3 pushed forward and left: on z = 0 the ZMP shifts back and
+    # right by 0.3 F_xy / F_z.
+    points = np.array([[0.1, 0.0, 0.3], [0.3, 0.1, 0.3]])
+    forces = np.array([[20.0, 5.0, 300.0], [20.0, 5.0, 300.0]])
+    on_floor, _ = zmp_on_ground(points, forces)
+    on_plane, fz = zmp_on_ground(points, forces, contact_plane=True)
+    assert_allclose(on_plane, [0.2, 0.05], atol=1e-12)
+    assert_allclose(on_floor - on_plane, [-0.3 * 40 / 600, -0.3 * 10 / 600], atol=1e-12)
+    # The fast estimator's sums, moved up the same way.
+    x, y, z = points.T
+    fx, fy, f = forces.T
+    row = (f.sum(), float(np.dot(y, f) - np.dot(z, fy)), float(np.dot(z, fx) - np.dot(x, f)))
+    moved = _moved_up(row, (fx.sum(), fy.sum(), float(np.dot(z, f))), 0.3)
+    assert_allclose([-moved[2] / moved[0], moved[1] / moved[0]], on_plane, atol=1e-12)

@@ -155,8 +155,11 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         sole_tilt=scenario.robot.sole_tilt_compensation))
     feet = sim.robot.foot_body_names()
     sensors = scenario.sensors
+    # Off z = 0 (known stairs, ramps) the measured ZMP is taken on the contacts' plane,
+    # where the plan puts it.
     zmp_estimator = builder.AddNamedSystem("zmp_estimator", blocks.zmp_estimator(
-        plant, feet) if sensors.contact_force_noise == 0 else
+        plant, feet, contact_plane=not footsteps.is_flat)
+        if sensors.contact_force_noise == 0 else
         disturbances.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
                                           scenario.control_period, sensors.seed))
     for port, source in (("base_sole_tilt", com_estimator),

@@ -27,12 +27,20 @@ def _zmp(force_z: float, moment_x: float, moment_y: float, min_normal_force: flo
     return (-moment_y / force_z, moment_x / force_z), force_z
 
 
+def _moved_up(row, extra, z_c: float):
+    """(F_z, M_x, M_y) with the moments about (0, 0, z_c) instead of the origin:
+    M_x + z_c F_y, M_y - z_c F_x (extra: F_x, F_y, sum z f_z)."""
+    return (row[0], row[1] + z_c * extra[1], row[2] - z_c * extra[0])
+
+
 class FastZmpEstimator(LeafSystem):
     """ZmpEstimator's ports and outputs (see its docstring), computed with scalar
     sums."""
 
-    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE):
+    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE,
+                 contact_plane: bool = False):
         super().__init__()
+        self._contact_plane = bool(contact_plane)
         # BodyIndex -> foot number (0 left, 1 right); BodyIndex hashes as its value.
         self._foot_of = {plant.GetBodyByName(name).index(): k
                          for k, name in enumerate(sole_body_names)}
@@ -59,6 +67,9 @@ class FastZmpEstimator(LeafSystem):
         foot_of = self._foot_of
         # Per foot: F_z, M_x, M_y about the world origin.
         sums = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
+        # With contact_plane: per foot F_x, F_y and sum z f_z, to move the moments'
+        # point up to the contacts' plane (ZmpEstimator's zmp_on_ground).
+        plane = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]
         loaded = [False, False]
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
@@ -79,6 +90,19 @@ class FastZmpEstimator(LeafSystem):
             row[0] += sign * fz
             row[1] += sign * (y * fz - z * fy)
             row[2] += sign * (z * fx - x * fz)
+            if self._contact_plane:
+                extra = plane[foot]
+                extra[0] += sign * fx
+                extra[1] += sign * fy
+                extra[2] += sign * z * fz
+        both = [sums[0][k] + sums[1][k] for k in range(3)]
+        if self._contact_plane:
+            # Each CoP on its foot's contact plane, the ZMP on all contacts' plane.
+            sums = [_moved_up(row, extra, extra[2] / row[0]) if row[0] > 0 else row
+                    for row, extra in zip(sums, plane)]
+            if both[0] > 0:
+                extra = [plane[0][k] + plane[1][k] for k in range(3)]
+                both = _moved_up(both, extra, extra[2] / both[0])
         cops, normal = [], []
         for k in (0, 1):
             if loaded[k]:
@@ -88,8 +112,7 @@ class FastZmpEstimator(LeafSystem):
             cops.append(cop)
             normal.append(fz)
         if loaded[0] or loaded[1]:
-            zmp, _ = _zmp(sums[0][0] + sums[1][0], sums[0][1] + sums[1][1],
-                          sums[0][2] + sums[1][2], self._min_normal_force)
+            zmp, _ = _zmp(*both, self._min_normal_force)
         else:
             zmp = _NAN2
         valid = not (math.isnan(zmp[0]) or math.isnan(zmp[1]))

@@ -66,8 +66,9 @@ class WalkBlocks:
             return make_fast_zmp_filter(time_constant, period, initial_zmp, name)
         return ZmpFilter(time_constant, period, initial_zmp)
 
-    def zmp_estimator(self, plant, sole_body_names):
-        return (FastZmpEstimator if self.fast else ZmpEstimator)(plant, sole_body_names)
+    def zmp_estimator(self, plant, sole_body_names, contact_plane: bool = False):
+        return (FastZmpEstimator if self.fast else ZmpEstimator)(
+            plant, sole_body_names, contact_plane=contact_plane)
 
     def com_estimator(self, robot, plant_num_positions: int, plant_num_velocities: int,
                       sole_tilt: bool = False):

@@ -14,12 +14,17 @@ MIN_NORMAL_FORCE = 10.0
 
 
 def zmp_on_ground(points: np.ndarray, forces: np.ndarray,
-                  min_normal_force: float = MIN_NORMAL_FORCE):
+                  min_normal_force: float = MIN_NORMAL_FORCE,
+                  contact_plane: bool = False):
     """The ZMP on the plane z = 0 of forces (N, 3) applied at points (N, 3), in world.
 
     p_x = -M_y / F_z and p_y = M_x / F_z with M the forces' moment about the origin:
-    for contact points on the ground this is the center of pressure. Returns
-    (zmp (2,), normal force [N]); zmp is NaN when the normal force is below the minimum.
+    for contact points on the ground this is the center of pressure. With
+    `contact_plane` the plane is z = z_c, the contact points' height weighted by their
+    normal forces (M about (0, 0, z_c)): on a stair or a ramp the ZMP at the soles'
+    height, where the plan puts it, not its image on z = 0 shifted by z_c F_xy / F_z.
+    Returns (zmp (2,), normal force [N]); zmp is NaN when the normal force is below the
+    minimum.
     """
     if len(points) == 0:
         return np.full(2, np.nan), 0.0
@@ -30,6 +35,8 @@ def zmp_on_ground(points: np.ndarray, forces: np.ndarray,
     # slow on a handful of rows, and this runs every control tick).
     x, y, z = points.T
     fx, fy, fz = forces.T
+    if contact_plane:
+        z = z - float(np.dot(z, fz)) / total_force[2]
     moment_x = float(np.dot(y, fz) - np.dot(z, fy))
     moment_y = float(np.dot(z, fx) - np.dot(x, fz))
     return np.array([-moment_y, moment_x]) / total_force[2], float(total_force[2])
@@ -60,9 +67,13 @@ class ZmpEstimator(LeafSystem):
         - foot_normal_forces      # [N], (left, right)
     """
 
-    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE):
-        """`sole_body_names` are the feet, left then right (what carries the soles)."""
+    def __init__(self, plant, sole_body_names, min_normal_force: float = MIN_NORMAL_FORCE,
+                 contact_plane: bool = False):
+        """`sole_body_names` are the feet, left then right (what carries the soles).
+        `contact_plane`: each ZMP on the plane of its contacts (`zmp_on_ground`), for
+        soles off z = 0 (stairs, ramps)."""
         super().__init__()
+        self._contact_plane = bool(contact_plane)
         self._feet = [plant.GetBodyByName(name).index() for name in sole_body_names]
         self._min_normal_force = min_normal_force
         self._contact_port = self.DeclareAbstractInputPort(
@@ -120,12 +131,13 @@ class ZmpEstimator(LeafSystem):
                     for p, f in zip(points, forces)]
         cops, normal_forces = [], []
         for foot_points, foot_forces in per_foot:
-            cop, fz = zmp_on_ground(foot_points, foot_forces, self._min_normal_force)
+            cop, fz = zmp_on_ground(foot_points, foot_forces, self._min_normal_force,
+                                    self._contact_plane)
             cops.append(cop)
             normal_forces.append(fz)
         zmp, _ = zmp_on_ground(np.vstack([p for p, _ in per_foot]),
                                np.vstack([f for _, f in per_foot]),
-                               self._min_normal_force)
+                               self._min_normal_force, self._contact_plane)
         value.set_value(dict(zmp=zmp, valid=bool(np.all(np.isfinite(zmp))), cop=cops,
                              normal_forces=np.array(normal_forces)))
 
