@@ -18,7 +18,8 @@ def fall_monitor(walk):
     x_index, y_index, height_index = walk.robot.floating_q_indices()[4:7]
     tilt = walk.ground_tilt_degrees
     # Up stairs or a ramp the body center rises with the planned CoM height.
-    plan = walk.plan if not getattr(walk.plan, "flat", True) else None
+    plan = getattr(walk, "plan", None)  # a dance has none
+    plan = plan if not getattr(plan, "flat", True) else None
     nominal_height = None
 
     def monitor(root_context):
