@@ -149,9 +149,9 @@ class Surface:
     z0: float  # [m], height at x0 (at x1 for the first, which is level)
     slope: float  # dz/dx
 
-    def height(self, x):
-        return self.z0 + self.slope * (x - self.x0) if self.slope != 0.0 else \
-            self.z0 + 0.0 * np.asarray(x, dtype=float)
+    def height(self, x: float) -> float:
+        # A level surface has no x0 to measure from (the first starts at -inf).
+        return self.z0 + self.slope * (x - self.x0) if self.slope != 0.0 else self.z0
 
     @property
     def z1(self) -> float:
@@ -175,10 +175,15 @@ class TerrainProfile:
     def height(self, x, y=None):
         """z [m] of the ground at world (x, y) (arrays too; y does not matter)."""
         x_array = np.asarray(x, dtype=float)
-        flat_x = np.atleast_1d(x_array)
-        z = np.array([self.surfaces[self._index(v)].height(v) for v in flat_x.tolist()],
-                     dtype=float)
-        return float(z[0]) if x_array.ndim == 0 else z.reshape(x_array.shape)
+        if x_array.ndim == 0:
+            return float(self.surfaces[self._index(float(x_array))].height(float(x_array)))
+        # Vectorised for the swing checks, which ask at thousands of sole points.
+        starts = np.array([s.x0 for s in self.surfaces[1:]])
+        k = np.searchsorted(starts, x_array, side="right")
+        x0 = np.array([s.x0 if s.slope else 0.0 for s in self.surfaces])[k]
+        z0 = np.array([s.z0 for s in self.surfaces])[k]
+        slope = np.array([s.slope for s in self.surfaces])[k]
+        return z0 + slope * (x_array - x0)
 
     def normal(self, x, y=None) -> np.ndarray:
         """The unit upward normal (3,) of the surface at x (the one starting there at
