@@ -94,7 +94,8 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
                 f"{_step_name(scenario, j)}: the {step.side.name.lower()} sole at x = "
                 f"{step.x:.3f} m lands across an edge of the terrain and no surface "
                 f"within {max_shift:.3g} m along its heading holds it; fit "
-                f"gait.half_step_length to the stairs' run or move the feature")
+                f"gait.half_step_length to the terrain (a stair's run) or move the "
+                f"feature")
         if d != 0.0:
             step = dataclasses.replace(step, x=step.x + d * math.cos(step.yaw),
                                        y=step.y + d * math.sin(step.yaw))
