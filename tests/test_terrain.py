@@ -14,7 +14,7 @@ from pydrake.systems.framework import DiagramBuilder
 from drake_walk.common.errors import InputError
 from drake_walk.common.paths import scenarios_dir
 from drake_walk.config.perturbations import GroundConfig
-from drake_walk.config.scenario import Scenario, load_scenario
+from drake_walk.config.scenario import Scenario, WalkCommand, load_scenario
 from drake_walk.config.terrain import (
     RampConfig,
     StairsConfig,
@@ -106,6 +106,11 @@ def test_a_steered_walk_on_known_terrain_is_refused():
                                          r"walk"):
         check_flat_for_steering(stairs_ground())
     check_flat_for_steering(stairs_ground(known=False))  # a surprise: allowed
+    scenario = Scenario()
+    scenario.walk.commands = [WalkCommand(time=1.0, forward=0.2), WalkCommand(time=4.0)]
+    scenario.ground = stairs_ground()
+    with pytest.raises(InputError, match=r"ground.stairs\[0\].known = True"):
+        scenario.validate()
 
 
 # ----- the surface queries ----------------------------------------------------------------
