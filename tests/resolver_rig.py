@@ -16,7 +16,7 @@ def resolver_rig(**options):
     fixed inputs, its soles planned where the nominal posture has them; returns
     (resolver, run, planned sole poses, left and right sole xy). run(support, zmp,
     ticks, tilt, forces) runs `ticks` updates with those inputs and returns the
-    commanded sole poses."""
+    commanded sole poses; run.context is the resolver's context."""
     plant, humanoid = make_humanoid_plant()
     q0 = nominal_posture(humanoid, COM_HEIGHT)
     resolver = KinematicResolver(humanoid, q0, DT, COM_HEIGHT, initial_base=1, **options)
@@ -51,5 +51,6 @@ def resolver_rig(**options):
         plant.SetPositions(plant_context, resolver.GetOutputPort("q_desired").Eval(context))
         return [frame.CalcPoseInWorld(plant_context) for frame in soles]
 
+    run.context = context  # to fix the inputs an option adds (com_desired, ...)
     left, right = (pose.translation()[:2] for pose in planned)
     return resolver, run, planned, left, right

@@ -7,9 +7,13 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from pydrake.common.value import AbstractValue
 from pydrake.common.yaml import yaml_load_typed
+from pydrake.math import RigidTransform
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
+
+from resolver_rig import COM_HEIGHT, resolver_rig
 
 from drake_walk.common.errors import InputError
 from drake_walk.common.paths import scenarios_dir
@@ -308,3 +312,21 @@ def test_the_zmp_on_the_contacts_plane_is_the_same_in_both_estimators():
     row = (f.sum(), float(np.dot(y, f) - np.dot(z, fy)), float(np.dot(z, fx) - np.dot(x, f)))
     moved = _moved_up(row, (fx.sum(), fy.sum(), float(np.dot(z, f))), 0.3)
     assert_allclose([-moved[2] / moved[0], moved[1] / moved[0]], on_plane, atol=1e-12)
+
+
+def test_the_resolver_follows_the_planned_com_height_and_a_raised_sole():
+    """One leg planted, the other sole planned 0.05 m up (a platform) and the CoM
+    planned 0.02 m higher: the commanded model follows both; flat inputs keep it."""
+    resolver, run, planned, _, _ = resolver_rig(com_height_input=True)
+    rig_context = run.context
+    raised = RigidTransform(planned[0].rotation(),
+                            planned[0].translation() + [0.0, 0.0, 0.05])
+    resolver.GetInputPort("left_sole_pose_desired").FixValue(
+        rig_context, AbstractValue.Make(raised))
+    resolver.GetInputPort("com_desired").FixValue(rig_context, [0.0, 0.0, COM_HEIGHT + 0.02])
+    resolver.GetInputPort("com_velocity_desired").FixValue(rig_context, np.zeros(3))
+    soles = run(2, None, ticks=400)  # right support: the left sole is the embedded one
+    assert_allclose(soles[0].translation(), raised.translation(), atol=1e-4)
+    assert_allclose(soles[1].translation(), planned[1].translation(), atol=1e-9)
+    com = resolver.GetOutputPort("com_commanded").Eval(rig_context)
+    assert_allclose(com[2], COM_HEIGHT + 0.02, atol=1e-4)
