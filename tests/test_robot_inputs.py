@@ -42,7 +42,6 @@ sys.path.insert(0, str(REPO / "scripts"))
 from hostile_inputs import (  # noqa: E402  (the one table of broken robots)
     HUMANOID_MODEL,
     HUMANOID_URDF,
-    HUMANOID_YAML,
     broken_robots,
     replace_once as _replace,
     write_robot as _write_robot,
