@@ -42,41 +42,41 @@ MAX_JOINT_ANGLE = 2 * math.pi  # [rad], a held position or an initial guess
 MAX_NAME_LENGTH = 200  # characters of a name (robot, limb, joint, frame, body)
 
 
-def _check_text(value, where: str) -> None:
-    """Every string inside `value` (a description or a part of one) is a printable
-    name, so a message that quotes it stays one readable line (no newline, no
-    terminal escape codes)."""
-    if isinstance(value, str):
-        if not value.isprintable() or len(value) > MAX_NAME_LENGTH:
-            raise InputError(f"{where} = {show(value)}: must be printable text of at "
-                             f"most {MAX_NAME_LENGTH} characters (no control "
-                             f"characters)")
-    elif isinstance(value, dict):
+def _leaves(value, where: str):
+    """(place, value) of every string and number inside `value` (a description or a
+    part of one), in order; a mapping's keys come as places of their own."""
+    if isinstance(value, dict):
         for key, item in value.items():
-            _check_text(key, f"{where} key")
-            _check_text(item, f"{where}.{key}")
+            yield f"{where} key", key
+            yield from _leaves(item, f"{where}.{key}")
     elif isinstance(value, list):
         for i, item in enumerate(value):
-            _check_text(item, f"{where}[{i}]")
+            yield from _leaves(item, f"{where}[{i}]")
     elif dataclasses.is_dataclass(value):
         for f in dataclasses.fields(value):
-            _check_text(getattr(value, f.name), f"{where}.{f.name}" if where else f.name)
+            yield from _leaves(getattr(value, f.name),
+                               f"{where}.{f.name}" if where else f.name)
+    else:
+        yield where, value
+
+
+def _check_text(value, where: str) -> None:
+    """Every string inside `value` is a printable name, so a message that quotes it
+    stays one readable line (no newline, no terminal escape codes)."""
+    for place, leaf in _leaves(value, where):
+        if isinstance(leaf, str) and (not leaf.isprintable()
+                                      or len(leaf) > MAX_NAME_LENGTH):
+            raise InputError(f"{place} = {show(leaf)}: must be printable text of at "
+                             f"most {MAX_NAME_LENGTH} characters (no control "
+                             f"characters)")
 
 
 def _check_finite(value, where: str) -> None:
     """Every number inside `value` is finite (a NaN passes every comparison of a
     range check, and would only show up as a posture that cannot be found)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        raise InputError(f"{where} = {value!r}: must be a finite number")
-    if isinstance(value, dict):
-        for key, item in value.items():
-            _check_finite(item, f"{where}.{key}")
-    elif isinstance(value, list):
-        for i, item in enumerate(value):
-            _check_finite(item, f"{where}[{i}]")
-    elif dataclasses.is_dataclass(value):
-        for f in dataclasses.fields(value):
-            _check_finite(getattr(value, f.name), f"{where}.{f.name}" if where else f.name)
+    for place, leaf in _leaves(value, where):
+        if isinstance(leaf, float) and not math.isfinite(leaf):
+            raise InputError(f"{place} = {leaf!r}: must be a finite number")
 
 
 @dataclass
