@@ -178,7 +178,22 @@ def _run_report(args) -> dict:
 def _run_robots(args) -> None:
     from drake_walk.runs.robots import robots_table
 
-    print(robots_table())
+    if getattr(args, "robots_command", None) in (None, "list"):
+        print(robots_table())
+    elif args.robots_command == "check":
+        from drake_walk.runs.robots import check_report
+
+        report = check_report(args.robot)
+        print(report.table())
+        if report.problems:
+            for problem in report.problems:
+                print(f"drake-walk robots check: {problem.line()}", file=sys.stderr)
+            raise SystemExit(EXIT_USAGE)
+        print(f"robot '{report.name}': no problem found")
+    elif args.robots_command == "new":
+        from drake_walk.runs.robots import draft_description
+
+        print(draft_description(args.model, args.out_file, packages=args.package))
 
 
 def _run_sweep(args) -> None:
@@ -298,8 +313,24 @@ def _make_parser() -> argparse.ArgumentParser:
                                                   "diagram the project builds")
     _add_run_options(diagrams)
 
-    command("robots", _run_robots, "list the bundled robots: mass, joints per limb, leg "
-                                   "length, sole, nominal CoM height, model")
+    robots = command("robots", _run_robots, "list the bundled robots (mass, joints per "
+                                            "limb, leg length, sole, nominal CoM height, "
+                                            "model); check a description, draft one")
+    robot_commands = robots.add_subparsers(dest="robots_command", parser_class=_Parser)
+    robot_commands.add_parser("list", parents=[common],
+                              help="the bundled robots (what 'drake-walk robots' prints)")
+    check = robot_commands.add_parser(
+        "check", parents=[common], help="a robot description against its model: frames, "
+                                        "ground, torques, joint limits, conditioning")
+    check.add_argument("robot", help="a bundled robot's name or a description file (.yaml)")
+    new = robot_commands.add_parser(
+        "new", parents=[common], help="draft a robot description from a URDF or SDF model")
+    new.add_argument("model", help="the model: a .urdf or .sdf file, or a package:// URL")
+    new.add_argument("--package", action="append", default=[], metavar="NAME=FOLDER",
+                     help="a package the model's package:// URLs name (repeatable; "
+                          "default: found among the installed Python distributions)")
+    new.add_argument("--out", dest="out_file", required=True,
+                     help="the description file to write (.yaml)")
 
     sweep = command("sweep", _run_sweep, "run a campaign of walks over scenario fields on "
                                          "Dask (a local cluster or --scheduler); resumable")

@@ -14,7 +14,11 @@ will do with the whole scenario and the scenario's robot, the same way for `plan
   leg joint faster than its velocity limit, by the legs' Jacobian at the nominal
   posture (a linearisation: a first-order check, not a proof that the walk succeeds);
 * the dance: every arm joint stays inside its position and velocity limits (the arm
-  motion sampled every 2 ms).
+  motion sampled every 2 ms);
+* for a walk or a dance, the robot itself (drake_walk.robots.checks, what
+  `drake-walk robots check` reports): its frames x forward, y left, z up; no collision
+  body below the sole plane; the stances' joint torques within the effort limits with
+  margin; the legs off their joint limits; the resolver's problem well conditioned.
 
 What cannot be judged before simulating (a walk that tips over for dynamic reasons) is
 judged after it: drake_walk.analysis.verdict.
@@ -31,6 +35,7 @@ from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
 from drake_walk.robots import make_robot_plant, nominal_posture
+from drake_walk.robots.checks import check_or_refuse
 from drake_walk.config.scenario import Scenario, load_scenario
 
 # The longest run, in simulated time: a bound on the time a command can take (a walk
@@ -90,6 +95,7 @@ def check_runnable(scenario: Scenario, command: str, steps: int | None = None,
     if command in ("walk", "dance"):
         _check_samples(scenario, run_time)
         _check_contact_model(scenario, description)
+        check_or_refuse(description, gait)
 
 
 def _check_contact_model(scenario: Scenario, description) -> None:

@@ -36,3 +36,52 @@ def robots_table(names=None) -> str:
             f"{f['leg_length_m']:.3f} m | {f['sole_m'][0]:.3f} x {f['sole_m'][1]:.3f} m "
             f"| {f['nominal_com_height_m']:.3f} m | `{f['model']}` |")
     return "\n".join(rows)
+
+
+def check_report(robot: str):
+    """`drake-walk robots check`: the report on a robot (a bundled name or a description
+    file) with its own gait (drake_walk.robots.checks.check_robot)."""
+    from drake_walk.robots.checks import check_robot
+
+    return check_robot(load_robot_description(robot))
+
+
+def draft_description(model: str, out_file: str, packages=()) -> str:
+    """`drake-walk robots new`: drafts a description of `model` (drake_walk.robots.
+    drafting), checks that it loads, writes it to `out_file` (a .yaml file, written
+    whole or not at all) and returns what to print: where it went and the check's
+    table, with its problems if any."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from drake_walk.common.errors import InputError
+    from drake_walk.robots.checks import check_robot
+    from drake_walk.robots.drafting import draft
+
+    target = Path(out_file)
+    if target.suffix.lower() not in (".yaml", ".yml"):
+        raise InputError(f"--out '{out_file}': a description is a .yaml file")
+    if target.is_dir():
+        raise InputError(f"--out '{out_file}' is a folder: name a .yaml file")
+    if not target.resolve().parent.is_dir():
+        raise InputError(f"--out '{out_file}': the folder {target.resolve().parent} "
+                         f"does not exist")
+    drafted = draft(model, list(packages), name=None)
+    handle, temp = tempfile.mkstemp(dir=target.resolve().parent, prefix=".draft-",
+                                    suffix=target.suffix)
+    try:
+        with os.fdopen(handle, "w") as stream:
+            stream.write(drafted.text)
+        description = load_robot_description(temp)
+        report = check_robot(description)
+        os.replace(temp, target)
+    finally:
+        if os.path.exists(temp):
+            os.unlink(temp)
+    lines = [f"robots new: wrote {out_file}", report.table()]
+    lines += [f"check: {problem.line()}" for problem in report.problems]
+    lines.append(f"robot '{report.name}': "
+                 + (f"{len(report.problems)} problems: edit the file, then drake-walk "
+                    f"robots check {out_file}" if report.problems else "no problem found"))
+    return "\n".join(lines)
