@@ -194,6 +194,10 @@ def _run_robots(args) -> None:
         from drake_walk.runs.robots import draft_description
 
         print(draft_description(args.model, args.out_file, packages=args.package))
+    elif args.robots_command == "tune":
+        from drake_walk.studies.tune import tune
+
+        tune(args.robot, steps=args.steps, budget=args.budget)
 
 
 def _run_sweep(args) -> None:
@@ -331,6 +335,14 @@ def _make_parser() -> argparse.ArgumentParser:
                           "default: found among the installed Python distributions)")
     new.add_argument("--out", dest="out_file", required=True,
                      help="the description file to write (.yaml)")
+    tune = robot_commands.add_parser(
+        "tune", parents=[common], help="search step period, step length, CoM height and "
+                                       "leg gains by short walks; write the best back")
+    tune.add_argument("robot", help="a description file drafted by 'robots new' (.yaml)")
+    tune.add_argument("--steps", type=_worker_count, default=4,
+                      help="steps of each trial walk (default 4)")
+    tune.add_argument("--budget", type=_worker_count, default=24,
+                      help="the most trial walks (default 24)")
 
     sweep = command("sweep", _run_sweep, "run a campaign of walks over scenario fields on "
                                          "Dask (a local cluster or --scheduler); resumable")

@@ -538,6 +538,7 @@ def _check_torques(robot, q0: np.ndarray, gait: GaitParameters,
         cases.append((f"single support on {leg.name}", support_torques(
             robot, q0, [i], (0.0, -omega_squared * zmp_y, 0.0))))
     worst_share = 0.0
+    over = {}  # velocity index -> (share, torque, stance): each joint's worst stance
     for label, tau in cases:
         share = np.abs(tau[leg_v]) / limits[leg_v]
         k = int(np.argmax(share))
@@ -547,16 +548,17 @@ def _check_torques(robot, q0: np.ndarray, gait: GaitParameters,
             f"torque, {label}",
             f"worst {names[v]} {abs(tau[v]):.1f} of {limits[v]:.1f} N m "
             f"({100 * share[k]:.0f} %, margin {100 * (1 - share[k]):.0f} %)"))
-        over = [(float(share[j]), int(leg_v[j])) for j in range(len(leg_v))
-                if share[j] > MAX_STATIC_TORQUE_SHARE]
-        for s, v in sorted(over, reverse=True):
-            report.problems.append(Problem(
-                f"model: joint '{names[v]}'",
-                f"a {label} needs {abs(tau[v]):.1f} N m, {100 * s:.0f} % of its effort "
-                f"limit {limits[v]:.1f} N m (at most {100 * MAX_STATIC_TORQUE_SHARE:.0f}"
-                f" %: walking adds the dynamic torques); the model's <limit effort> must "
-                f"be at least {abs(tau[v]) / MAX_STATIC_TORQUE_SHARE:.1f}, or write a "
-                f"higher gait.com_height (straighter knees need less)"))
+        for j, v in enumerate(leg_v):
+            if share[j] > MAX_STATIC_TORQUE_SHARE and share[j] > over.get(int(v), (0,))[0]:
+                over[int(v)] = (float(share[j]), float(abs(tau[v])), label)
+    for v, (s, torque, label) in sorted(over.items(), key=lambda item: -item[1][0]):
+        report.problems.append(Problem(
+            f"model: joint '{names[v]}'",
+            f"{label} needs {torque:.1f} N m, {100 * s:.0f} % of its effort limit "
+            f"{limits[v]:.1f} N m (at most {100 * MAX_STATIC_TORQUE_SHARE:.0f} %: "
+            f"walking adds the dynamic torques); the model's <limit effort> must be at "
+            f"least {torque / MAX_STATIC_TORQUE_SHARE:.1f}, or write a higher "
+            f"gait.com_height (straighter knees need less)"))
     report.figures["static_torque_share"] = worst_share
 
 

@@ -30,6 +30,7 @@ what is missing and where it was looked for.
 import importlib.metadata
 import math
 import re
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,8 +65,12 @@ LEG_KP_PER_KG, LEG_KD_PER_KP = 400.0, 1 / 60
 ARM_KP_PER_KG, ARM_KD_PER_KP = 10.0, 1 / 30
 HELD_KP_PER_KG, HELD_KD_PER_KP = 30.0, 1 / 50
 LEG_JOINTS = 6
+MAX_FOOT_GAP = 0.02  # [m], one foot's lowest collision point above the other's
+SECOND_FOOT_DEPTH = 0.75  # the second foot's depth below the body center, of the first's
 MAX_ARM_JOINTS = 7
 MIN_ARM_JOINTS = 3
+MIN_ARM_OFFSET = 0.02  # [m], an arm's end to the side of the body center
+MAX_FRAME_ANGLE_DEG = 5.0  # drake_walk.robots.checks.MAX_FRAME_ANGLE
 SOLE_FACE_TOLERANCE = 2e-3  # [m]: collision points this close to the lowest are the sole
 MAX_SOLE_TILT = 8.0  # [deg], the sole's face from the body's up with the joints at zero
 CONTACT_SPHERE_RADIUS = 0.005  # [m], what the bundled real models' soles use
@@ -86,9 +91,11 @@ class Line:
 
 @dataclass
 class Draft:
-    """The drafted description as YAML text, and its figures."""
+    """The drafted description as YAML text, its figures, and the model with a root
+    link turned x forward if it needed one (its text, else "")."""
     text: str
     figures: dict = field(default_factory=dict)
+    derived_model: str = ""
 
 
 # --------------------------------------------------------------------------- packages
@@ -303,13 +310,18 @@ def _find_legs(tree: Tree, context, model_file: str):
         return k if len(pa) - k >= 3 and len(pb) - k >= 3 else -1
 
     first = ordered[0]
-    second = next((b for b in ordered[1:] if parted(first, b) >= 0), None)
+    center = height[int(tree.center.index())]
+    # A second foot hangs about as low as the first (a hand, some 0.5 of the way).
+    deep = center - SECOND_FOOT_DEPTH * (center - height[int(first.index())])
+    second = next((b for b in ordered[1:] if height[int(b.index())] <= deep
+                   and parted(first, b) >= 0), None)
     if second is None or not paths[int(first.index())]:
         raise InputError(
             f"{model_file}: fewer than two legs reachable from the body center "
             f"'{tree.center.name()}': the lowest body '{first.name()}' has no second "
-            f"chain of >= 3 joints parting from its own (looked at all "
-            f"{len(bodies)} bodies, joints at zero)")
+            f"chain of >= 3 joints parting from its own down to within "
+            f"{1 - SECOND_FOOT_DEPTH:.0%} of its depth (looked at all {len(bodies)} "
+            f"bodies, joints at zero)")
     shared = parted(first, second)
     legs = []
     for end in (first, second):
@@ -324,13 +336,17 @@ def _find_legs(tree: Tree, context, model_file: str):
                 f"joint '{path[shared].name()}' (looked at its {len(leg_bodies)} bodies: "
                 f"{', '.join(b.name() for b in leg_bodies[:8])}"
                 f"{', ...' if len(leg_bodies) > 8 else ''}); give the foot a <collision>")
+        legs.append((end, path, shared, leg_bodies, lows))
+    bottom = min(min(leg[4].values()) for leg in legs)
+    found = []
+    for end, path, shared, leg_bodies, lows in legs:
         lowest = min(lows.values())
-        if lowest > height[int(end.index())] + 0.02:
+        if lowest > bottom + MAX_FOOT_GAP:
             raise InputError(
-                f"{model_file}: no collision geometry under the foot '{end.name()}' "
-                f"(the leg's lowest collision point is {lowest - height[int(end.index())]:.3f}"
-                f" m above the foot; looked at the collision geometry of the leg from "
-                f"joint '{path[shared].name()}'); give the foot a <collision>")
+                f"{model_file}: no collision geometry under the foot '{end.name()}': the "
+                f"lowest collision point of its leg (from joint '{path[shared].name()}', "
+                f"{len(leg_bodies)} bodies) is {lowest - bottom:.3f} m above the other "
+                f"foot's; give the foot a <collision>")
         # The foot: the shallowest body of the leg reaching the lowest point.
         candidates = [b for b in leg_bodies if int(b.index()) in lows
                       and lows[int(b.index())] <= lowest + SOLE_FACE_TOLERANCE]
@@ -345,8 +361,8 @@ def _find_legs(tree: Tree, context, model_file: str):
             if joint.num_velocities() != 1:
                 raise InputError(f"{model_file}: joint '{joint.name()}' of the leg to "
                                  f"'{foot.name()}' is not a 1-DOF joint")
-        legs.append((foot, chain[-LEG_JOINTS:], chain[:-LEG_JOINTS]))
-    return legs
+        found.append((foot, chain[-LEG_JOINTS:], chain[:-LEG_JOINTS]))
+    return found
 
 
 def _axis(plant, context, joint) -> np.ndarray:
@@ -396,15 +412,18 @@ def _sole_plane(points: np.ndarray, forward, left, up):
     about forward and left."""
     best = (-1.0, up, points[:0])
     tilts = np.radians(np.arange(-MAX_SOLE_TILT, MAX_SOLE_TILT + 1e-9, 0.5))
-    for a in tilts:
-        for b in tilts:
-            normal = _unit(up + math.tan(a) * forward + math.tan(b) * left)
-            heights = points @ normal
-            face = points[heights <= heights.min() + SOLE_FACE_TOLERANCE]
-            xs, ys = face @ forward, face @ left
-            area = (xs.max() - xs.min()) * (ys.max() - ys.min())
-            if area > best[0] + 1e-9:
-                best = (area, normal, face)
+    # The least tilt first, and a tilted plane only for a face larger by 1 %: a flat
+    # face's area hardly changes with the tilt within the tolerance.
+    pairs = sorted(((a, b) for a in tilts for b in tilts),
+                   key=lambda t: t[0] ** 2 + t[1] ** 2)
+    for a, b in pairs:
+        normal = _unit(up + math.tan(a) * forward + math.tan(b) * left)
+        heights = points @ normal
+        face = points[heights <= heights.min() + SOLE_FACE_TOLERANCE]
+        xs, ys = face @ forward, face @ left
+        area = (xs.max() - xs.min()) * (ys.max() - ys.min())
+        if area > 1.01 * best[0]:
+            best = (area, normal, face)
     return best[1], best[2]
 
 
@@ -449,10 +468,14 @@ def _find_arms(tree: Tree, context, legs, left, up):
         candidates.append((side, path, leaf))
     if not candidates:
         return []
-    left_arm = max(candidates, key=lambda c: c[0])
-    right_arm = min(candidates, key=lambda c: c[0])
-    if left_arm[0] <= 0 or right_arm[0] >= 0:
+    # Per side, the longest chain (a hand's), then the farthest out: a sensor frame
+    # welded to the shoulder ends a shorter one.
+    lefts = [c for c in candidates if c[0] > MIN_ARM_OFFSET]
+    rights = [c for c in candidates if c[0] < -MIN_ARM_OFFSET]
+    if not lefts or not rights:
         return []
+    left_arm = max(lefts, key=lambda c: (len(c[1]), c[0]))
+    right_arm = max(rights, key=lambda c: (len(c[1]), -c[0]))
     shared = 0
     while (shared < min(len(left_arm[1]), len(right_arm[1]))
            and left_arm[1][shared].index() == right_arm[1][shared].index()):
@@ -493,10 +516,13 @@ def _wave_sign(plant, context, joint, hand, forward, up) -> float:
 
 
 def draft(model: str, package_options: list[str] | None = None,
-          name: str | None = None) -> Draft:
+          name: str | None = None, derived_name: str = "robot" + ".drake_walk.urdf"
+          ) -> Draft:
     """The drafted description of `model` (a .urdf/.sdf path or a package:// URL) as
     YAML text with its comments (see the module docstring). InputError, one line, for
-    a model that cannot be drafted."""
+    a model that cannot be drafted. A URDF whose floating base is not x forward, y
+    left, z up gets a root link that is (Draft.derived_model, to be written beside the
+    description as `derived_name`, which the description's model names)."""
     given = parse_package_options(package_options or [])
     from pydrake.multibody.parsing import PackageMap
     probe = PackageMap.MakeEmpty()
@@ -520,23 +546,87 @@ def draft(model: str, package_options: list[str] | None = None,
     except ValueError as e:
         raise InputError(f"{model}: {e}") from None
     packages, package_notes = model_packages(text, given)
-    tree = _load_tree(str(path), packages)
+    turned = None  # the model with a root link turned x forward, if it needs one
+    with tempfile.TemporaryDirectory(prefix="drake-walk-draft-") as folder:
+        tree = _load_tree(str(path), packages)
+        plant = tree.plant
+        context = plant.CreateDefaultContext()
+        plant.SetFreeBodyPose(context, tree.center, RigidTransform())
+        legs = _find_legs(tree, context, model)
+        forward, left, up, knees = _robot_axes(plant, context, legs)
+        R_BC = np.column_stack([forward, left, up])
+        frame_angles = [math.degrees(math.acos(np.clip(np.dot(a, b), -1, 1)))
+                        for a, b in zip((forward, left, up), np.eye(3))]
+        if max(frame_angles) > MAX_FRAME_ANGLE_DEG:
+            rpy = [_round(v, 6) for v in RollPitchYaw(RotationMatrix(R_BC.T)).vector()]
+            what = (f"the floating base '{tree.center.name()}' is not x forward, y left, "
+                    f"z up (x {frame_angles[0]:.0f} deg from forward, the way the knees "
+                    f"bend; y {frame_angles[1]:.0f} deg from left; z "
+                    f"{frame_angles[2]:.0f} deg from up)")
+            if path.suffix.lower() != ".urdf":
+                raise InputError(
+                    f"{model}: {what}: drake-walk holds the body center upright and "
+                    f"walks along its x; give the model a root link so turned (a fixed "
+                    f"joint to '{tree.center.name()}' with rpy {_yaml_list(rpy)})")
+            turned = Turned(text=turned_root_urdf(text, path.parent, tree.center.name(),
+                                                  rpy),
+                            center=tree.center.name(), rpy=rpy, why=what)
+            path = Path(folder) / f"{path.stem}{TURNED_SUFFIX}"
+            path.write_text(turned.text)
+            return _finish_draft(model, path, packages, package_notes, turned, name,
+                                 derived_name)
+        return _finish_draft(model, path, packages, package_notes, None, name,
+                             derived_name, tree=tree, context=context, legs=legs,
+                             axes=(forward, left, up, knees))
+
+
+@dataclass
+class Turned:
+    """A URDF given a root link turned x forward, y left, z up (its text), the model's
+    floating base it holds, the rpy of the fixed joint, and why."""
+    text: str
+    center: str
+    rpy: list
+    why: str
+
+
+TURNED_ROOT = "drake_walk_body_center"
+TURNED_SUFFIX = ".drake_walk.urdf"
+_FILENAME = re.compile(r'filename="([^"]+)"')
+
+
+def turned_root_urdf(text: str, folder: Path, center: str, rpy) -> str:
+    """The URDF text with a new root link joined to `center` by a fixed joint turned
+    `rpy`, and relative mesh file names made absolute (the copy lives elsewhere)."""
+    def absolute(match):
+        name = match.group(1)
+        if "://" in name or name.startswith("/"):
+            return match.group(0)
+        return f'filename="{(folder / name).resolve()}"'
+
+    text = _FILENAME.sub(absolute, text)
+    opening = re.search(r"<robot\b[^>]*>", text)
+    if opening is None:
+        raise InputError("the model has no <robot> element")
+    insert = (f'\n  <!-- drake-walk robots new: a root link x forward, y left, z up '
+              f'-->\n  <link name="{TURNED_ROOT}"/>\n'
+              f'  <joint name="{TURNED_ROOT}_joint" type="fixed">\n'
+              f'    <parent link="{TURNED_ROOT}"/>\n    <child link="{center}"/>\n'
+              f'    <origin xyz="0 0 0" rpy="{" ".join(f"{v:.9g}" for v in rpy)}"/>\n'
+              f'  </joint>')
+    return text[:opening.end()] + insert + text[opening.end():]
+
+
+def _finish_draft(model, path, packages, package_notes, turned, name, derived_name,
+                  tree=None, context=None, legs=None, axes=None) -> Draft:
+    if tree is None:
+        tree = _load_tree(str(path), packages)
+        context = tree.plant.CreateDefaultContext()
+        tree.plant.SetFreeBodyPose(context, tree.center, RigidTransform())
+        legs = _find_legs(tree, context, model)
+        axes = _robot_axes(tree.plant, context, legs)
+    forward, left, up, knees = axes
     plant = tree.plant
-    context = plant.CreateDefaultContext()
-    plant.SetFreeBodyPose(context, tree.center, RigidTransform())
-    legs = _find_legs(tree, context, model)
-    forward, left, up, knees = _robot_axes(plant, context, legs)
-    frame_angles = [math.degrees(math.acos(np.clip(np.dot(a, b), -1, 1)))
-                    for a, b in zip((forward, left, up), np.eye(3))]
-    if max(frame_angles) > 5.0:
-        raise InputError(
-            f"{model}: the body center '{tree.center.name()}' is the floating base but "
-            f"its frame is not x forward, y left, z up (x is {frame_angles[0]:.0f} deg "
-            f"from forward, the way the knees bend; y {frame_angles[1]:.0f} deg from "
-            f"left; z {frame_angles[2]:.0f} deg from up): drake-walk holds this frame "
-            f"upright and walks along its x; give the model a root link so turned "
-            f"(a fixed joint from it to '{tree.center.name()}' with rpy "
-            f"{_yaml_list([_round(v) for v in RollPitchYaw(RotationMatrix(np.column_stack([forward, left, up]).T)).vector()])})")
     # Which leg is left: its hip on the robot's left.
     hips_left = [np.dot(_origin(context, chain[0]), left) for _, chain, _ in legs]
     order = [0, 1] if hips_left[0] > hips_left[1] else [1, 0]
@@ -580,7 +670,6 @@ def draft(model: str, package_options: list[str] | None = None,
     half_width = max(hip_y, sole_width / 2 + MIN_FEET_GAP / 2)
     half_step = min(HALF_STEP_PER_SOLE_LENGTH * sole_length,
                     MAX_HALF_STEP_PER_LEG * leg_length)
-    period = round(PAPER_STEP_PERIOD * math.sqrt(com_height / PAPER_COM_HEIGHT) / 0.05) * 0.05
 
     # The IK's start: knees bent the way they bend, hips and ankles sharing it so the
     # sole stays flat (pitch angles about `left` sum to zero).
@@ -602,15 +691,16 @@ def draft(model: str, package_options: list[str] | None = None,
             j = chain[ankle_pitch[0]]
             guess[j.name()] = -0.5 * knee_turn / np.dot(_axis(plant, context, j), left)
 
-    robot_name = name or re.sub(r"[^A-Za-z0-9_]+", "_", path.stem).strip("_") or "robot"
+    stem = path.name[:-len(TURNED_SUFFIX)] if turned else path.stem
+    robot_name = name or re.sub(r"[^A-Za-z0-9_]+", "_", stem).strip("_") or "robot"
     figures = dict(mass_kg=mass, straight_com_height_m=straight_com,
                    com_height_m=com_height, leg_length_m=leg_length,
                    sole_m=(sole_length, sole_width), half_step_width_m=half_width,
-                   half_step_length_m=half_step, step_period_s=period,
+                   half_step_length_m=half_step,
                    legs=[[j.name() for j in chain] for _, chain, _ in legs],
                    arms=[[j.name() for j in chain] for chain, _ in arms],
                    held=sorted(held))
-    model_text = _model_reference(path, packages)
+    model_text = str(path) if turned else _model_reference(path, packages)
 
     # A description to find the standing posture with (the IK needs the model loaded
     # as a description); the text is then written from the same numbers.
@@ -618,13 +708,28 @@ def draft(model: str, package_options: list[str] | None = None,
         robot_name, tree.center.name(), model_text, packages, legs, soles, arms,
         arm_nominal, held, guess, center_above_com, straight_com, half_width)
     figures["com_height_m"] = com_height
+    period = round(PAPER_STEP_PERIOD * math.sqrt(com_height / PAPER_COM_HEIGHT) / 0.05) * 0.05
+    figures["step_period_s"] = period
 
     lines = _yaml_lines(
         robot_name, model, model_text, packages, package_notes, tree, legs, soles,
         knees, arms, arm_nominal, held, guess, mass, straight_com, center_above_com,
         com_height, posture_note, hip_y, half_width, sole_width, half_step, sole_length,
         leg_length, period, plant, context, forward, left, up)
-    return Draft(text=_render(lines), figures=figures)
+    if turned:
+        at = next(i for i, line in enumerate(lines) if line.text.startswith("model:"))
+        lines[at] = Line(f"model: {derived_name}", "beside this file: the model with a "
+                                                   "root link turned x forward")
+        lines[at:at] = [Line("", f"The model's own frames: {turned.why}. {derived_name} "
+                                 f"is it with a root link '{TURNED_ROOT}' joined to "
+                                 f"'{turned.center}' by a fixed joint of rpy "
+                                 f"{_yaml_list(turned.rpy)}.")]
+        center = next(i for i, line in enumerate(lines)
+                      if line.text.startswith("body_center:"))
+        lines[center] = Line(f"body_center: {TURNED_ROOT}",
+                             f"the turned root link, welded to '{turned.center}'")
+    return Draft(text=_render(lines), figures=figures,
+                 derived_model=turned.text if turned else "")
 
 
 def _model_reference(path: Path, packages: list[PackageSpec]) -> str:
@@ -702,7 +807,8 @@ def _standing_height(robot_name, center_name, model_text, packages, legs, soles,
         if not report.problems:
             if ratio == PAPER_COM_HEIGHT_RATIO:
                 return height, ""
-            return height, (f"; straightened to {ratio:.3f} of it: at the paper's, "
+            return height, (f"Knees straightened to {ratio:.3f} of the straight-leg "
+                            f"height: at the paper's ratio, "
                             f"{report_reason(description, paper, half_width, loaded)}")
     if first_reached is None:
         raise InputError(f"{model_text}: no standing posture with the CoM at "
@@ -710,8 +816,8 @@ def _standing_height(robot_name, center_name, model_text, packages, legs, soles,
                          f"height) or straighter, the soles {2 * half_width:.3f} m apart "
                          f"(the IK from knees bent {KNEE_GUESS} rad)")
     return first_reached[1], ("" if first_reached[0] == PAPER_COM_HEIGHT_RATIO else
-                              f"; straightened to {first_reached[0]:.3f}: the IK found no "
-                              f"posture lower")
+                              f"Knees straightened to {first_reached[0]:.3f}: the IK "
+                              f"found no posture lower")
 
 
 def report_reason(description, height, half_width, loaded) -> str:
@@ -833,9 +939,12 @@ def _yaml_lines(robot_name, model, model_text, packages, package_notes, tree, le
                    f"ankles half back: the IK stalls at straight knees"))
     lines.append(L(f"body_center_height_above_com: {_round(center_above_com, 3):g}",
                    "[m] with the legs straight"))
+    if posture_note:
+        lines.append(L("", posture_note))
     lines.append(L(f"nominal_com_height: {com_height:g}",
                    f"[m] the paper's ratio {PAPER_COM_HEIGHT_RATIO:.3f} of the "
-                   f"straight-leg CoM height {straight_com:.3f} m{posture_note}"))
+                   f"straight-leg CoM height {straight_com:.3f} m" +
+                   (", or straighter (above)" if posture_note else "")))
     lines.append(L("gait:"))
     lines.append(L(f"  half_step_width: {_round(half_width, 3):g}",
                    f"[m] the feet under the hips ({hip_y:.3f} m)" +

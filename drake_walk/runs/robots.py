@@ -67,21 +67,43 @@ def draft_description(model: str, out_file: str, packages=()) -> str:
     if not target.resolve().parent.is_dir():
         raise InputError(f"--out '{out_file}': the folder {target.resolve().parent} "
                          f"does not exist")
-    drafted = draft(model, list(packages), name=None)
-    handle, temp = tempfile.mkstemp(dir=target.resolve().parent, prefix=".draft-",
-                                    suffix=target.suffix)
+    derived = target.resolve().parent / f"{target.stem}.drake_walk.urdf"
+    drafted = draft(model, list(packages), derived_name=derived.name)
+    folder = target.resolve().parent
+    written = []
     try:
-        with os.fdopen(handle, "w") as stream:
-            stream.write(drafted.text)
-        description = load_robot_description(temp)
-        report = check_robot(description)
-        os.replace(temp, target)
-    finally:
-        if os.path.exists(temp):
-            os.unlink(temp)
-    lines = [f"robots new: wrote {out_file}", report.table()]
+        if drafted.derived_model:
+            written.append(_write_atomically(folder, derived, drafted.derived_model))
+        handle, temp = tempfile.mkstemp(dir=folder, prefix=".draft-", suffix=target.suffix)
+        try:
+            with os.fdopen(handle, "w") as stream:
+                stream.write(drafted.text)
+            description = load_robot_description(temp)
+            report = check_robot(description)
+            os.replace(temp, target)
+        finally:
+            if os.path.exists(temp):
+                os.unlink(temp)
+    except BaseException:
+        for path in written:
+            path.unlink(missing_ok=True)
+        raise
+    lines = [f"robots new: wrote {out_file}"
+             + (f" and {derived} (the model with a root link turned x forward)"
+                if drafted.derived_model else ""), report.table()]
     lines += [f"check: {problem.line()}" for problem in report.problems]
     lines.append(f"robot '{report.name}': "
                  + (f"{len(report.problems)} problems: edit the file, then drake-walk "
                     f"robots check {out_file}" if report.problems else "no problem found"))
     return "\n".join(lines)
+
+
+def _write_atomically(folder, path, text: str):
+    import os
+    import tempfile
+
+    handle, temp = tempfile.mkstemp(dir=folder, prefix=".draft-", suffix=".urdf")
+    with os.fdopen(handle, "w") as stream:
+        stream.write(text)
+    os.replace(temp, path)
+    return path
