@@ -243,6 +243,21 @@ def test_new_drafted_humanoid_walks(tmp_path):
     assert metrics["steps_completed"] == 4 and not metrics["fell"]
 
 
+def test_new_turns_a_root_link_with_x_backward(tmp_path, capsys):
+    model = write_urdf(tmp_path, x_backward_root(humanoid_urdf()), "backward")
+    out = tmp_path / "drafted.yaml"
+    assert main(["robots", "new", str(model), "--out", str(out)]) == 0
+    assert "no problem found" in capsys.readouterr().out
+    turned = tmp_path / "drafted.drake_walk.urdf"
+    assert turned.is_file()
+    drafted = load_robot_description(str(out))
+    assert drafted.body_center == "drake_walk_body_center"
+    assert Path(drafted.model) == turned.resolve()
+    assert [leg.joints[0] for leg in drafted.legs] == ["left_hip_yaw", "right_hip_yaw"]
+    report = check_robot(drafted)
+    assert report.figures["body_center_axes_deg"] == pytest.approx([0, 0, 0], abs=1e-3)
+
+
 def drop_right_leg(tree):
     root = tree.getroot()
     names = {"right_hip_yaw_link", "right_hip_roll_link", "right_thigh", "right_shank",
@@ -313,3 +328,44 @@ def test_new_refuses_a_bad_package_option(tmp_path, capsys):
                  "nofolder", "--out", str(out)]) == 2
     assert "NAME=FOLDER" in capsys.readouterr().err
     assert not out.exists()
+
+
+# -------------------------------------------------------------------------------- tune
+
+def test_tune_scores_and_writes_back():
+    from drake_walk.studies.tune import FAILED, check_writable, score, write_back
+
+    fell = {"outcome": "fell", "steps_completed": 2}
+    good = {"outcome": "completed", "steps_completed": 4,
+            "zmp_rms_error_m": [0.012, 0.016], "servo_peak_torque_over_limit_max": 0.5}
+    strained = dict(good, servo_peak_torque_over_limit_max=1.0)
+    assert score(fell, 0.2) == FAILED - 2
+    assert score(good, 0.2) == pytest.approx(0.02 / 0.2)
+    assert score(strained, 0.2) == pytest.approx(0.1 + 10 * 0.1)
+    text = ("name: r\nnominal_com_height: 0.6  # [m] drafted\ngait:\n"
+            "  step_period: 1  # [s]\n  double_support_change_time: 0.1\n"
+            "  half_step_length: 0.08\n  com_height: 0.6\nservos:\n  leg_kp: 1000\n"
+            "  leg_kd: 10\n")
+    check_writable(text, "r.yaml")
+    out = write_back(text, {"step_period": 1.15, "com_height": 0.6, "leg_kp": 1600.0},
+                     "best of 3")
+    assert "  step_period: 1.15  # tuned (was 1): best of 3" in out
+    assert "  com_height: 0.6\n" in out  # unchanged, left as written
+    assert "  leg_kp: 1600  # tuned (was 1000): best of 3" in out
+    from drake_walk.common.errors import InputError
+    with pytest.raises(InputError, match="gait.step_period is not on a line of its own"):
+        check_writable((HUMANOID.parent / "g1" / "robot.yaml").read_text(), "g1.yaml")
+
+
+@pytest.mark.slow
+def test_tune_writes_the_best_of_its_walks(tmp_path, capsys):
+    out = tmp_path / "drafted.yaml"
+    assert main(["robots", "new", str(HUMANOID / "humanoid.urdf"), "--out", str(out)]) == 0
+    before = out.read_text()
+    assert main(["robots", "tune", str(out), "--steps", "2", "--budget", "3"]) == 0
+    log = capsys.readouterr().out
+    assert log.count(" steps, ") == 3 and "robots tune: wrote" in log
+    load_robot_description(str(out))  # still a description
+    text = out.read_text()
+    assert "best of 3 2-step walks" in log
+    assert (text == before) == ("# tuned (was" not in text)

@@ -19,6 +19,10 @@ Public API:
   spheres, robots without self-collision).
 - `nominal_posture(robot, com_height, half_step_width)`, `nominal_arm_positions(robot)`:
   the standing posture the runs start from.
+- `checks.check_robot(description, gait)`: a description against its model (frames,
+  ground, stance torques, joint limits, the resolver's conditioning), what `drake-walk
+  robots check` prints and what `walk` and `dance` refuse; `drafting.draft(model)`: a
+  description drafted from a URDF or SDF alone (`drake-walk robots new`).
 """
 
 from drake_walk.robots.catalog import (

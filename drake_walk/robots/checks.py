@@ -435,7 +435,8 @@ def _check_frames(robot, description, report: RobotCheck) -> None:
             f"this frame upright and walks along its x: give the model a root link whose "
             f"frame is x forward, y left, z up (e.g. a new root link joined to "
             f"'{description.body_center}' by a fixed joint with rpy "
-            f"{_rpy_text(conventional_rotation(axes).T)}), and name it here"))
+            f"{_rpy_text(conventional_rotation(axes).T)}), and name it here (drake-walk "
+            f"robots new writes such a model for a URDF)"))
         return
     R_BC = conventional_rotation(axes)
     for i, (leg, sole) in enumerate(zip(description.legs, robot.sole_frames())):
@@ -583,12 +584,11 @@ def _check_limits(robot, q0: np.ndarray, report: RobotCheck) -> None:
     report.rows.append(("leg joint-limit margin, standing", f"{worst[0]:.3f} rad "
                                                             f"({worst[1]})"))
     knees = []
+    axes = robot_axes(robot)
+    zero = plant.CreateDefaultContext()  # the knee is found with every joint at zero
     for leg in robot.legs:
-        context = plant.CreateDefaultContext()
-        plant.SetPositions(context, q0)
-        axes = robot_axes(robot)
-        k = knee_index(plant, plant.CreateDefaultContext(), leg, axes.left,
-                       robot.end_frame(leg.name), robot.body_center_frame())
+        k = knee_index(plant, zero, leg, axes.left, robot.end_frame(leg.name),
+                       robot.body_center_frame())
         if k is not None:
             knees.append(f"{leg.joint_names[k]} {q0[leg.q_indices[k]]:.3f} rad")
     if knees:

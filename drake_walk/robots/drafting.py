@@ -46,7 +46,7 @@ from drake_walk.common.paths import MODELS_PACKAGE_NAME, models_dir
 from drake_walk.robots.checks import hull_vertices
 from drake_walk.robots.model_loading import (
     PackageSpec, drake_error_line, load_model, model_path, read_model_text,
-    register_package)
+    register_package, resolve_package_folder)
 
 # The paper's robot (the bundled humanoid's model) stands at c_z = 0.687 m with its
 # CoM 0.7526 m above the soles when its legs are straight: the knees bend to 0.913.
@@ -198,7 +198,6 @@ def _load_tree(model_file: str, packages: list[PackageSpec]) -> Tree:
     package_map = parser.package_map()
     if not package_map.Contains(MODELS_PACKAGE_NAME):
         package_map.AddPackageXml(str(models_dir() / "package.xml"))
-    from drake_walk.robots.model_loading import resolve_package_folder
     for spec in packages:
         try:
             register_package(package_map, spec.name, resolve_package_folder(spec))
@@ -536,7 +535,6 @@ def draft(model: str, package_options: list[str] | None = None,
                 raise InputError(f"{model}: the package '{package}' is in no installed "
                                  f"Python distribution; give --package {package}=FOLDER")
             given.append(found)
-    from drake_walk.robots.model_loading import resolve_package_folder
     for spec in given:
         if not probe.Contains(spec.name):
             probe.Add(spec.name, str(resolve_package_folder(spec)))
@@ -734,7 +732,6 @@ def _finish_draft(model, path, packages, package_notes, turned, name, derived_na
 
 def _model_reference(path: Path, packages: list[PackageSpec]) -> str:
     """The model as a package:// URL when a package holds it, else its absolute path."""
-    from drake_walk.robots.model_loading import resolve_package_folder
     for spec in packages:
         try:
             folder = resolve_package_folder(spec)
@@ -755,7 +752,7 @@ def _description_for(robot_name, center_name, model_text, packages, legs, soles,
         name=robot_name, model=model_text, packages=list(packages),
         body_center=center_name, self_collision=False, held_joints=dict(held),
         initial_guess=dict(guess), nominal_com_height=com_height,
-        body_center_height_above_com=center_above_com - 0.0,
+        body_center_height_above_com=center_above_com,
         servos=ServoGains(leg_kp=1e4, leg_kd=100, arm_kp=100, arm_kd=1, held_kp=100,
                           held_kd=1),
         gait=GaitParameters(com_height=com_height, half_step_width=half_width))
@@ -859,7 +856,8 @@ def _yaml_lines(robot_name, model, model_text, packages, package_notes, tree, le
                    f"{' + '.join(str(len(c)) for c, _ in arms) or 'none'}, "
                    f"{len(held)} joints held. Check it: drake-walk robots check FILE"),
              L(f"name: {robot_name}", "the model file's name"),
-             L(f"model: {model_text}")]
+             L(f"model: {model_text}", "the model given (a package:// URL where an "
+                                        "installed package holds it)")]
     if packages:
         lines.append(L("packages:"))
         for spec, note in zip(packages, package_notes + [""] * len(packages)):

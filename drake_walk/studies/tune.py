@@ -3,7 +3,8 @@
 Starting from the description's own gait and servos, a coordinate search over the
 step period, the step length, the CoM height and the legs' servo gains (each tried a
 little lower and higher, the best kept, for as many passes as the budget of short
-walks allows), one walk at a time, each one a trial as `drake-walk sweep` runs it
+walks allows; the walking speed kept at least MIN_SPEED_SHARE of the description's),
+one walk at a time, each one as a `drake-walk sweep` trial walks it
 (drake_walk.studies.sweep.trial). A walk is scored by its outcome first (every step
 landed, no fall), then by its ZMP RMS error over the sole's size, with a penalty for a
 servo peak torque past TORQUE_SHARE of its effort limit. The best gait is written
@@ -23,6 +24,9 @@ from drake_walk.common.errors import InputError
 FACTORS = (("step_period", (1.15, 0.9)), ("half_step_length", (0.75, 1.25)),
            ("com_height", (1.02, 0.98)), ("leg_gains", (1.6, 0.6)))
 TORQUE_SHARE = 0.9  # a servo peak beyond this share of its effort limit is penalised
+# A slower gait always has the smaller ZMP error: the search keeps the walking speed
+# (step length over period) at least this share of the description's own.
+MIN_SPEED_SHARE = 0.8
 FAILED = 1000.0  # a walk that fell or missed a step scores this less its steps landed
 DEFAULT_BUDGET = 24
 DEFAULT_STEPS = 4
@@ -35,6 +39,10 @@ class Candidate:
     com_height: float
     leg_kp: float
     leg_kd: float
+
+    def speed(self) -> float:
+        """The walking speed [m/s]: a step (twice the half step) per period."""
+        return 2 * abs(self.half_step_length) / self.step_period
 
     def changed(self, what: str, factor: float) -> "Candidate":
         other = copy.copy(self)
@@ -204,8 +212,10 @@ def tune(robot_file: str, steps: int = DEFAULT_STEPS, budget: int = DEFAULT_BUDG
             for factor in factors:
                 if runs >= budget:
                     break
-                result = evaluate(robot_file, best.candidate.changed(what, factor),
-                                  steps, sole_length, log)
+                candidate = best.candidate.changed(what, factor)
+                if candidate.speed() < MIN_SPEED_SHARE * start.speed():
+                    continue
+                result = evaluate(robot_file, candidate, steps, sole_length, log)
                 runs += 1
                 if result.score < best.score - 1e-6:
                     best, improved = result, True
