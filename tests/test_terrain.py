@@ -2,6 +2,7 @@
 the surface queries, footsteps placed on the surfaces, the plant's geometry, the
 resolver and swing planner on terrain, and closed-loop walks up a step and a ramp."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -34,6 +35,7 @@ from drake_walk.planning.gait_plan import (
 )
 from drake_walk.plant.ground import add_ground, feature_boxes
 from drake_walk.runs.preflight import check_runnable
+from drake_walk.gait.swing import SwingFootTrajectory, swing_clearance
 from drake_walk.systems import SwingFootPlanner
 
 SCENARIOS = scenarios_dir()
@@ -199,6 +201,61 @@ def test_ramp_footsteps_are_moved_off_its_creases_and_tilted_with_it():
     assert on_ramp
     for step in on_ramp:  # R_WS = Rz Ry(pitch): a rising slope pitches the sole -angle
         assert_allclose(step.pitch, -math.radians(ramp.angle_degrees), atol=1e-12)
+
+
+def test_ramp_swings_glide_and_stair_swings_lift_over_the_nosing():
+    ramp_plan = make_footstep_plan(load_scenario(SCENARIOS / "ramp.yaml"))
+    # The swings onto the slope (over its concave foot) and along it glide; the ones
+    # off it onto the top cross the crest near their landing, lower than the 3 cm
+    # margin, and lift over it instead.
+    onto_or_along = [s for s in ramp_plan.steps if s.pitch != 0.0]
+    onto_top = [s for j, s in enumerate(ramp_plan.steps) if s.pitch == 0.0 and s.z > 0
+                and [p for p in ramp_plan.steps[:j] if p.side == s.side][-1].pitch != 0.0]
+    assert onto_or_along and all(s.glide for s in onto_or_along)
+    assert onto_top and not any(s.glide for s in onto_top)
+    stairs_plan = make_footstep_plan(load_scenario(SCENARIOS / "stairs.yaml"))
+    assert not any(s.glide for s in stairs_plan.steps)
+
+
+def test_a_glide_along_the_ramp_moves_as_the_flat_swing_does():
+    scenario = load_scenario(SCENARIOS / "ramp.yaml")
+    plan = make_footstep_plan(scenario)
+    j = next(j for j, s in enumerate(plan.steps)
+             if s.pitch != 0.0 and [p for p in plan.steps[:j] if p.side == s.side][-1].pitch
+             == s.pitch)
+    step = plan.steps[j]
+    before = [p for p in plan.steps[:j] if p.side == step.side][-1]
+    foot = SwingFootTrajectory(plan, step.side, scenario.walk.step_height,
+                               sole_length=SOLE[0], sole_width=SOLE[1])
+    duration = step.touchdown_time - step.liftoff_time
+    tau = np.linspace(0.0, 1.0, 11)
+    sample = foot.evaluate(step.liftoff_time + tau * duration)
+    blend = tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
+    # The horizontal motion takes the whole swing (the quintic blend), the sole keeps
+    # the slope's tilt, and it rises above the slope by the flat swing's lift.
+    assert_allclose(sample.position[:, 0], before.x + blend * (step.x - before.x),
+                    atol=1e-12)
+    assert_allclose(sample.pitch, step.pitch, atol=1e-15)
+    lift = scenario.walk.step_height * 64 * tau ** 3 * (1 - tau) ** 3
+    assert_allclose(sample.position[:, 2], before.z + blend * (step.z - before.z) + lift,
+                    atol=1e-12)
+
+
+def test_a_glide_is_refused_where_it_passes_a_crest_below_the_margin():
+    scenario = load_scenario(SCENARIOS / "ramp.yaml")
+    plan = make_footstep_plan(scenario)
+    j = next(j for j, s in enumerate(plan.steps) if s.pitch == 0.0 and s.z > 0.0)
+    glide = dataclasses.replace(plan, steps=tuple(
+        dataclasses.replace(s, glide=(k == j)) for k, s in enumerate(plan.steps)))
+    foot = SwingFootTrajectory(glide, plan.steps[j].side, scenario.walk.step_height,
+                               sole_length=SOLE[0], sole_width=SOLE[1])
+    clearance = swing_clearance(foot, terrain_profile(scenario.ground).height, *SOLE,
+                                steps={j})
+    # From the slope to the top the straight path is under the slope's last stretch
+    # (convex ground): the toe passes it about a centimetre up, not the 3 cm margin.
+    ramp = scenario.ground.ramps[0]
+    assert ramp.start < clearance.point[0] < ramp.start + ramp.length
+    assert 0.0 < clearance.edge_clearance < 0.03 and not clearance.clears(0.03)
 
 
 def test_a_footstep_no_tread_holds_is_refused_naming_the_step():

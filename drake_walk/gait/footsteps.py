@@ -101,6 +101,14 @@ class Footstep:
     z: float = 0.0  # [m], height of the sole center
     roll: float = 0.0  # [rad]
     pitch: float = 0.0  # [rad]
+    # The swing to this landing glides (drake_walk.gait.swing): set by a planner that
+    # checked it against the terrain, where no edge between the footprints needs the
+    # lift-move-set-down swing.
+    glide: bool = False
+    # (tau_a, tau_b): the phases between which a lift-move-set-down swing to this
+    # landing moves horizontally, set by a planner that checked them against the
+    # terrain; () for the swing's own conservative window (drake_walk.gait.swing).
+    swing_window: tuple = ()
 
     @property
     def pose(self) -> tuple[float, float, float]:
@@ -262,7 +270,8 @@ class FootstepPlan:
             liftoff = t0 + j * T
             out.append(Footstep(side, *pose, liftoff_time=liftoff,
                                 touchdown_time=liftoff + T - 2 * t_d, z=z, roll=roll,
-                                pitch=pitch))
+                                pitch=pitch, glide=bool(step.glide),
+                                swing_window=_window(j, step.swing_window)))
         return tuple(out)
 
     def _build_phases(self) -> tuple[Phase, ...]:
@@ -434,6 +443,19 @@ def place_on_terrain(plan: FootstepPlan, height, normal=None) -> FootstepPlan:
         plan, steps=steps,
         initial_left_surface=surface("initial_left", *plan.initial_left),
         initial_right_surface=surface("initial_right", *plan.initial_right))
+
+
+def _window(j: int, window) -> tuple:
+    """A step's swing_window, checked: () or (tau_a, tau_b), 0 <= tau_a < tau_b <= 1."""
+    window = tuple(window)
+    if window == ():
+        return ()
+    if len(window) != 2 or not all(isinstance(v, (int, float, np.floating))
+                                   and math.isfinite(v) for v in window) \
+            or not 0.0 <= window[0] < window[1] <= 1.0:
+        raise InputError(f"plan.steps[{j}].swing_window = {window!r}: must be () or "
+                         f"(tau_a, tau_b) with 0 <= tau_a < tau_b <= 1")
+    return (float(window[0]), float(window[1]))
 
 
 # ----- generators ------------------------------------------------------------------------

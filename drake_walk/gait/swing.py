@@ -26,6 +26,12 @@ passes over by `edge_clearance` (EDGE_CLEARANCE, 3 cm, by default) vertically:
   descent comes back to it. Before, the foot lifts straight up off its footprint;
   after, it comes straight down onto the next one.
 
+Two tilted footprints on one plane with one orientation (steps along a ramp) have no
+edge between them: that swing glides, the flat swing's blend carrying the sole along
+the plane from one footprint to the other (height z0 + s(tau) (z1 - z0)) with
+step_height * 64 tau^3 (1 - tau)^3 on top, so its horizontal motion takes the whole
+swing, as on flat ground.
+
 So, over terrain no higher than the two footprints between them (a step, a stair, a
 ramp), every part of the sole that has left its footprint is at least edge_clearance
 above it: an edge is cleared by that margin. `swing_clearance` measures it against a
@@ -50,6 +56,11 @@ DEFAULT_STEP_HEIGHT = 0.05
 EDGE_CLEARANCE = 0.03
 """The vertical margin [m] by which a swing between heights clears the terrain it
 passes over (step edges)."""
+
+GLIDE_TOLERANCE = 1e-3
+"""How far [m] the terrain may reach into a glide's path without its lift before the
+glide must clear it by the edge margin: the sole turning from one footprint's tilt to
+the other's dips its rim by a fraction of a millimetre as it lands."""
 
 RISE_FRACTION = 0.4
 """The fraction of a swing between heights over which the sole rises to its apex (and,
@@ -115,6 +126,16 @@ def rotation_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
                      [-sp, cp * sr, cp * cr]])
 
 
+def _rotations_rpy(roll, pitch, yaw) -> np.ndarray:
+    """rotation_rpy for arrays (N,): (N, 3, 3)."""
+    cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    return np.stack([
+        np.stack([cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr], -1),
+        np.stack([sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr], -1),
+        np.stack([-sp, cp * sr, cp * cr], -1)], -2)
+
+
 def sole_corners(pose, surface, sole_length: float, sole_width: float) -> np.ndarray:
     """(4, 3) world corners [m] of a sole rectangle resting on its surface: pose (x, y,
     yaw), surface (z, roll, pitch), centered on the sole frame."""
@@ -135,6 +156,19 @@ def _angular_velocity(roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate):
     return np.column_stack([-sy * pitch_rate + cy * cp * roll_rate,
                             cy * pitch_rate + sy * cp * roll_rate,
                             yaw_rate - sp * roll_rate])
+
+
+def _on_one_plane(pose0, surface0, pose1, surface1, tolerance: float = 1e-9) -> bool:
+    """Whether two tilted footprints rest on one plane with one orientation (two soles
+    on the same slope, heading the same way): the sole can move between them parallel
+    to the plane."""
+    (z0, r0, p0), (z1, r1, p1) = surface0, surface1
+    if r0 != r1 or p0 != p1 or (r0 == 0.0 and p0 == 0.0):
+        return False
+    n0 = rotation_rpy(r0, p0, pose0[2])[:, 2]
+    n1 = rotation_rpy(r1, p1, pose1[2])[:, 2]
+    offset = np.array([pose1[0] - pose0[0], pose1[1] - pose0[1], z1 - z0])
+    return bool(np.abs(n0 - n1).max() <= tolerance and abs(n0 @ offset) <= tolerance)
 
 
 def _checked_side(plan, side) -> Side:
@@ -193,6 +227,8 @@ class SwingFootTrajectory:
                          else plan.initial_right_surface)
         surfaces = np.array([start_surface] + [s.surface for s in mine],
                             dtype=float).reshape(-1, 3)
+        self._glides = [s.glide for s in mine]
+        self._windows = [s.swing_window for s in mine]
         # Flat: every footprint level at z = 0, the code paths of flat ground only.
         self.flat = bool((surfaces == 0.0).all())
         if not self.flat:
@@ -210,6 +246,15 @@ class SwingFootTrajectory:
             if z0 == z1 and r0 == r1 == p0 == p1 == 0.0:
                 rows.append((0.0, z0 + H, 0.0, 1.0))
                 continue
+            if self._glides[j] or _on_one_plane(poses[j], surfaces[j], poses[j + 1],
+                                                surfaces[j + 1]):
+                # Along one slope there is no edge between the footprints to lift over:
+                # the swing glides along the plane with the flat swing's lift on top,
+                # its horizontal motion spread over the whole swing. The shaped swing
+                # would squeeze it into the apex plateau (about half the swing), four
+                # times the swing leg's acceleration and its push on the ZMP.
+                rows.append((2.0, max(z0, z1) + H, 0.0, 1.0))
+                continue
             if not H > m:
                 raise InputError(
                     f"step_height = {H!r}: a swing between heights (step {j} of the "
@@ -223,8 +268,18 @@ class SwingFootTrajectory:
             r = RISE_FRACTION
             tau_a = r * _inverse_quintic((clear - z0) / (z_top - z0))
             tau_b = 1.0 - r + r * _inverse_quintic((z_top - clear) / (z_top - z1))
+            if self._windows[j]:
+                tau_a, tau_b = self._windows[j]
             rows.append((1.0, z_top, tau_a, tau_b))
         return np.array(rows, dtype=float).reshape(-1, 4)
+
+    def horizontal_window(self, swing: int) -> tuple[float, float]:
+        """(tau_a, tau_b) of this foot's swing number `swing` (0: its first): the
+        phases between which the sole moves horizontally; (0, 1) for the flat swing
+        and a glide."""
+        if self.flat or self._shape[swing, 0] != 1.0:
+            return (0.0, 1.0)
+        return (float(self._shape[swing, 2]), float(self._shape[swing, 3]))
 
     def evaluate(self, t) -> FootSample:
         """Pose and velocity at times t (vectorised)."""
@@ -281,7 +336,7 @@ class SwingFootTrajectory:
             started, jj, duration, tau, swinging = self._swing_phase(t)
             start, end = footprints[jj], footprints[jj + 1]
             shaped, z_top, tau_a, tau_b = self._shape[jj].T
-            shaped = shaped == 1.0
+            shaped = shaped == 1.0  # 0: level at one height, 2: a glide
             # Level at one height: the flat swing, lifted to it.
             s_flat, ds_flat = quintic_blend(tau)
             hz, dhz = height_profile(tau)
@@ -296,8 +351,11 @@ class SwingFootTrajectory:
             s_win, ds_win = quintic_blend(np.clip((tau - tau_a) / window, 0.0, 1.0))
             s = np.where(shaped, s_win, s_flat)
             ds = np.where(shaped, ds_win / window, ds_flat)
-            z = np.where(shaped, z_shaped, z0 + self.step_height * hz)
-            dz = np.where(shaped, dz_shaped, self.step_height * dhz)
+            # Level or along one plane: z follows the flat blend from z0 to z1 (z1 = z0
+            # when level, the flat swing lifted) with the step height on top.
+            z = np.where(shaped, z_shaped, z0 + s_flat * (z1 - z0) + self.step_height * hz)
+            dz = np.where(shaped, dz_shaped,
+                          ds_flat * (z1 - z0) + self.step_height * dhz)
             delta = end - start
             moving = start + s[:, None] * delta
             moving[:, 3] = z
@@ -465,7 +523,7 @@ def _terrain(height, x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
                     samples_per_swing: int = 200, grid: tuple[int, int] = (9, 5),
-                    tolerance: float = 1e-6) -> SwingClearance:
+                    tolerance: float = 1e-6, steps=None) -> SwingClearance:
     """The clearance of a foot's swings over a terrain height map (pure geometry).
 
     trajectory: a SwingFootTrajectory (or several, an iterable: the worst is returned);
@@ -479,6 +537,11 @@ def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
     and lands there: `penetration`). Elsewhere the terrain rises above the ground the
     foot walks on (an edge, a riser, an obstacle) and the clearance there is
     `edge_clearance`, which `SwingClearance.clears(margin)` compares with the margin.
+    A glide has no lift-move-set-down to keep it above its footprints' planes; for it
+    the edges are where the terrain rises more than GLIDE_TOLERANCE into the path the
+    sole would take without its lift (step_height 64 tau^3 (1 - tau)^3): over a
+    ramp's foot the terrain stays below that path, over a crest it may rise into it. `steps`: the plan's step
+    indices to check (default all).
     """
     if isinstance(trajectory, SwingFootTrajectory):
         trajectories = [trajectory]
@@ -497,13 +560,14 @@ def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
                          else plan.initial_right_surface)
         footprints = [(start, start_surface)] + [(s.pose, s.surface) for _, s in mine]
         for k, (j, step) in enumerate(mine):
-            t = step.liftoff_time + (np.arange(samples_per_swing) + 0.5) / \
-                samples_per_swing * (step.touchdown_time - step.liftoff_time)
+            if steps is not None and j not in steps:
+                continue
+            fraction = (np.arange(samples_per_swing) + 0.5) / samples_per_swing
+            t = step.liftoff_time + fraction * (step.touchdown_time - step.liftoff_time)
             sample = foot.evaluate(t)
-            points = np.concatenate([
-                sample.position[i] + local @ rotation_rpy(
-                    sample.roll[i], sample.pitch[i], sample.yaw[i]).T
-                for i in range(len(t))])  # (N G, 3)
+            R = _rotations_rpy(sample.roll, sample.pitch, sample.yaw)  # (N, 3, 3)
+            points = (sample.position[:, None, :]
+                      + np.einsum("nij,gj->ngi", R, local)).reshape(-1, 3)  # (N G, 3)
             xy = points[:, :2]
             ground = _terrain(height, xy[:, 0].copy(), xy[:, 1].copy())
             clearance = points[:, 2] - ground
@@ -514,7 +578,12 @@ def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
                 corners = sole_corners(pose, surface, sole_length, sole_width)[:, :2]
                 over_footprint |= _inside(xy, corners, tolerance)
                 low = np.minimum(low, _plane_height(xy, pose, surface))
-            edge = ~over_footprint & (ground > low + tolerance)
+            if not foot.flat and foot._shape[k, 0] == 2.0:
+                lift = np.repeat(foot.step_height * height_profile(fraction)[0],
+                                 len(local))
+                edge = ~over_footprint & (ground > points[:, 2] - lift + GLIDE_TOLERANCE)
+            else:
+                edge = ~over_footprint & (ground > low + tolerance)
             penetration = float(clearance.min())
             if edge.any():
                 i = int(np.flatnonzero(edge)[np.argmin(clearance[edge])])

@@ -32,9 +32,13 @@ def known_terrain(scenario: Scenario) -> TerrainProfile | None:
     return None if profile.flat else profile
 
 
-def _sole_size(scenario: Scenario, side: Side) -> tuple[float, float]:
-    sole = scenario.robot_description().legs[int(side)].sole
-    return sole.length, sole.width
+def sole_sizes(scenario: Scenario) -> dict:
+    """{Side: (length, width) [m]} of the scenario's robot's soles. Loading the
+    description reads its YAML files (most of a second): the terrain checks, which
+    ask at every trial swing, take it once from here."""
+    legs = scenario.robot_description().legs
+    return {side: (legs[int(side)].sole.length, legs[int(side)].sole.width)
+            for side in Side}
 
 
 def move_onto_tread(profile: TerrainProfile, x: float, y: float, yaw: float,
@@ -78,16 +82,17 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
     SWING_EDGE_MARGIN (`swing_clearance`), or the step is refused.
     """
     max_shift = abs(scenario.gait.half_step_length)
+    soles = sole_sizes(scenario)
     for name, pose in (("initial_left", plan.initial_left),
                        ("initial_right", plan.initial_right)):
         side = Side.LEFT if name == "initial_left" else Side.RIGHT
-        if profile.sole_surface(*pose, *_sole_size(scenario, side)) is None:
+        if profile.sole_surface(*pose, *soles[side]) is None:
             raise InputError(f"{_start_name(scenario)}: the {name[8:]} foot at x = "
                              f"{pose[0]:.3f} m starts across an edge of the terrain; "
                              f"start the features ahead of the feet")
     steps = []
     for j, step in enumerate(plan.steps):
-        length, width = _sole_size(scenario, step.side)
+        length, width = soles[step.side]
         d = move_onto_tread(profile, step.x, step.y, step.yaw, length, width, max_shift)
         if d is None:
             raise InputError(
@@ -101,17 +106,106 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
                                        y=step.y + d * math.sin(step.yaw))
         steps.append(step)
     moved = dataclasses.replace(plan, steps=tuple(steps))
-    placed = place_on_terrain(moved, profile.height, profile.normal)
-    check_swing_clearance(scenario, placed, profile)
+    placed = widen_swing_windows(scenario, glide_where_clear(
+        scenario, place_on_terrain(moved, profile.height, profile.normal), profile,
+        soles), profile, soles)
+    check_swing_clearance(scenario, placed, profile, soles)
     return placed
 
 
+def glide_where_clear(scenario: Scenario, plan: FootstepPlan,
+                      profile: TerrainProfile, soles: dict | None = None
+                      ) -> FootstepPlan:
+    """The plan with each swing between differently tilted footprints (a ramp's foot or
+    crest) marked to glide (drake_walk.gait.swing) where the glide clears the terrain
+    by SWING_EDGE_MARGIN wherever the terrain rises into its path, and touches nothing
+    else. Swings between level footprints or along one plane already glide; swings
+    over a riser keep the lift-move-set-down swing."""
+    soles = soles or sole_sizes(scenario)
+    steps = list(plan.steps)
+    for j, step in enumerate(steps):
+        if step.roll == step.pitch == 0.0 and _previous_level(steps, plan, j):
+            continue  # level to level: the flat swing, or the shaped one over a riser
+        candidate = dataclasses.replace(plan, steps=tuple(
+            dataclasses.replace(s, glide=True) if k == j else s
+            for k, s in enumerate(steps)))
+        length, width = soles[step.side]
+        trajectory = SwingFootTrajectory(candidate, step.side, scenario.walk.step_height,
+                                         sole_length=length, sole_width=width)
+        if swing_clearance(trajectory, profile.height, length, width,
+                           steps={j}).clears(SWING_EDGE_MARGIN):
+            steps[j] = candidate.steps[j]
+    return dataclasses.replace(plan, steps=tuple(steps))
+
+
+def widen_swing_windows(scenario: Scenario, plan: FootstepPlan,
+                        profile: TerrainProfile, soles: dict | None = None,
+                        iterations: int = 10) -> FootstepPlan:
+    """The plan with each lift-move-set-down swing's horizontal motion spread over the
+    widest window (tau_a, tau_b) that still clears the terrain by SWING_EDGE_MARGIN.
+
+    The swing's own window assumes the terrain between its footprints is as high as
+    the higher one everywhere, which a stair's tread or a crest is not: the sole may
+    start moving as soon as it clears what lies ahead of it. A wider window lowers the
+    swing leg's horizontal acceleration (inversely with the window's square) and its
+    push on the ZMP. The window widens from its own by a fraction w of the rest of the
+    swing on both sides, w found by bisection against the terrain."""
+    soles = soles or sole_sizes(scenario)
+    steps = list(plan.steps)
+    for j, step in enumerate(steps):
+        length, width = soles[step.side]
+
+        def trial(window):
+            candidate = dataclasses.replace(plan, steps=tuple(
+                dataclasses.replace(s, swing_window=window) if k == j else s
+                for k, s in enumerate(steps)))
+            foot = SwingFootTrajectory(candidate, step.side, scenario.walk.step_height,
+                                       sole_length=length, sole_width=width)
+            return candidate, foot
+
+        _, own = trial(())
+        swing = [s for s in steps[:j + 1] if s.side == step.side].__len__() - 1
+        tau_a, tau_b = own.horizontal_window(swing)
+        if (tau_a, tau_b) == (0.0, 1.0):
+            continue  # flat, level or a glide: nothing to widen
+
+        def window(w):
+            return (tau_a * (1.0 - w), tau_b + (1.0 - tau_b) * w)
+
+        def clears(w):
+            _, foot = trial(window(w))
+            return swing_clearance(foot, profile.height, length, width,
+                                   steps={j}).clears(SWING_EDGE_MARGIN)
+
+        low, high = 0.0, 1.0
+        if clears(high):
+            low = high
+        else:
+            for _ in range(iterations):
+                mid = 0.5 * (low + high)
+                low, high = (mid, high) if clears(mid) else (low, mid)
+        if low > 0.0:
+            steps[j] = trial(window(low))[0].steps[j]
+    return dataclasses.replace(plan, steps=tuple(steps))
+
+
+def _previous_level(steps, plan: FootstepPlan, j: int) -> bool:
+    """Whether the footprint the swing to steps[j] leaves is level."""
+    side = steps[j].side
+    earlier = [s for s in steps[:j] if s.side == side]
+    if earlier:
+        return earlier[-1].roll == earlier[-1].pitch == 0.0
+    surface = plan.initial_left_surface if side == Side.LEFT else plan.initial_right_surface
+    return surface[1] == surface[2] == 0.0
+
+
 def check_swing_clearance(scenario: Scenario, plan: FootstepPlan,
-                          profile: TerrainProfile) -> None:
+                          profile: TerrainProfile, soles: dict | None = None) -> None:
     """InputError naming the first step whose swing passes less than SWING_EDGE_MARGIN
     over an edge of the terrain or goes into it."""
+    soles = soles or sole_sizes(scenario)
     for side in (Side.LEFT, Side.RIGHT):
-        length, width = _sole_size(scenario, side)
+        length, width = soles[side]
         trajectory = SwingFootTrajectory(plan, side, scenario.walk.step_height,
                                          sole_length=length, sole_width=width)
         clearance = swing_clearance(trajectory, profile.height, length, width)
