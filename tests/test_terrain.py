@@ -68,7 +68,14 @@ steps:
 
 @pytest.mark.parametrize("ground, message", [
     (GroundConfig(ramps=[RampConfig(angle_degrees=25.0)]),
-     "ground.ramps[0].angle_degrees = 25.0: must be nonzero and within +-20"),
+     "ground.ramps[0].angle_degrees = 25.0: must be within +-20"),
+    (GroundConfig(ramps=[RampConfig(angle_degrees=0.0)]),
+     "ground.ramps[0].cross_angle_degrees = 0.0: a ramp slopes along x"),
+    (GroundConfig(ramps=[RampConfig(angle_degrees=3.0, cross_angle_degrees=2.0)]),
+     "ground.ramps[0].cross_angle_degrees = 2.0: a ramp slopes along x"),
+    (GroundConfig(friction=0.05, ramps=[RampConfig(angle_degrees=0.0,
+                                                   cross_angle_degrees=-4.0)]),
+     "ground.ramps[0].cross_angle_degrees = -4.0: steeper than ground.friction"),
     (GroundConfig(friction=0.1, ramps=[RampConfig(angle_degrees=8.0)]),
      "ground.ramps[0].angle_degrees = 8.0: steeper than ground.friction = 0.1"),
     (GroundConfig(ramps=[RampConfig(length=0.0)]),
@@ -303,6 +310,33 @@ def test_each_surface_is_a_box_whose_top_is_the_surface():
         if surface.slope != 0:  # the ramp box spans it exactly
             assert_allclose(size[0], 1.0 / math.cos(math.radians(10.0)))
     assert feature_boxes(GroundConfig()) == []
+
+
+def test_a_sideways_ramp_rises_to_the_left_and_its_box_top_is_the_surface():
+    ground = GroundConfig(ramps=[RampConfig(start=0.62, length=2.0, angle_degrees=0.0,
+                                            cross_angle_degrees=4.0)])
+    ground.validate()
+    profile = terrain_profile(ground)
+    b = math.tan(math.radians(4.0))
+    assert_allclose(profile.height(1.0, 0.09), 0.09 * b, atol=1e-15)
+    assert_allclose(profile.height(np.array([0.2, 1.0, 3.0]), np.array([0.1, -0.1, 0.1])),
+                    [0.0, -0.1 * b, 0.0], atol=1e-15)
+    assert_allclose(profile.normal(1.0), np.array([0.0, -b, 1.0]) / math.hypot(1.0, b))
+    boxes = feature_boxes(ground)
+    X, size = boxes[1]
+    for corner in ([0.45, 0.5], [-0.45, -0.5], [0.3, -0.2]):
+        top = X @ np.array([corner[0] * size[0], corner[1] * 2.0, size[2] / 2])
+        assert_allclose(top[2], profile.height(top[0], top[1]), atol=1e-12)
+    # Footsteps on it roll with it, each sole at its own height.
+    scenario = Scenario()
+    scenario.ground = ground
+    plan = make_footstep_plan(scenario)
+    on_it = [s for s in plan.steps if 0.62 < s.x < 2.62]
+    assert on_it
+    for step in on_it:
+        assert_allclose(step.z, b * step.y, atol=1e-12)
+        assert_allclose(step.roll, math.radians(4.0), atol=1e-12)
+        assert step.pitch == 0.0
 
 
 def test_add_ground_registers_collision_and_visual_geometry_per_surface():

@@ -5,7 +5,10 @@ A scenario's `ground` (drake_walk.config.GroundConfig) lists ramps, stairs and s
 level along x: the ground is a profile z(x), flat at z = 0 before the first feature,
 
 - a ramp rises (angle > 0) or falls (< 0) by length tan(angle) over `length`, and the
-  floor continues flat at its far end's height;
+  floor continues flat at its far end's height; a ramp may also slope sideways
+  instead (`cross_angle_degrees`: its surface rises toward +y by tan(cross angle) per
+  metre, about y = 0): a sideways ramp is a strip of floor tilted about x, meeting
+  the level floor at its ends with a kerb up on one side and down on the other;
 - stairs climb (`direction` up) or descend (down) `count` risers of `rise` every `run`,
   and the floor continues flat at the last tread's height, the first `landing` metres of
   it reserved (no other feature may start on the landing);
@@ -43,6 +46,8 @@ class RampConfig:
     start: float = 1.0  # [m], x where the ramp begins
     length: float = 1.0  # [m], horizontal length
     angle_degrees: float = 5.0  # [degrees], > 0 up along +x, < 0 down
+    # [degrees], the surface's tilt about x: > 0 rises toward +y (the walker's left)
+    cross_angle_degrees: float = 0.0
     known: bool = True  # told to the planners (false: a surprise to the controller)
 
 
@@ -91,16 +96,29 @@ def validate_features(ground) -> None:
         _number(f"{name}.start", ramp.start)
         _number(f"{name}.length", ramp.length, 0.0, strict_low=True)
         _number(f"{name}.angle_degrees", ramp.angle_degrees)
-        angle = abs(ramp.angle_degrees)
-        if angle == 0 or angle > MAX_RAMP_DEGREES:
-            raise InputError(f"{name}.angle_degrees = {ramp.angle_degrees!r}: must be "
-                             f"nonzero and within +-{MAX_RAMP_DEGREES:g} degrees")
-        # Standing still on the ramp needs tan(angle) <= mu; walking needs some margin.
+        _number(f"{name}.cross_angle_degrees", ramp.cross_angle_degrees)
+        for field_name in ("angle_degrees", "cross_angle_degrees"):
+            value = getattr(ramp, field_name)
+            if abs(value) > MAX_RAMP_DEGREES:
+                raise InputError(f"{name}.{field_name} = {value!r}: must be within "
+                                 f"+-{MAX_RAMP_DEGREES:g} degrees")
+        if (ramp.angle_degrees == 0) == (ramp.cross_angle_degrees == 0):
+            raise InputError(f"{name}.cross_angle_degrees = {ramp.cross_angle_degrees!r}"
+                             f": a ramp slopes along x (angle_degrees) or sideways "
+                             f"(cross_angle_degrees), one of them nonzero; for both, "
+                             f"use two ramps one after the other")
+        # Standing still on the ramp needs tan(steepest slope) <= mu; walking needs
+        # some margin.
         limit = math.degrees(math.atan(ground.friction))
-        if angle >= limit:
-            raise InputError(f"{name}.angle_degrees = {ramp.angle_degrees!r}: steeper "
-                             f"than ground.friction = {ground.friction:g} holds (a sole "
-                             f"slides beyond {limit:.3g} degrees)")
+        steepest = math.degrees(math.atan(math.hypot(
+            math.tan(math.radians(ramp.angle_degrees)),
+            math.tan(math.radians(ramp.cross_angle_degrees)))))
+        if steepest >= limit:
+            field_name = ("angle_degrees" if abs(ramp.angle_degrees)
+                          >= abs(ramp.cross_angle_degrees) else "cross_angle_degrees")
+            raise InputError(f"{name}.{field_name} = {getattr(ramp, field_name)!r}: "
+                             f"steeper than ground.friction = {ground.friction:g} holds "
+                             f"(a sole slides beyond {limit:.3g} degrees of slope)")
     for i, stairs in enumerate(ground.stairs):
         name = f"ground.stairs[{i}]"
         _number(f"{name}.start", stairs.start)
@@ -142,16 +160,19 @@ def feature_extents(ground) -> list[tuple[float, float, str]]:
 
 @dataclass(frozen=True)
 class Surface:
-    """One plane of the profile, for x in [x0, x1): z = z0 + slope (x - x0)."""
+    """One plane of the profile, for x in [x0, x1): z = z0 + slope (x - x0) +
+    cross_slope y."""
 
     x0: float  # [m], -inf for the first
     x1: float  # [m], +inf for the last
-    z0: float  # [m], height at x0 (at x1 for the first, which is level)
+    z0: float  # [m], height at x0 and y = 0 (at x1 for the first, which is level)
     slope: float  # dz/dx
+    cross_slope: float = 0.0  # dz/dy
 
-    def height(self, x: float) -> float:
+    def height(self, x: float, y: float = 0.0) -> float:
         # A level surface has no x0 to measure from (the first starts at -inf).
-        return self.z0 + self.slope * (x - self.x0) if self.slope != 0.0 else self.z0
+        z = self.z0 + self.slope * (x - self.x0) if self.slope != 0.0 else self.z0
+        return z + self.cross_slope * y if self.cross_slope != 0.0 else z
 
     @property
     def z1(self) -> float:
@@ -166,30 +187,36 @@ class TerrainProfile:
 
     @property
     def flat(self) -> bool:
-        return len(self.surfaces) == 1 and self.surfaces[0].z0 == 0.0
+        return len(self.surfaces) == 1 and self.surfaces[0].z0 == 0.0 \
+            and self.surfaces[0].cross_slope == 0.0
 
     def _index(self, x: float) -> int:
         starts = [s.x0 for s in self.surfaces[1:]]
         return bisect.bisect_right(starts, x)
 
     def height(self, x, y=None):
-        """z [m] of the ground at world (x, y) (arrays too; y does not matter)."""
+        """z [m] of the ground at world (x, y) (arrays too; y matters on a sideways
+        slope only, and is 0 when not given)."""
         x_array = np.asarray(x, dtype=float)
+        y_value = 0.0 if y is None else y
         if x_array.ndim == 0:
-            return float(self.surfaces[self._index(float(x_array))].height(float(x_array)))
+            return float(self.surfaces[self._index(float(x_array))].height(
+                float(x_array), float(y_value)))
         # Vectorised for the swing checks, which ask at thousands of sole points.
         starts = np.array([s.x0 for s in self.surfaces[1:]])
         k = np.searchsorted(starts, x_array, side="right")
         x0 = np.array([s.x0 if s.slope else 0.0 for s in self.surfaces])[k]
         z0 = np.array([s.z0 for s in self.surfaces])[k]
         slope = np.array([s.slope for s in self.surfaces])[k]
-        return z0 + slope * (x_array - x0)
+        cross = np.array([s.cross_slope for s in self.surfaces])[k]
+        return z0 + slope * (x_array - x0) + cross * np.broadcast_to(
+            np.asarray(y_value, dtype=float), x_array.shape)
 
     def normal(self, x, y=None) -> np.ndarray:
         """The unit upward normal (3,) of the surface at x (the one starting there at
         an edge)."""
-        slope = self.surfaces[self._index(float(x))].slope
-        n = np.array([-slope, 0.0, 1.0])
+        surface = self.surfaces[self._index(float(x))]
+        n = np.array([-surface.slope, -surface.cross_slope, 1.0])
         return n / np.linalg.norm(n)
 
     def sole_surface(self, x: float, y: float, yaw: float, length: float,
@@ -219,33 +246,37 @@ def terrain_profile(ground, known_only: bool = True) -> TerrainProfile:
     for step in ground.steps:
         features.append((step.start, "step", step))
     features.sort(key=lambda f: f[0])
-    # Breakpoints (x, z at x, slope after x), level 0 before the first feature.
-    pieces: list[tuple[float, float, float]] = []
+    # Breakpoints (x, z at x and y = 0, slope and cross slope after x), level 0
+    # before the first feature.
+    pieces: list[tuple[float, float, float, float]] = []
     level = 0.0
     for start, kind, feature in features:
         if known_only and not feature.known:
             continue
         if kind == "ramp":
             slope = math.tan(math.radians(feature.angle_degrees))
-            pieces.append((start, level, slope))
+            cross = math.tan(math.radians(feature.cross_angle_degrees))
+            pieces.append((start, level, slope, cross))
             level += slope * feature.length
-            pieces.append((start + feature.length, level, 0.0))
+            pieces.append((start + feature.length, level, 0.0, 0.0))
         elif kind == "stairs":
             sign = 1.0 if feature.direction == "up" else -1.0
             for j in range(feature.count):
                 level += sign * feature.rise
-                pieces.append((start + j * feature.run, level, 0.0))
+                pieces.append((start + j * feature.run, level, 0.0, 0.0))
         else:
-            pieces.append((start, level + feature.height, 0.0))
-            pieces.append((start + feature.length, level, 0.0))
+            pieces.append((start, level + feature.height, 0.0, 0.0))
+            pieces.append((start + feature.length, level, 0.0, 0.0))
     surfaces = []
-    previous_x, previous_z, previous_slope = -math.inf, 0.0, 0.0
-    for x, z, slope in pieces:
-        if slope == 0.0 and previous_slope == 0.0 and z == previous_z:
+    previous_x, previous_z, previous_slope, previous_cross = -math.inf, 0.0, 0.0, 0.0
+    for x, z, slope, cross in pieces:
+        if slope == previous_slope == 0.0 and cross == previous_cross == 0.0 \
+                and z == previous_z:
             continue  # the same level goes on (stairs of rise 0): one surface
-        surfaces.append(Surface(previous_x, x, previous_z, previous_slope))
-        previous_x, previous_z, previous_slope = x, z, slope
-    surfaces.append(Surface(previous_x, math.inf, previous_z, previous_slope))
+        surfaces.append(Surface(previous_x, x, previous_z, previous_slope, previous_cross))
+        previous_x, previous_z, previous_slope, previous_cross = x, z, slope, cross
+    surfaces.append(Surface(previous_x, math.inf, previous_z, previous_slope,
+                            previous_cross))
     # The first surface is level at 0: its z0 is its height everywhere.
     return TerrainProfile(tuple(surfaces))
 

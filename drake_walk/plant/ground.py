@@ -30,6 +30,7 @@ TILE_MARGIN = 0.03
 VISUAL_MARGIN = 4.0
 VISUAL_WIDTH = 4.0
 FLOOR_HALF_EXTENT = 100.0  # [m], half the flat floor's box side
+SIDEWAYS_HALF_WIDTH = 3.0  # [m], half a sideways ramp's width across y
 FEATURE_COLOR = np.array([0.68, 0.66, 0.6, 1.0])
 
 
@@ -67,7 +68,7 @@ def unevenness_tiles(ground: GroundConfig, footsteps, sole_sizes) -> list:
     for step in footsteps.steps:
         length, width = sole_sizes[int(step.side)]
         # On a feature a tile rests on its surface (the height is above it).
-        base = 0.0 if profile.flat else float(profile.height(step.x))
+        base = 0.0 if profile.flat else float(profile.height(step.x, step.y))
         tiles.append(((step.x, step.y, step.yaw), length + 2 * TILE_MARGIN,
                       width + 2 * TILE_MARGIN,
                       base + float(rng.uniform(0.0, ground.unevenness))))
@@ -88,6 +89,9 @@ def feature_boxes(ground: GroundConfig) -> list[tuple[RigidTransform, np.ndarray
     for surface in profile.surfaces:
         x0 = max(surface.x0, -FLOOR_HALF_EXTENT)
         x1 = min(surface.x1, FLOOR_HALF_EXTENT)
+        if surface.cross_slope != 0.0:
+            boxes.append(_sideways_box(surface, x0, x1))
+            continue
         if surface.slope == 0.0:
             size = np.array([x1 - x0, 2 * FLOOR_HALF_EXTENT, surface.z0 - bottom])
             boxes.append((RigidTransform([0.5 * (x0 + x1), 0.0,
@@ -105,6 +109,18 @@ def feature_boxes(ground: GroundConfig) -> list[tuple[RigidTransform, np.ndarray
         boxes.append((RigidTransform(RotationMatrix.MakeYRotation(-angle), center),
                       np.array([length, 2 * FLOOR_HALF_EXTENT, GROUND_DEPTH])))
     return boxes
+
+
+def _sideways_box(surface, x0: float, x1: float) -> tuple[RigidTransform, np.ndarray]:
+    """A sideways ramp's box: GROUND_DEPTH thick under its plane, rotated about x,
+    SIDEWAYS_HALF_WIDTH to each side of y = 0 (wider, its edges would stand metres
+    above or below the floor beside the walk)."""
+    angle = math.atan(surface.cross_slope)
+    # Rotated about x by +angle the box's top faces (0, -sin a, cos a): rising to +y.
+    normal = np.array([0.0, -math.sin(angle), math.cos(angle)])
+    center = np.array([0.5 * (x0 + x1), 0.0, surface.z0]) - 0.5 * GROUND_DEPTH * normal
+    return (RigidTransform(RotationMatrix.MakeXRotation(angle), center),
+            np.array([x1 - x0, 2 * SIDEWAYS_HALF_WIDTH / math.cos(angle), GROUND_DEPTH]))
 
 
 def _visual_box(X_GB: RigidTransform, size: np.ndarray, edges: list[float]):
