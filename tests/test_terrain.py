@@ -265,6 +265,29 @@ def test_a_glide_is_refused_where_it_passes_a_crest_below_the_margin():
     assert 0.0 < clearance.edge_clearance < 0.03 and not clearance.clears(0.03)
 
 
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_stair_swings_move_over_the_widest_window_that_clears_the_nosings(direction):
+    scenario = load_scenario(SCENARIOS / "stairs.yaml")
+    scenario.ground.stairs[0].direction = direction
+    plan = make_footstep_plan(scenario)
+    own_plan = dataclasses.replace(plan, steps=tuple(
+        dataclasses.replace(s, swing_window=()) for s in plan.steps))
+    profile = terrain_profile(scenario.ground)
+    widened = 0
+    for side in Side:
+        kwargs = dict(sole_length=SOLE[0], sole_width=SOLE[1])
+        foot = SwingFootTrajectory(plan, side, scenario.walk.step_height, **kwargs)
+        own = SwingFootTrajectory(own_plan, side, scenario.walk.step_height, **kwargs)
+        mine = [j for j, s in enumerate(plan.steps) if s.side == side]
+        for k, j in enumerate(mine):
+            (a, b), (own_a, own_b) = foot.horizontal_window(k), own.horizontal_window(k)
+            assert a <= own_a and b >= own_b
+            widened += (a, b) != (own_a, own_b)
+        # Still every nosing cleared by the 3 cm margin.
+        assert swing_clearance(foot, profile.height, *SOLE).clears(0.03)
+    assert widened >= 4  # every swing between treads
+
+
 def test_a_footstep_no_tread_holds_is_refused_naming_the_step():
     scenario = load_scenario(SCENARIOS / "stairs.yaml")
     # 0.04 m steps: soles land across the nosings and may move 0.02 m only.

@@ -105,8 +105,7 @@ def validate_features(ground) -> None:
         if (ramp.angle_degrees == 0) == (ramp.cross_angle_degrees == 0):
             raise InputError(f"{name}.cross_angle_degrees = {ramp.cross_angle_degrees!r}"
                              f": a ramp slopes along x (angle_degrees) or sideways "
-                             f"(cross_angle_degrees), one of them nonzero; for both, "
-                             f"use two ramps one after the other")
+                             f"(cross_angle_degrees): exactly one of them nonzero")
         # Standing still on the ramp needs tan(steepest slope) <= mu; walking needs
         # some margin.
         limit = math.degrees(math.atan(ground.friction))

@@ -148,8 +148,8 @@ def widen_swing_windows(scenario: Scenario, plan: FootstepPlan,
     the higher one everywhere, which a stair's tread or a crest is not: the sole may
     start moving as soon as it clears what lies ahead of it. A wider window lowers the
     swing leg's horizontal acceleration (inversely with the window's square) and its
-    push on the ZMP. The window widens from its own by a fraction w of the rest of the
-    swing on both sides, w found by bisection against the terrain."""
+    push on the ZMP. Each end widens from its own by a fraction of the rest of the
+    swing, found by bisection against the terrain (the start first)."""
     soles = soles or sole_sizes(scenario)
     steps = list(plan.steps)
     for j, step in enumerate(steps):
@@ -164,29 +164,51 @@ def widen_swing_windows(scenario: Scenario, plan: FootstepPlan,
             return candidate, foot
 
         _, own = trial(())
-        swing = [s for s in steps[:j + 1] if s.side == step.side].__len__() - 1
+        swing = sum(1 for s in steps[:j + 1] if s.side == step.side) - 1
         tau_a, tau_b = own.horizontal_window(swing)
         if (tau_a, tau_b) == (0.0, 1.0):
             continue  # flat, level or a glide: nothing to widen
 
-        def window(w):
-            return (tau_a * (1.0 - w), tau_b + (1.0 - tau_b) * w)
-
-        def clears(w):
-            _, foot = trial(window(w))
+        def clears(window):
+            _, foot = trial(window)
             return swing_clearance(foot, profile.height, length, width,
                                    steps={j}).clears(SWING_EDGE_MARGIN)
 
-        low, high = 0.0, 1.0
-        if clears(high):
-            low = high
-        else:
-            for _ in range(iterations):
-                mid = 0.5 * (low + high)
-                low, high = (mid, high) if clears(mid) else (low, mid)
-        if low > 0.0:
-            steps[j] = trial(window(low))[0].steps[j]
+        # Each end on its own: a swing down a stair may move from its liftoff (the
+        # tread ahead is level) but keeps its own end (`_descends`).
+        start = _widest(lambda w: clears((tau_a * (1.0 - w), tau_b)), iterations)
+        start = tau_a * (1.0 - start)
+        end = 0.0 if _descends(steps, plan, j) else _widest(
+            lambda w: clears((start, tau_b + (1.0 - tau_b) * w)), iterations)
+        end = tau_b + (1.0 - tau_b) * end
+        if (start, end) != (tau_a, tau_b):
+            steps[j] = trial((start, end))[0].steps[j]
     return dataclasses.replace(plan, steps=tuple(steps))
+
+
+def _descends(steps, plan: FootstepPlan, j: int) -> bool:
+    """Whether the swing to steps[j] lands lower than it left. Such a swing keeps its
+    own end of the window: moving on while it drops, it passes the nosing it steps off
+    closer than its margin once the servos lag (humanoid, 0.08 m stairs down: 13 log
+    samples of horizontal contact force on the swing sole's corner with the end
+    widened, 3 without)."""
+    side = steps[j].side
+    earlier = [s for s in steps[:j] if s.side == side]
+    z0 = earlier[-1].z if earlier else (plan.initial_left_surface if side == Side.LEFT
+                                        else plan.initial_right_surface)[0]
+    return steps[j].z < z0
+
+
+def _widest(clears, iterations: int) -> float:
+    """The largest w in [0, 1] with clears(w), by bisection (0 if only w = 0 clears:
+    the swing's own window, which clears by construction)."""
+    if clears(1.0):
+        return 1.0
+    low, high = 0.0, 1.0
+    for _ in range(iterations):
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if clears(mid) else (low, mid)
+    return low
 
 
 def _previous_level(steps, plan: FootstepPlan, j: int) -> bool:
