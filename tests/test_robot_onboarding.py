@@ -258,6 +258,30 @@ def test_new_turns_a_root_link_with_x_backward(tmp_path, capsys):
     assert report.figures["body_center_axes_deg"] == pytest.approx([0, 0, 0], abs=1e-3)
 
 
+# The hand-written descriptions' 10-step ZMP RMS errors [m] (README, tests/test_falls.py).
+HAND_WRITTEN_ZMP_RMS = {"humanoid": (0.0168, 0.0152), "g1": (0.0141, 0.0169),
+                        "talos": (0.0194, 0.0179), "jvrc1": (0.0167, 0.0173)}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("robot", sorted(HAND_WRITTEN_ZMP_RMS))
+def test_drafted_walks_as_well_as_the_hand_written(tmp_path, robot):
+    """A drafted description lands 10 / 10 with ZMP RMS errors at most 20 % above the
+    hand-written description's (docs/your-own-robot.md#measured)."""
+    import json
+    from drake_walk.robots import make_robot_plant
+    _, handle = make_robot_plant(load_robot_description(robot))
+    out = tmp_path / f"{robot}.yaml"
+    assert main(["robots", "new", handle.model_file, "--out", str(out)]) == 0
+    run = tmp_path / "walk"
+    assert main(["walk", "--robot", str(out), "--steps", "10", "--no-replay",
+                 "--out", str(run)]) == 0
+    metrics = json.loads((run / "metrics.json").read_text())
+    assert metrics["steps_completed"] == 10 and not metrics["fell"]
+    for drafted, hand in zip(metrics["zmp_rms_error_m"], HAND_WRITTEN_ZMP_RMS[robot]):
+        assert drafted <= 1.2 * hand
+
+
 def drop_right_leg(tree):
     root = tree.getroot()
     names = {"right_hip_yaw_link", "right_hip_roll_link", "right_thigh", "right_shank",
