@@ -18,7 +18,7 @@ from drake_walk.gait.parameters import GRAVITY
 from drake_walk.config.scenario import Scenario
 from drake_walk.kinematics.sole_tilt import rotation_from_vector
 from drake_walk.systems.com_estimator import ComEstimator
-from drake_walk.systems.fast_com_estimator import FastComEstimator
+from drake_walk.builders.stepping import find_system
 from drake_walk.systems.zmp_estimator import (
     MIN_NORMAL_FORCE,
     contact_height,
@@ -151,7 +151,7 @@ def _on_a_slope(humanoid, q0, slope):
     return state, anchor, plant.CalcCenterOfMassPositionInWorld(context)
 
 
-@pytest.mark.parametrize("estimator_class", [ComEstimator, FastComEstimator])
+@pytest.mark.parametrize("estimator_class", [ComEstimator])
 def test_com_estimator_sees_a_side_slope_through_the_imu(estimator_class, model):
     """3 degrees about x under the base sole: anchored flat, the estimate misses the CoM
     by about c_z sin(3 deg) = 3.6 cm; with the IMU's tilt it is the true CoM, and the
@@ -198,7 +198,7 @@ def test_com_estimator_sees_a_side_slope_through_the_imu(estimator_class, model)
                     (1.0 - a) * slope, atol=1e-12)
 
 
-@pytest.mark.parametrize("estimator_class", [ComEstimator, FastComEstimator])
+@pytest.mark.parametrize("estimator_class", [ComEstimator])
 def test_com_estimator_leaves_a_tilt_below_min_tilt_to_the_encoders(estimator_class,
                                                                    model):
     """min_tilt d: a tilt below d (a compliant contact's) is left out, one from 2 d is
@@ -249,7 +249,7 @@ def _stand(compensate, times):
                              built.initial_q)
     simulator.Initialize()
     readings = {}
-    zmp_estimator = built.diagram.GetSubsystemByName("zmp_estimator")
+    zmp_estimator = find_system(built.diagram, "zmp_estimator")
     for t in times:
         simulator.AdvanceTo(t)
         plant_context = built.plant.GetMyContextFromRoot(root)
@@ -262,7 +262,7 @@ def _stand(compensate, times):
                for name in ("zmp_measured", "zmp_valid", "left_cop", "right_cop",
                             "foot_normal_forces")})
         if compensate:
-            com_estimator = built.diagram.GetSubsystemByName("com_estimator")
+            com_estimator = find_system(built.diagram, "com_estimator")
             reading["com_estimate"] = com_estimator.GetOutputPort("com_measured").Eval(
                 com_estimator.GetMyContextFromRoot(root)).copy()
         readings[t] = reading

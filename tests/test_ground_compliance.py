@@ -35,7 +35,6 @@ from drake_walk.common.paths import scenarios_dir
 from drake_walk.robots import bundled_robots
 from drake_walk.config.scenario import Scenario, default_scenario, load_scenario
 from drake_walk.systems import ComEstimator
-from drake_walk.systems.fast_com_estimator import FastComEstimator
 
 TILT = np.array([0.004, -0.003, 0.0])  # [rad], roll and pitch as G1's soles show
 FORCE_GAIN = 5e-5  # [m/(N s)], compensated.yaml's and docs/design/compensations.md's
@@ -132,7 +131,7 @@ def test_the_scenario_checks_the_force_control_settings():
 
 # ----- the estimator -----------------------------------------------------------------
 
-@pytest.mark.parametrize("estimator_class", [ComEstimator, FastComEstimator])
+@pytest.mark.parametrize("estimator_class", [ComEstimator])
 def test_the_imu_tilt_puts_the_com_estimate_on_the_true_com(estimator_class):
     plant, humanoid = make_humanoid_plant()
     q0 = nominal_posture(humanoid, COM_HEIGHT)

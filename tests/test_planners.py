@@ -245,12 +245,11 @@ def test_planning_diagram_logs_equal_sample_plan():
 
 
 def test_com_planners_carry_the_planned_height_on_stairs():
-    """ComPlanner and its fast twin output c_z, cdot_z, cddot_z of a plan with heights;
-    the ZMP port stays (x, y) and the height is the plan's zmp_height."""
+    """ComPlanner outputs c_z, cdot_z, cddot_z of a plan with heights; the ZMP port
+    stays (x, y) and the height is the plan's zmp_height."""
     from drake_walk.gait.com_plan import plan_zmp_and_com
     from drake_walk.gait.footsteps import footstep_plan_from_list
     from drake_walk.gait.parameters import GaitParameters
-    from drake_walk.systems.fast_planners import make_fast_com_planner
 
     gait = GaitParameters()
     A = gait.half_step_width
@@ -258,9 +257,9 @@ def test_com_planners_carry_the_planned_height_on_stairs():
             for x, z in ((0.2, 0.0), (0.45, 0.12), (0.7, 0.24)) for side in (0, 1)]
     plan = plan_zmp_and_com(footstep_plan_from_list(gait, rows), gait)
     period = 0.005
-    reference, fast = ComPlanner(plan), make_fast_com_planner(plan, period)
+    reference = ComPlanner(plan)
     zmp = FootstepZmpPlanner(plan)
-    contexts = [s.CreateDefaultContext() for s in (reference, fast, zmp)]
+    contexts = [s.CreateDefaultContext() for s in (reference, zmp)]
     for t in period * np.arange(0, int(plan.duration / period) + 1, 37):
         for context in contexts:
             context.SetTime(t)
@@ -270,9 +269,6 @@ def test_com_planners_carry_the_planned_height_on_stairs():
                                ("com_acceleration_desired", plan.com_acceleration)):
             assert_allclose(reference.GetOutputPort(name).Eval(contexts[0]),
                             expected(T)[0], rtol=0, atol=1e-15, err_msg=name)
-            # At the control ticks the Hermite knots are the plan's values.
-            assert_allclose(fast.GetOutputPort(name).Eval(contexts[1]), expected(T)[0],
-                            rtol=0, atol=1e-9, err_msg=name)
-        assert_allclose(zmp.GetOutputPort("zmp_desired").Eval(contexts[2]), plan.zmp(T)[0],
+        assert_allclose(zmp.GetOutputPort("zmp_desired").Eval(contexts[1]), plan.zmp(T)[0],
                         rtol=0, atol=1e-15)
     assert plan.com(plan.duration)[0, 2] == pytest.approx(gait.com_height + 0.24)

@@ -15,6 +15,7 @@ from drake_walk.runs.report import report_folder
 from drake_walk.builders.walk import build_walk_diagram
 from drake_walk.runs.walk import run_walk
 from drake_walk.config.scenario import Scenario
+from drake_walk.builders.stepping import find_system, system_names
 
 LOG_KEYS = ("t", "q", "v", "position_names", "com_desired", "com_measured",
             "zmp_desired", "zmp_measured", "support")
@@ -102,7 +103,7 @@ def test_report_recomputes_the_walk_metrics(short_walk, tmp_path):
 
 def test_the_walk_diagram_is_the_papers_fig_4():
     diagram = build_walk_diagram(Scenario(), steps=2).diagram
-    names = {diagram.GetSystems()[i].get_name() for i in range(len(diagram.GetSystems()))}
+    names = system_names(diagram)
     for name in ("zmp_planner", "com_planner", "walking_controller", "kinematic_resolver",
                  "plant", "zmp_estimator", "com_estimator"):
         assert name in names, name
@@ -188,8 +189,8 @@ def test_servo_command_hold_follows_the_resolver_within_a_plant_step():
     from pydrake.systems.analysis import Simulator
     walk = build_walk_diagram(Scenario(), steps=2)
     diagram, plant = walk.diagram, walk.plant
-    resolver = diagram.GetSubsystemByName("kinematic_resolver")
-    command = diagram.GetSubsystemByName("servo_position_command")
+    resolver = find_system(diagram, "kinematic_resolver")
+    command = find_system(diagram, "servo_position_command")
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), walk.initial_q)

@@ -18,15 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
 
 from drake_walk.dance import ArmLayout
 from drake_walk.common.errors import InputError
-from drake_walk.builders.simulation import (
-    add_loggers,
-    add_replay_visualization,
-)
+from drake_walk.builders.simulation import add_replay_visualization
+from drake_walk.builders.stepping import ROBOT, LoopBuilder
 from drake_walk.plant import SimulatedRobot, add_servo_command_hold, add_simulated_robot
 from drake_walk.robots import Robot, make_robot_plant, nominal_posture
 from drake_walk.config.scenario import Scenario
@@ -44,7 +41,7 @@ from drake_walk.systems import (
 
 @dataclass
 class DanceDiagram:
-    diagram: object
+    diagram: object  # the one Diagram, or with `stepped` a SteppedLoop (see WalkDiagram)
     plant: object
     robot: Robot  # the simulated robot's handles
     sim: SimulatedRobot
@@ -59,11 +56,16 @@ class DanceDiagram:
 
 
 def build_dance_diagram(scenario: Scenario, compensate: bool = True,
-                        meshcat=None) -> DanceDiagram:
-    """The dance diagram; with `compensate` False, the legs stay at the nominal posture."""
+                        meshcat=None, stepped: bool = False) -> DanceDiagram:
+    """The dance diagram; with `compensate` False, the legs stay at the nominal posture.
+
+    Built in two parts, controller and robot, joined or with `stepped` apart, as the
+    walk is (drake_walk.builders.walk.build_walk_diagram). Without compensation the
+    arm references drive the servos at every plant step, so the dance source and the
+    fixed legs' command are the robot's."""
     description = scenario.robot_description()
-    builder = DiagramBuilder()
-    sim = add_simulated_robot(builder, description, scenario.servo_gains(),
+    builder = LoopBuilder()
+    sim = add_simulated_robot(builder.robot, description, scenario.servo_gains(),
                               scenario.plant, scenario.ground)
     plant = sim.plant
     sim.plant.set_name("plant")
@@ -71,9 +73,10 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     q0 = nominal_posture(model, scenario.gait.com_height, scenario.gait.half_step_width)
     arm_q_indices = model.arm_q_indices()
     hand_arm, layout = _hand_task_arm(scenario, model)
-    dance = builder.AddNamedSystem("arm_dance", ArmDanceSource(
-        scenario.dance, scenario.dance.waves_for(description.dance),
-        layout, q0[arm_q_indices]))
+    with builder.on(builder.side if compensate else ROBOT):
+        dance = builder.AddNamedSystem("arm_dance", ArmDanceSource(
+            scenario.dance, scenario.dance.waves_for(description.dance),
+            layout, q0[arm_q_indices]))
     hand_source = None
     com_desired = np.array([0.0, 0.0, scenario.gait.com_height])
 
@@ -89,7 +92,8 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
             for port in ("hand_pose_desired", "hand_velocity_desired"):
                 builder.Connect(hand_source.GetOutputPort(port),
                                 resolver.GetInputPort(port))
-        add_servo_command_hold(builder, sim, resolver, q0)
+        with builder.on(ROBOT):
+            add_servo_command_hold(builder, sim, resolver, q0)
         for name, value in (("body_orientation_desired", np.zeros(3)),
                             ("left_sole_velocity_desired", np.zeros(6)),
                             ("right_sole_velocity_desired", np.zeros(6)),
@@ -123,8 +127,9 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
         builder.Connect(regulator.GetOutputPort("com_velocity_command"),
                         resolver.GetInputPort("com_velocity_command"))
     else:
-        fixed = builder.AddNamedSystem("fixed_legs_command", FixedLegsCommand(
-            q0, arm_q_indices, sim.actuated_v_indices(), plant.num_velocities()))
+        with builder.on(ROBOT):
+            fixed = builder.AddNamedSystem("fixed_legs_command", FixedLegsCommand(
+                q0, arm_q_indices, sim.actuated_v_indices(), plant.num_velocities()))
         for port in ("arm_positions_desired", "arm_velocities_desired"):
             builder.Connect(dance.GetOutputPort(port), fixed.GetInputPort(port))
         builder.Connect(fixed.GetOutputPort("servo_state_desired"),
@@ -139,16 +144,20 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
         GroundContactMonitor(plant, sim.robot.model_instance, sim.robot.foot_body_names()))
     builder.Connect(plant.get_contact_results_output_port(),
                     contact_monitor.GetInputPort("contact_results"))
-    loggers = add_loggers(builder, scenario.log_period, {
+    builder.log_all({
         "plant_state": plant.get_state_output_port(),
         "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
         "non_sole_contacts": contact_monitor.GetOutputPort("non_sole_contacts"),
         "arm_positions_desired": dance.GetOutputPort("arm_positions_desired"),
         "actuation": sim.net_actuation_output(),
     })
-    add_replay_visualization(builder, meshcat)
-    diagram = builder.Build()
-    diagram.set_name("dance" if compensate else "dance_without_compensation")
+    add_replay_visualization(builder.robot, meshcat)
+    name = "dance" if compensate else "dance_without_compensation"
+    if stepped:
+        diagram, loggers = builder.build_loop(
+            name, scenario.log_period, scenario.control_period, plant.time_step()), {}
+    else:
+        diagram, loggers = builder.build_diagram(name, scenario.log_period)
     return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                         initial_q=q0, com_desired=com_desired, loggers=loggers,
                         model=model, hand_arm=hand_arm, hand_source=hand_source,

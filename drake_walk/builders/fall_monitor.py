@@ -3,6 +3,7 @@
 from pydrake.systems.framework import EventStatus
 
 from drake_walk.analysis.falls import body_tilt, first_fall
+from drake_walk.builders.stepping import context_of
 from drake_walk.config.perturbations import ground_height
 
 # The monitor judges the state this often: a fall takes a few hundred milliseconds,
@@ -27,12 +28,14 @@ def fall_monitor(run):
     leg_length = robot.leg_length()
     state = dict(next_check=0.0, reference=None)
 
-    def monitor(root_context):
+    def monitor(root_context):  # a Diagram's root context or a stepped LoopContext
         time = root_context.get_time()
-        if time < state["next_check"]:
+        # (Within round-off: the checks fall on control ticks, where a stepped loop
+        # calls the monitor.)
+        if time < state["next_check"] - 1e-9:
             return EventStatus.Succeeded()
         state["next_check"] = time + CHECK_PERIOD
-        context = plant.GetMyContextFromRoot(root_context)
+        context = context_of(plant, root_context)
         com = plant.CalcCenterOfMassPositionInWorld(context, instances)
         height = com[2] - (ground_height(tilt, com[0], com[1]) if any(tilt) else 0.0)
         if plan is not None:
@@ -44,7 +47,7 @@ def fall_monitor(run):
         non_sole = None
         if contacts is not None:
             non_sole = contacts.GetOutputPort("non_sole_contacts").Eval(
-                contacts.GetMyContextFromRoot(root_context))
+                context_of(contacts, root_context))
         fall = first_fall([time], [reference - height],
                           [body_tilt(plant.GetPositions(context)[quaternion])],
                           non_sole, leg_length)

@@ -12,7 +12,7 @@ from pydrake.systems.primitives import LogVectorOutput
 
 from drake_walk.common.errors import SimulationFailed
 from drake_walk.common.progress import progress_bar
-from drake_walk.plant import make_simulator
+from drake_walk.builders.stepping import SteppedSimulator, make_loop_simulator
 from drake_walk.config.scenario import Scenario
 
 
@@ -50,15 +50,17 @@ class SimulationRun:
 
 def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: Scenario,
              loggers: dict, meshcat=None, monitor=None, setup=None) -> SimulationRun:
-    """Simulates `diagram` from the plant at `initial_q` (at rest) for `duration` [s].
+    """Simulates `diagram` (the one Diagram, or a SteppedLoop stepped apart:
+    drake_walk.builders.stepping) from the plant at `initial_q` (at rest) for
+    `duration` [s]; `loggers` are the one Diagram's (a SteppedLoop logs itself).
 
     With `meshcat`, the run is recorded for a replay. `monitor(root_context)` may return
     an EventStatus to stop early (e.g. on a fall). `setup(root_context)`, if given,
     runs before the simulation starts (e.g. to perturb the plant's parameters). The
     wall time counts AdvanceTo only.
     """
-    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator,
-                               scenario.ground)
+    simulator = make_loop_simulator(diagram, plant, initial_q, scenario.simulator,
+                                    scenario.ground)
     root = simulator.get_mutable_context()
     if setup is not None:
         setup(root)
@@ -83,7 +85,7 @@ def simulate(diagram, plant, initial_q: np.ndarray, duration: float, scenario: S
     if meshcat is not None:
         meshcat.StopRecording()
         meshcat.PublishRecording()
-    return collect_run(loggers, root, wall)
+    return collect_run(loggers, root, wall, simulator)
 
 
 # On a terminal the simulator advances in slices of this much simulated time between
@@ -104,9 +106,14 @@ def _advance_with_bar(simulator, duration: float, bar) -> None:
             return
 
 
-def collect_run(loggers: dict, root, wall: float) -> SimulationRun:
-    """What the loggers recorded in the root context `root`, cut to the shortest log
-    (a logger may have sampled once more at the end), and the run's times."""
+def collect_run(loggers: dict, root, wall: float, simulator=None) -> SimulationRun:
+    """What the loggers recorded in the root context `root` (or what a
+    SteppedSimulator recorded), cut to the shortest log (a logger may have sampled
+    once more at the end), and the run's times."""
+    if isinstance(simulator, SteppedSimulator):
+        times, signals = simulator.signals()
+        return SimulationRun(times=times, signals=signals,
+                             sim_time_s=float(root.get_time()), wall_time_s=wall)
     signals = {}
     times = None
     for name, logger in loggers.items():

@@ -9,15 +9,10 @@ estimator (joint encoders, anchored at the support sole) -> back to the controll
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ZeroOrderHold
-
 from drake_walk.builders.steered_walk import add_commanded_planner
+from drake_walk.builders.stepping import ROBOT, LoopBuilder
 from drake_walk.planning.gait_plan import make_gait_plan
-from drake_walk.builders.simulation import (
-    add_loggers,
-    add_replay_visualization,
-)
+from drake_walk.builders.simulation import add_replay_visualization
 from drake_walk.gait import (
     FootstepPlan,
     Side,
@@ -37,16 +32,23 @@ from drake_walk.config.scenario import Scenario
 from drake_walk.config.terrain import check_flat_for_steering
 from drake_walk.systems.kinematic_resolver import connect_planned_limb_motions
 from drake_walk.systems import (
+    ComEstimator,
+    ComPlanner,
+    FootstepZmpPlanner,
     GroundContactMonitor,
     KinematicResolver,
     SwingFootPlanner,
-    WalkBlocks,
+    WalkingController,
+    ZmpEstimator,
+    ZmpFilter,
 )
 
 
 
 @dataclass
 class WalkDiagram:
+    # The one Diagram (controller and robot subdiagrams, loggers), or with `stepped`
+    # the two apart (drake_walk.builders.stepping.SteppedLoop); `simulate` runs either.
     diagram: object
     plant: object
     robot: Robot  # the simulated robot's handles
@@ -54,7 +56,7 @@ class WalkDiagram:
     footsteps: FootstepPlan
     plan: ZmpComPlan
     initial_q: np.ndarray
-    loggers: dict
+    loggers: dict  # signal name -> VectorLogSink (empty for a SteppedLoop: it logs)
     duration: float
     commanded: object = None  # builders.steered_walk.CommandedPlanner, if steered
     # Run on the root context before the simulation starts (the model error), or None.
@@ -63,18 +65,17 @@ class WalkDiagram:
     contact_monitor: object = None  # its GroundContactMonitor (the fall monitor reads it)
 
 
-def _step_start_zmp_desired(builder, zmp_planner, plant):
-    """The desired ZMP one plant step ago: what held when the step that produced the
+def _log_step_start_zmp_desired(loop, zmp_planner, plant):
+    """Logs the desired ZMP one plant step ago: what held when the step that produced the
     measured contact forces began (the plant's sampled contact results at t are those
     of the step from t - h to t). Where the desired ZMP jumps, at support changes, the
     desired ZMP at t already has its new value while the contact forces at t are still
     the old step's; compared at the step's start, a jump costs its real lag, not a
     whole log period of error."""
-    # Sampled at each step's start; the loggers read it before the next sample.
-    hold = builder.AddNamedSystem("zmp_desired_step_start", ZeroOrderHold(
-        plant.time_step(), 2))
-    builder.Connect(zmp_planner.GetOutputPort("zmp_desired"), hold.get_input_port())
-    return hold.get_output_port()
+    # Sampled at each step's start (a zero-order hold in the one diagram); the loggers
+    # read it before the next sample.
+    loop.log("zmp_desired_step_start", zmp_planner.GetOutputPort("zmp_desired"),
+             lag=plant.time_step())
 
 
 def swing_sole_size(robot) -> tuple[float, float]:
@@ -95,16 +96,16 @@ def scenario_sole_sink(scenario: Scenario) -> float:
 
 def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                        feedforward_only: bool = False, meshcat=None,
-                       walk_command_source=None, fast_blocks: bool = True
+                       walk_command_source=None, stepped: bool = False
                        ) -> WalkDiagram:
     """The walking diagram for the scenario's footstep plan (`steps` overrides), or,
     with walk.commands or a walk_command_source(builder) -> port, steered by commands.
 
-    `fast_blocks` builds the blocks whose math allows it as Drake primitives behind the
-    reference systems' names and ports (drake_walk.systems.WalkBlocks)."""
-    blocks = WalkBlocks(fast=fast_blocks, control_period=scenario.control_period)
+    The controller's blocks and the robot's systems are built as two parts
+    (drake_walk.builders.stepping): joined into one Diagram, or with `stepped` left
+    apart as a SteppedLoop that `simulate` steps once per control tick."""
     gait = scenario.gait
-    builder = DiagramBuilder()
+    builder = LoopBuilder()
     commanded = None
     steered = bool(scenario.walk.commands) or walk_command_source is not None
     scenario.check_plan_compensation(steered)
@@ -117,7 +118,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     else:
         footsteps, plan = make_gait_plan(scenario, steps)
     description = scenario.robot_description()
-    sim = add_simulated_robot(builder, description, scenario.servo_gains(),
+    sim = add_simulated_robot(builder.robot, description, scenario.servo_gains(),
                               scenario.plant, scenario.ground, footsteps)
     plant = sim.plant
     plant.set_name("plant")
@@ -127,13 +128,13 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     if commanded is not None:
         zmp_planner = com_planner = foot_planner = commanded.planner
     else:
-        zmp_planner = builder.AddNamedSystem("zmp_planner", blocks.zmp_planner(plan))
-        com_planner = builder.AddNamedSystem("com_planner", blocks.com_planner(plan))
+        zmp_planner = builder.AddNamedSystem("zmp_planner", FootstepZmpPlanner(plan))
+        com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
         foot_planner = builder.AddNamedSystem(
             "swing_foot_planner", SwingFootPlanner(
                 footsteps, scenario.walk.step_height, *swing_sole_size(model)))
     gains = scenario.controller
-    controller = builder.AddNamedSystem("walking_controller", blocks.walking_controller(
+    controller = builder.AddNamedSystem("walking_controller", WalkingController(
         [0.0, 0.0] if feedforward_only else gains.k_p,
         [0.0, 0.0] if feedforward_only else gains.k_c,
         natural_frequency(gait.com_height), feedforward_only=feedforward_only,
@@ -152,16 +153,16 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
-    com_estimator = builder.AddNamedSystem("com_estimator", blocks.com_estimator(
+    com_estimator = builder.AddNamedSystem("com_estimator", ComEstimator(
         model, plant.num_positions(), plant.num_velocities(),
         sole_tilt=scenario.robot.estimates_sole_tilt,
         tilt_time_constant=scenario.robot.com_estimate_tilt_filter_time_constant,
-        min_tilt=scenario.robot.com_estimate_min_tilt))
+        period=scenario.control_period, min_tilt=scenario.robot.com_estimate_min_tilt))
     feet = sim.robot.foot_body_names()
     sensors = scenario.sensors
     on_surface = scenario.robot.zmp_on_contact_surface
-    zmp_estimator = builder.AddNamedSystem("zmp_estimator", blocks.zmp_estimator(
-        plant, feet, on_surface) if sensors.contact_force_noise == 0 else
+    zmp_estimator = builder.AddNamedSystem("zmp_estimator", ZmpEstimator(
+        plant, feet, on_contact_surface=on_surface) if sensors.contact_force_noise == 0 else
         disturbances.noisy_zmp_estimator(plant, feet, sensors.contact_force_noise,
                                           scenario.control_period, sensors.seed,
                                           on_surface))
@@ -173,9 +174,9 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     # through the same filter so the controller compares like with like: its ZMP term
     # acts on the filtered error and perfect tracking leaves no lag-induced error.
     zmp_filters = {
-        name: builder.AddNamedSystem(f"{name}_filter", blocks.zmp_filter(
-            f"{name}_filter", gains.zmp_filter_time_constant, scenario.control_period,
-            footsteps.initial_midpoint()[:2], never_nan=name == "zmp_desired"))
+        name: builder.AddNamedSystem(f"{name}_filter", ZmpFilter(
+            gains.zmp_filter_time_constant, scenario.control_period,
+            footsteps.initial_midpoint()[:2]))
         for name in ("zmp_desired", "zmp_measured")}
     contact_monitor = builder.AddNamedSystem(
         "ground_contact_monitor",
@@ -201,7 +202,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     connect_planned_limb_motions(builder, resolver, foot_planner,
                                  zmp_planner.GetOutputPort("support_phase"),
                                  q0[model.arm_q_indices()])
-    add_servo_command_hold(builder, sim, resolver, q0)
+    with builder.on(ROBOT):
+        add_servo_command_hold(builder, sim, resolver, q0)
     if scenario.robot.servo_feedforward:
         feedforward = builder.AddNamedSystem(
             "servo_feedforward", ServoFeedforward(
@@ -217,8 +219,9 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
                 plant.get_actuation_input_port(sim.robot.model_instance))
     # What the estimators read: the plant's state and contacts, or through the
     # scenario's sensor noise and delay.
-    measured_state, measured_contacts, sensors_setup = disturbances.add_sensors(
-        builder, sensors, plant, sim.robot, scenario.control_period)
+    with builder.on(ROBOT):  # noise and delay run with the plant, at its step
+        measured_state, measured_contacts, sensors_setup = disturbances.add_sensors(
+            builder, sensors, plant, sim.robot, scenario.control_period)
     connect(measured_state, com_estimator.GetInputPort("plant_state"))
     for port in ("base_sole_pose", "base_limb"):
         connect(resolver.GetOutputPort(port), com_estimator.GetInputPort(port))
@@ -227,14 +230,15 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
             contact_monitor.GetInputPort("contact_results"))
 
     disturbances.check_pushed_body(scenario.walk.push, plant, sim.robot.model_instance)
-    disturbances.add_push(builder, scenario.walk.push, sim, footsteps)
+    with builder.on(ROBOT):  # the push acts at every plant step
+        disturbances.add_push(builder, scenario.walk.push, sim, footsteps)
 
-    loggers = add_loggers(builder, scenario.log_period, {
+    _log_step_start_zmp_desired(builder, zmp_planner, plant)
+    builder.log_all({
         "plant_state": plant.get_state_output_port(),
         "com_desired": com_planner.GetOutputPort("com_desired"),
         "com_estimated": com_estimator.GetOutputPort("com_measured"),
         "zmp_desired": zmp_planner.GetOutputPort("zmp_desired"),
-        "zmp_desired_step_start": _step_start_zmp_desired(builder, zmp_planner, plant),
         "zmp_measured": zmp_estimator.GetOutputPort("zmp_measured"),
         "foot_normal_forces": zmp_estimator.GetOutputPort("foot_normal_forces"),
         "support": zmp_planner.GetOutputPort("support_phase"),
@@ -243,9 +247,13 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "actuation": sim.net_actuation_output(),
         **(commanded.log_ports() if commanded is not None else {}),
     })
-    add_replay_visualization(builder, meshcat)
-    diagram = builder.Build()
-    diagram.set_name("walk_feedforward_only" if feedforward_only else "walk")
+    add_replay_visualization(builder.robot, meshcat)
+    name = "walk_feedforward_only" if feedforward_only else "walk"
+    if stepped:
+        diagram, loggers = builder.build_loop(
+            name, scenario.log_period, scenario.control_period, plant.time_step()), {}
+    else:
+        diagram, loggers = builder.build_diagram(name, scenario.log_period)
     return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
                        duration=commanded.duration if commanded else plan.duration,

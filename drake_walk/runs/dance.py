@@ -62,7 +62,8 @@ def run_dance(scenario: Scenario, out_dir, duration: float | None = None,
         scenario.dance.ramp_time = min(scenario.dance.ramp_time, duration / 2)
         scenario.dance.validate()
     meshcat = StartMeshcat() if replay else None
-    built = build_dance_diagram(scenario, compensate=compensate, meshcat=meshcat)
+    built = build_dance_diagram(scenario, compensate=compensate, meshcat=meshcat,
+                                stepped=True)
     end_time = scenario.dance.start_time + scenario.dance.duration
     run = simulate(built.diagram, built.plant, built.initial_q, end_time, scenario,
                    built.loggers, meshcat=meshcat, monitor=fall_monitor(built))

@@ -18,7 +18,7 @@ from drake_walk.builders.fall_monitor import fall_monitor
 from drake_walk.builders.steer import build_steer_diagram
 from drake_walk.runs.walk import walk_log
 from drake_walk.runs.output_folder import atomic_output_dir
-from drake_walk.plant import make_simulator
+from drake_walk.builders.stepping import make_loop_simulator
 from drake_walk.config.scenario import Scenario
 
 # The simulator advances in slices this long, so Ctrl-C and the end of a --duration
@@ -34,9 +34,11 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
     out_dir is given. on_slice(simulator, time), if given, is called after each slice
     (a test sets the sliders there)."""
     meshcat = meshcat if meshcat is not None else StartMeshcat()
-    walk, command = build_steer_diagram(scenario, meshcat)
-    simulator = make_simulator(walk.diagram, walk.plant, walk.initial_q, scenario.simulator,
-                               scenario.ground)
+    walk, command = build_steer_diagram(scenario, meshcat, stepped=True)
+    # The robot and its controller stepped apart (drake_walk.builders.stepping): the
+    # controller's Python runs once a control tick, and the simulator keeps the pace.
+    simulator = make_loop_simulator(walk.diagram, walk.plant, walk.initial_q,
+                                    scenario.simulator, scenario.ground)
     simulator.set_target_realtime_rate(realtime_rate)
     root = simulator.get_mutable_context()
     simulator.set_monitor(fall_monitor(walk))
@@ -65,7 +67,7 @@ def run_steer(scenario: Scenario, out_dir=None, duration: float | None = None,
     if out_dir is None:
         return None
     meshcat.PublishRecording()
-    run = collect_run(walk.loggers, root, wall)
+    run = collect_run(walk.loggers, root, wall, simulator)
     # The run lasted as long as asked (or until Ctrl-C): only a fall ends it early.
     walk.duration = duration if (fell and duration) else run.sim_time_s
     log = walk_log(walk, run, scenario, feedforward_only=False)

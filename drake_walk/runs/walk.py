@@ -59,7 +59,7 @@ def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
         scenario.walk.steps = steps
     meshcat = StartMeshcat() if replay else None
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only,
-                              meshcat=meshcat)
+                              meshcat=meshcat, stepped=True)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk),
                    setup=walk.setup)

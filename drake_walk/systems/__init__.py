@@ -19,10 +19,6 @@ What the robot measures:
 - `ZmpEstimator` (zmp_measured from contact forces), `ZmpFilter`, `ComEstimator`
   (com_measured from joint encoders), `GroundContactMonitor` (non-sole contacts).
 
-Faster forms behind the same names and ports (`WalkBlocks` picks the form):
-`fast_planners` (TrajectorySources), `fast_linear` (Eq. 31 as a MatrixGain, the
-desired-ZMP filter as a LinearSystem), `FastZmpEstimator`.
-
 Sources and helpers of the runs:
 - `ArmDanceSource` (the dance's arm references), `HandPoseSource` (a dance's hand
   pose task), `ComRegulator` (the dance's CoM
@@ -50,7 +46,6 @@ from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner
-from drake_walk.systems.walk_blocks import WalkBlocks
 from drake_walk.systems.walking_controller import WalkingController
 from drake_walk.systems.zmp_estimator import (
     MIN_NORMAL_FORCE,
@@ -65,5 +60,4 @@ __all__ = [
     "KinematicResolver", "connect_planned_limb_motions", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
     "ZmpFilter", "CommandedFootstepPlanner", "MeshcatWalkCommand", "ScriptedWalkCommand",
-    "WalkBlocks",
 ]

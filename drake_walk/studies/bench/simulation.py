@@ -7,11 +7,13 @@ under the scenario's SimulatorConfig.
 
 - plant alone: the servos' desired state fixed at the nominal posture (a
   ConstantVectorSource), so the robot stands;
-- walking: `build_walk_diagram(scenario)` (planners, controller, resolver, estimators
-  and loggers around the same plant) with its fast blocks (the default), simulated over
-  its first seconds;
-- walking, reference blocks: the same diagram with `fast_blocks=False` (every Fig. 4
-  block the readable LeafSystem), the "before" of the per-tick trims in the same run;
+- walking: `build_walk_diagram(scenario, stepped=True)` (planners, controller,
+  resolver, estimators around the same plant), the controller and the robot stepped
+  apart as every command runs them (drake_walk.builders.stepping), simulated over its
+  first seconds;
+- walking, one diagram: the same blocks built as the one Diagram
+  (`build_walk_diagram(scenario)`), the controller's Python asked for witness functions
+  after every plant step: the "before" of the stepping in the same run;
 - plant alone, replaying the walk (`plant_replay`): the plant alone fed, by C++
   TrajectorySources, the servo command and feed-forward torques that one run of the
   walking diagram gave it at every plant step. It repeats the walk (checked: the
@@ -39,7 +41,6 @@ import os
 import time
 
 import numpy as np
-from pydrake.systems.analysis import Simulator
 
 from drake_walk.builders.dance import build_dance_diagram
 from drake_walk.builders.walk import build_walk_diagram
@@ -57,7 +58,8 @@ from drake_walk.studies.bench.plant_replay import (
     replay_deviation,
 )
 from drake_walk.studies.bench.tick_profile import run_tick_profile
-from drake_walk.plant import build_standing_plant, make_simulator
+from drake_walk.builders.stepping import make_loop_simulator
+from drake_walk.plant import build_standing_plant
 from drake_walk.config.scenario import Scenario
 
 RATIO_TARGET = 0.6
@@ -85,19 +87,20 @@ def _reason(error: Exception) -> str:
     return f"{type(error).__name__}: {text}"
 
 
-def build_controlled(scenario: Scenario, fast_blocks: bool = True) -> dict:
-    """The walking diagram, or the dance diagram as a stand-in (with the reason)."""
+def build_controlled(scenario: Scenario, stepped: bool = True) -> dict:
+    """The walking diagram (`stepped`: its parts apart, a SteppedLoop), or the dance
+    diagram as a stand-in (with the reason)."""
     try:
-        walk = build_walk_diagram(scenario, fast_blocks=fast_blocks)
+        walk = build_walk_diagram(scenario, stepped=stepped)
         return dict(kind="walking", diagram=walk.diagram, plant=walk.plant,
                     initial_q=walk.initial_q, duration=walk.duration, note="")
     except Exception as e:  # the walking diagram is work in progress: say so, go on
         return build_stand_in(scenario, _reason(e))
 
 
-def build_stand_in(scenario: Scenario, reason: str) -> dict:
+def build_stand_in(scenario: Scenario, reason: str, stepped: bool = True) -> dict:
     """The dance diagram, standing in for a walking diagram that does not run."""
-    dance = build_dance_diagram(scenario, compensate=True)
+    dance = build_dance_diagram(scenario, compensate=True, stepped=stepped)
     return dict(kind="dance", diagram=dance.diagram, plant=dance.plant,
                 initial_q=dance.initial_q,
                 duration=scenario.dance.start_time + scenario.dance.duration,
@@ -105,8 +108,9 @@ def build_stand_in(scenario: Scenario, reason: str) -> dict:
                      f"in, walking_real_time_factor is null")
 
 
-def _simulator(diagram, plant, q0, scenario: Scenario) -> Simulator:
-    simulator = make_simulator(diagram, plant, q0, scenario.simulator, scenario.ground)
+def _simulator(diagram, plant, q0, scenario: Scenario):
+    simulator = make_loop_simulator(diagram, plant, q0, scenario.simulator,
+                                    scenario.ground)
     simulator.Initialize()
     return simulator
 
@@ -132,13 +136,16 @@ def timed_run(diagram, plant, q0, duration: float, scenario: Scenario) -> dict:
                 body_center_height_change_m=end_height - start_height)
 
 
-def _plant_replay(controlled: dict, settings, scenario: Scenario, duration: float) -> dict:
+def _plant_replay(controlled: dict, settings, scenario: Scenario, duration: float,
+                  one_diagram: dict | None = None) -> dict:
     """The plant alone replaying one run of the controlled diagram (plant_replay): over
     the whole walk if it is timed, else over `duration`; and how well it reproduces
-    the run (replay_deviation)."""
+    the run (replay_deviation). The plant's inputs at every plant step are recorded
+    from `one_diagram`, the same loop as one Diagram (the stepped run is the same run,
+    tests/test_stepping.py), else from `controlled`."""
     whole = controlled["kind"] == "walking" and settings.sim_whole_walk
     recorded_s = controlled["duration"] if whole else duration
-    diagram, plant, q0 = _diagram_of(controlled)
+    diagram, plant, q0 = _diagram_of(one_diagram or controlled)
     recording = record_plant_inputs(diagram, plant, q0, recorded_s, scenario)
     replay_diagram, replay_plant = build_plant_replay(scenario, recording)
     check = replay_deviation(scenario, recording, q0, (replay_diagram, replay_plant))
@@ -207,14 +214,15 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
     load_before = list(os.getloadavg())
     plant_only = build_plant_only(scenario)
     controlled = build_controlled(scenario)
-    reference = (build_controlled(scenario, fast_blocks=False)
+    reference = (build_controlled(scenario, stepped=False)
                  if controlled["kind"] == "walking" else None)
     diagrams = {"plant_only": plant_only, "controlled": _diagram_of(controlled)}
     if reference is not None and reference["kind"] == "walking":
         diagrams["reference"] = _diagram_of(reference)
     duration = min(settings.sim_duration, controlled["duration"])
     try:
-        replay = _plant_replay(controlled, settings, scenario, duration)
+        replay = _plant_replay(controlled, settings, scenario, duration,
+                               reference if "reference" in diagrams else None)
         diagrams["plant_replay"] = replay["diagram"]
         runs = _alternating_runs(diagrams, settings, scenario, duration)
     except Exception as e:  # a walking diagram that builds but does not run
@@ -223,7 +231,8 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
         controlled = build_stand_in(scenario, _reason(e))
         diagrams = {"plant_only": plant_only, "controlled": _diagram_of(controlled)}
         duration = min(settings.sim_duration, controlled["duration"])
-        replay = _plant_replay(controlled, settings, scenario, duration)
+        replay = _plant_replay(controlled, settings, scenario, duration,
+                               build_stand_in(scenario, "", stepped=False))
         diagrams["plant_replay"] = replay["diagram"]
         runs = _alternating_runs(diagrams, settings, scenario, duration)
     is_walking = controlled["kind"] == "walking"
@@ -316,8 +325,8 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
                   f"{scenario.plant.contact_model} contact; same servos and ground",
             plant_only="servos' desired state fixed at the nominal posture",
             controlled=f"{controlled['kind']} diagram as built by drake_walk "
-                       f"({controlled['diagram'].get_name()}, fast blocks)",
-            reference="the walking diagram with fast_blocks=False",
+                       f"({controlled['diagram'].get_name()}, controller and robot stepped apart)",
+            reference="the same walking loop built as one Diagram",
             plant_replay=f"the plant alone, its servo command"
                          f"{' and feed-forward torques' if replay['has_feedforward'] else ''}"
                          f" replayed from one run of the {controlled['kind']} diagram "
@@ -500,8 +509,8 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
         lines += ["", f"Note: {controlled['note']}."]
     names = [("plant_only", "plant alone"),
              ("plant_replay", f"plant alone, replaying the {_noun(kind)}"),
-             ("controlled", f"{kind} (fast blocks)"),
-             ("reference", f"{kind} (reference blocks)")]
+             ("controlled", f"{kind} (stepped)"),
+             ("reference", f"{kind} (one Diagram)")]
     lines += [
         "",
         "| diagram | real-time factor (wall) | ratio to plant alone (wall) | "

@@ -31,7 +31,7 @@ import numpy as np
 
 from pydrake.systems.framework import LeafSystem
 
-from drake_walk.plant import make_simulator
+from drake_walk.builders.stepping import make_loop_simulator
 
 _CATEGORIES = ("drake", "numpy", "python")
 
@@ -138,8 +138,8 @@ def event_bias(repeats: int = 20000) -> float:
 def run_tick_profile(diagram, plant, initial_q, duration: float, scenario) -> dict:
     """Simulates `duration` s of `diagram` under the tracer; per-system costs per
     control tick [us], split into Drake, numpy and Python, and the run's wall time."""
-    simulator = make_simulator(diagram, plant, initial_q, scenario.simulator,
-                               scenario.ground)
+    simulator = make_loop_simulator(diagram, plant, initial_q, scenario.simulator,
+                                    scenario.ground)
     simulator.Initialize()
     bias = event_bias()
     tracer = _Tracer()

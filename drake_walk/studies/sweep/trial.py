@@ -49,7 +49,7 @@ def walk_row(scenario, feedforward_only: bool) -> dict:
     from drake_walk.builders.fall_monitor import fall_monitor
     from drake_walk.runs.walk import walk_log
 
-    walk = build_walk_diagram(scenario, feedforward_only=feedforward_only)
+    walk = build_walk_diagram(scenario, feedforward_only=feedforward_only, stepped=True)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, monitor=fall_monitor(walk), setup=walk.setup)
     log = walk_log(walk, run, scenario, feedforward_only)
