@@ -127,7 +127,7 @@ def test_the_plant_replay_reproduces_the_walk(quick_run):
 def test_targets_are_reported(quick_run):
     _, result = quick_run
     names = [t["name"] for t in result["targets"]]
-    assert len(names) == 8  # planning 4, resolution 2, simulation 2
+    assert len(names) == 9  # planning 4, resolution 2, simulation 3
     for t in result["targets"]:
         assert t["met"] in (True, False, None)
 

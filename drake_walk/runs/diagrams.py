@@ -39,5 +39,6 @@ def write_all_diagrams(scenario: Scenario, out_dir: str | Path) -> list[str]:
     diagrams = project_diagrams(scenario)
     with atomic_output_dir(out_dir) as staging:
         for name, diagram in diagrams.items():
-            write_diagram_graph(diagram, staging, name)
+            # Two levels: the controller and robot subdiagrams with their blocks inside.
+            write_diagram_graph(diagram, staging, name, max_depth=2)
     return sorted(diagrams)

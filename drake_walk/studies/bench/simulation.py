@@ -64,6 +64,9 @@ from drake_walk.config.scenario import Scenario
 
 RATIO_TARGET = 0.6
 REAL_TIME_TARGET = 4.0  # the whole default walk, on one core
+# The whole default walk's rate over the plant alone replaying it (CPU time): what the
+# controller may cost on top of the plant's own work.
+REPLAY_RATIO_TARGET = 0.75
 FALL_DEVIATION = 0.15  # [m] of body center height: a fallen robot makes other contact work
 # [m] The replay reproduces the walk when the floating base stays this close to the
 # walk's at every plant step: the same plant fed the same inputs repeats the walk's
@@ -101,7 +104,10 @@ def build_controlled(scenario: Scenario, stepped: bool = True) -> dict:
 def build_stand_in(scenario: Scenario, reason: str, stepped: bool = True) -> dict:
     """The dance diagram, standing in for a walking diagram that does not run."""
     dance = build_dance_diagram(scenario, compensate=True, stepped=stepped)
+    one = build_dance_diagram(scenario, compensate=True) if stepped else dance
     return dict(kind="dance", diagram=dance.diagram, plant=dance.plant,
+                one_diagram=dict(diagram=one.diagram, plant=one.plant,
+                                 initial_q=one.initial_q),
                 initial_q=dance.initial_q,
                 duration=scenario.dance.start_time + scenario.dance.duration,
                 note=f"walking diagram unavailable ({reason}); the dance diagram stands "
@@ -145,7 +151,8 @@ def _plant_replay(controlled: dict, settings, scenario: Scenario, duration: floa
     tests/test_stepping.py), else from `controlled`."""
     whole = controlled["kind"] == "walking" and settings.sim_whole_walk
     recorded_s = controlled["duration"] if whole else duration
-    diagram, plant, q0 = _diagram_of(one_diagram or controlled)
+    diagram, plant, q0 = _diagram_of(one_diagram or controlled.get("one_diagram")
+                                     or controlled)
     recording = record_plant_inputs(diagram, plant, q0, recorded_s, scenario)
     replay_diagram, replay_plant = build_plant_replay(scenario, recording)
     check = replay_deviation(scenario, recording, q0, (replay_diagram, replay_plant))
@@ -231,8 +238,7 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
         controlled = build_stand_in(scenario, _reason(e))
         diagrams = {"plant_only": plant_only, "controlled": _diagram_of(controlled)}
         duration = min(settings.sim_duration, controlled["duration"])
-        replay = _plant_replay(controlled, settings, scenario, duration,
-                               build_stand_in(scenario, "", stepped=False))
+        replay = _plant_replay(controlled, settings, scenario, duration)
         diagrams["plant_replay"] = replay["diagram"]
         runs = _alternating_runs(diagrams, settings, scenario, duration)
     is_walking = controlled["kind"] == "walking"
@@ -309,6 +315,9 @@ def run_simulation(settings, scenario: Scenario | None = None) -> dict:
         target("default 10-step walk real-time factor",
                headline["default_walk_real_time_factor"], REAL_TIME_TARGET, "min", "x",
                note or ("" if whole else "not timed (--quick)")),
+        target("default walk / plant alone replaying it (CPU time)",
+               headline["default_walk_to_plant_replay_cpu_ratio"], REPLAY_RATIO_TARGET,
+               "min", "x", note or ("" if whole else "not timed (--quick)")),
     ]
     profile_duration = min(settings.sim_profile_duration, duration)
     profiles = {"controlled": run_tick_profile(*diagrams["controlled"], profile_duration,
@@ -528,7 +537,7 @@ def _markdown(controlled, duration, rtf, ratio, fell, headline, profiles, scenar
             f"{'yes' if fell[name] else 'no'} |")
     if headline["default_walk_real_time_factor"] is not None:
         lines += ["", f"The whole default walk ({controlled['duration']:g} simulated s, "
-                      "fast blocks): real-time factor "
+                      "stepped): real-time factor "
                       f"{fmt_number(headline['default_walk_real_time_factor'])} by the "
                       "wall clock, "
                       f"{fmt_number(headline['default_walk_cpu_real_time_factor'])} by "
