@@ -2,6 +2,7 @@
 the surface queries, footsteps placed on the surfaces, the plant's geometry, the
 resolver and swing planner on terrain, and closed-loop walks up a step and a ramp."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -34,6 +35,7 @@ from drake_walk.planning.gait_plan import (
 )
 from drake_walk.plant.ground import add_ground, feature_boxes
 from drake_walk.runs.preflight import check_runnable
+from drake_walk.gait.swing import SwingFootTrajectory, swing_clearance
 from drake_walk.systems import SwingFootPlanner
 
 SCENARIOS = scenarios_dir()
@@ -66,7 +68,14 @@ steps:
 
 @pytest.mark.parametrize("ground, message", [
     (GroundConfig(ramps=[RampConfig(angle_degrees=25.0)]),
-     "ground.ramps[0].angle_degrees = 25.0: must be nonzero and within +-20"),
+     "ground.ramps[0].angle_degrees = 25.0: must be within +-20"),
+    (GroundConfig(ramps=[RampConfig(angle_degrees=0.0)]),
+     "ground.ramps[0].cross_angle_degrees = 0.0: a ramp slopes along x"),
+    (GroundConfig(ramps=[RampConfig(angle_degrees=3.0, cross_angle_degrees=2.0)]),
+     "ground.ramps[0].cross_angle_degrees = 2.0: a ramp slopes along x"),
+    (GroundConfig(friction=0.05, ramps=[RampConfig(angle_degrees=0.0,
+                                                   cross_angle_degrees=-4.0)]),
+     "ground.ramps[0].cross_angle_degrees = -4.0: steeper than ground.friction"),
     (GroundConfig(friction=0.1, ramps=[RampConfig(angle_degrees=8.0)]),
      "ground.ramps[0].angle_degrees = 8.0: steeper than ground.friction = 0.1"),
     (GroundConfig(ramps=[RampConfig(length=0.0)]),
@@ -201,6 +210,84 @@ def test_ramp_footsteps_are_moved_off_its_creases_and_tilted_with_it():
         assert_allclose(step.pitch, -math.radians(ramp.angle_degrees), atol=1e-12)
 
 
+def test_ramp_swings_glide_and_stair_swings_lift_over_the_nosing():
+    ramp_plan = make_footstep_plan(load_scenario(SCENARIOS / "ramp.yaml"))
+    # The swings onto the slope (over its concave foot) and along it glide; the ones
+    # off it onto the top cross the crest near their landing, lower than the 3 cm
+    # margin, and lift over it instead.
+    onto_or_along = [s for s in ramp_plan.steps if s.pitch != 0.0]
+    onto_top = [s for j, s in enumerate(ramp_plan.steps) if s.pitch == 0.0 and s.z > 0
+                and [p for p in ramp_plan.steps[:j] if p.side == s.side][-1].pitch != 0.0]
+    assert onto_or_along and all(s.glide for s in onto_or_along)
+    assert onto_top and not any(s.glide for s in onto_top)
+    stairs_plan = make_footstep_plan(load_scenario(SCENARIOS / "stairs.yaml"))
+    assert not any(s.glide for s in stairs_plan.steps)
+
+
+def test_a_glide_along_the_ramp_moves_as_the_flat_swing_does():
+    scenario = load_scenario(SCENARIOS / "ramp.yaml")
+    plan = make_footstep_plan(scenario)
+    j = next(j for j, s in enumerate(plan.steps)
+             if s.pitch != 0.0 and [p for p in plan.steps[:j] if p.side == s.side][-1].pitch
+             == s.pitch)
+    step = plan.steps[j]
+    before = [p for p in plan.steps[:j] if p.side == step.side][-1]
+    foot = SwingFootTrajectory(plan, step.side, scenario.walk.step_height,
+                               sole_length=SOLE[0], sole_width=SOLE[1])
+    duration = step.touchdown_time - step.liftoff_time
+    tau = np.linspace(0.0, 1.0, 11)
+    sample = foot.evaluate(step.liftoff_time + tau * duration)
+    blend = tau ** 3 * (10 - 15 * tau + 6 * tau ** 2)
+    # The horizontal motion takes the whole swing (the quintic blend), the sole keeps
+    # the slope's tilt, and it rises above the slope by the flat swing's lift.
+    assert_allclose(sample.position[:, 0], before.x + blend * (step.x - before.x),
+                    atol=1e-12)
+    assert_allclose(sample.pitch, step.pitch, atol=1e-15)
+    lift = scenario.walk.step_height * 64 * tau ** 3 * (1 - tau) ** 3
+    assert_allclose(sample.position[:, 2], before.z + blend * (step.z - before.z) + lift,
+                    atol=1e-12)
+
+
+def test_a_glide_is_refused_where_it_passes_a_crest_below_the_margin():
+    scenario = load_scenario(SCENARIOS / "ramp.yaml")
+    plan = make_footstep_plan(scenario)
+    j = next(j for j, s in enumerate(plan.steps) if s.pitch == 0.0 and s.z > 0.0)
+    glide = dataclasses.replace(plan, steps=tuple(
+        dataclasses.replace(s, glide=(k == j)) for k, s in enumerate(plan.steps)))
+    foot = SwingFootTrajectory(glide, plan.steps[j].side, scenario.walk.step_height,
+                               sole_length=SOLE[0], sole_width=SOLE[1])
+    clearance = swing_clearance(foot, terrain_profile(scenario.ground).height, *SOLE,
+                                steps={j})
+    # From the slope to the top the straight path is under the slope's last stretch
+    # (convex ground): the toe passes it about a centimetre up, not the 3 cm margin.
+    ramp = scenario.ground.ramps[0]
+    assert ramp.start < clearance.point[0] < ramp.start + ramp.length
+    assert 0.0 < clearance.edge_clearance < 0.03 and not clearance.clears(0.03)
+
+
+@pytest.mark.parametrize("direction", ["up", "down"])
+def test_stair_swings_move_over_the_widest_window_that_clears_the_nosings(direction):
+    scenario = load_scenario(SCENARIOS / "stairs.yaml")
+    scenario.ground.stairs[0].direction = direction
+    plan = make_footstep_plan(scenario)
+    own_plan = dataclasses.replace(plan, steps=tuple(
+        dataclasses.replace(s, swing_window=()) for s in plan.steps))
+    profile = terrain_profile(scenario.ground)
+    widened = 0
+    for side in Side:
+        kwargs = dict(sole_length=SOLE[0], sole_width=SOLE[1])
+        foot = SwingFootTrajectory(plan, side, scenario.walk.step_height, **kwargs)
+        own = SwingFootTrajectory(own_plan, side, scenario.walk.step_height, **kwargs)
+        mine = [j for j, s in enumerate(plan.steps) if s.side == side]
+        for k, j in enumerate(mine):
+            (a, b), (own_a, own_b) = foot.horizontal_window(k), own.horizontal_window(k)
+            assert a <= own_a and b >= own_b
+            widened += (a, b) != (own_a, own_b)
+        # Still every nosing cleared by the 3 cm margin.
+        assert swing_clearance(foot, profile.height, *SOLE).clears(0.03)
+    assert widened >= 4  # every swing between treads
+
+
 def test_a_footstep_no_tread_holds_is_refused_naming_the_step():
     scenario = load_scenario(SCENARIOS / "stairs.yaml")
     # 0.04 m steps: soles land across the nosings and may move 0.02 m only.
@@ -246,6 +333,33 @@ def test_each_surface_is_a_box_whose_top_is_the_surface():
         if surface.slope != 0:  # the ramp box spans it exactly
             assert_allclose(size[0], 1.0 / math.cos(math.radians(10.0)))
     assert feature_boxes(GroundConfig()) == []
+
+
+def test_a_sideways_ramp_rises_to_the_left_and_its_box_top_is_the_surface():
+    ground = GroundConfig(ramps=[RampConfig(start=0.62, length=2.0, angle_degrees=0.0,
+                                            cross_angle_degrees=4.0)])
+    ground.validate()
+    profile = terrain_profile(ground)
+    b = math.tan(math.radians(4.0))
+    assert_allclose(profile.height(1.0, 0.09), 0.09 * b, atol=1e-15)
+    assert_allclose(profile.height(np.array([0.2, 1.0, 3.0]), np.array([0.1, -0.1, 0.1])),
+                    [0.0, -0.1 * b, 0.0], atol=1e-15)
+    assert_allclose(profile.normal(1.0), np.array([0.0, -b, 1.0]) / math.hypot(1.0, b))
+    boxes = feature_boxes(ground)
+    X, size = boxes[1]
+    for corner in ([0.45, 0.5], [-0.45, -0.5], [0.3, -0.2]):
+        top = X @ np.array([corner[0] * size[0], corner[1] * 2.0, size[2] / 2])
+        assert_allclose(top[2], profile.height(top[0], top[1]), atol=1e-12)
+    # Footsteps on it roll with it, each sole at its own height.
+    scenario = Scenario()
+    scenario.ground = ground
+    plan = make_footstep_plan(scenario)
+    on_it = [s for s in plan.steps if 0.62 < s.x < 2.62]
+    assert on_it
+    for step in on_it:
+        assert_allclose(step.z, b * step.y, atol=1e-12)
+        assert_allclose(step.roll, math.radians(4.0), atol=1e-12)
+        assert step.pitch == 0.0
 
 
 def test_add_ground_registers_collision_and_visual_geometry_per_surface():
