@@ -89,7 +89,7 @@ def _walk(scenario) -> dict:
     from drake_walk.runs.walk import walk_log
     from drake_walk.studies.sweep.trial import outcome_of
 
-    walk = build_walk_diagram(scenario)
+    walk = build_walk_diagram(scenario, stepped=True)  # as a sweep's trial walks
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, monitor=fall_monitor(walk), setup=walk.setup)
     log = walk_log(walk, run, scenario, False)
