@@ -388,7 +388,8 @@ def test_tune_writes_the_best_of_its_walks(tmp_path, capsys):
     before = out.read_text()
     assert main(["robots", "tune", str(out), "--steps", "2", "--budget", "3"]) == 0
     log = capsys.readouterr().out
-    assert log.count(" steps, ") == 3 and "robots tune: wrote" in log
+    walks = [line for line in log.splitlines() if line.startswith("  T ")]
+    assert len(walks) == 3 and "robots tune: wrote" in log
     load_robot_description(str(out))  # still a description
     text = out.read_text()
     assert "best of 3 2-step walks" in log
