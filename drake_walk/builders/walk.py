@@ -12,6 +12,11 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ZeroOrderHold
 
+from drake_walk.builders.arm_motion import (
+    add_arm_motion,
+    arm_motion_log_ports,
+    arm_motion_resolver_options,
+)
 from drake_walk.builders.steered_walk import add_commanded_planner
 from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.builders.simulation import (
@@ -148,7 +153,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         foot_force_gain=gains.foot_force_difference_gain,
         foot_force_time_constant=gains.foot_force_difference_time_constant,
         sole_tilt_reference=scenario.robot.sole_tilt_reference,
-        com_height_input=True))
+        com_height_input=True, **arm_motion_resolver_options(scenario, model)))
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
@@ -198,9 +203,12 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
             controller.GetInputPort("zmp_measured"))
     connect(controller.GetOutputPort("com_velocity_command"),
             resolver.GetInputPort("com_velocity_command"))
+    arm_source = add_arm_motion(builder, scenario, model, q0, resolver, foot_planner,
+                                com_planner, commanded.duration if commanded
+                                else plan.duration)
     connect_planned_limb_motions(builder, resolver, foot_planner,
                                  zmp_planner.GetOutputPort("support_phase"),
-                                 q0[model.arm_q_indices()])
+                                 q0[model.arm_q_indices()], arm_source)
     add_servo_command_hold(builder, sim, resolver, q0)
     if scenario.robot.servo_feedforward:
         feedforward = builder.AddNamedSystem(
@@ -242,6 +250,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "resolver_damping": resolver.GetOutputPort("damping"),
         "actuation": sim.net_actuation_output(),
         **(commanded.log_ports() if commanded is not None else {}),
+        **arm_motion_log_ports(builder, sim, arm_source),
     })
     add_replay_visualization(builder, meshcat)
     diagram = builder.Build()

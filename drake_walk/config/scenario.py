@@ -20,6 +20,7 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from drake_walk.config.drake_checks import check_plant_config, check_simulator_config
 from drake_walk.control.gains import check_gains
+from drake_walk.config.arm_motion import ArmMotionConfig, check_arm_motion_for_robot
 from drake_walk.config.dance import DanceConfig
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import MAX_FOOT_YAW_CHANGE
@@ -194,6 +195,8 @@ class WalkConfig:
     # its footsteps are made online; the run ends 3 step periods + final_standing_time
     # after the last command.
     commands: list[WalkCommand] = field(default_factory=list)
+    # Arm motion while walking (drake_walk.config.arm_motion); unset: the arms still.
+    arm_motion: Optional[ArmMotionConfig] = None
 
     def validate(self) -> None:
         if not 0 <= self.steps <= MAX_STEPS:
@@ -233,6 +236,8 @@ class WalkConfig:
             raise InputError(f"walk.footsteps: {len(self.footsteps)} footsteps; at most "
                              f"{MAX_STEPS}")
         self.push.validate()
+        if self.arm_motion is not None:
+            self.arm_motion.validate()
         if self.push.start_phase is not None and not (
                 0 <= self.push.phase_step < max(self.steps, len(self.footsteps))):
             raise InputError(
@@ -436,6 +441,8 @@ class Scenario:
                     f"dance.waves[{i}].joint = {wave.joint!r}: must be one of the arm "
                     f"joint labels of robot '{robot.name}': "
                     f"{', '.join(robot.arm_joint_labels) or '(none)'}")
+        if self.walk.arm_motion is not None:
+            check_arm_motion_for_robot(self.walk.arm_motion, robot)
         for name in ("control_period", "log_period"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):

@@ -48,14 +48,18 @@ class PlantedLegResolver:
     (RigidTransform), `sole_position(k)` and `sole_rotation(k)`.
     """
 
-    def __init__(self, robot, hand_task_arm: int | None = None):
+    def __init__(self, robot, hand_task_arm: int | None = None,
+                 embed_arm_motion: bool = True):
         """`robot`: Robot handles (drake_walk.robots) on a plant of its own. Its legs
         must be 6-DOF (a square J_i of Eq. 19); its arms may have any number of joints
         (they move in joint space). `hand_task_arm` (an index into robot.arms): that
         arm's hand carries an end-point motion instead (Eq. 19 by the damped pseudo-
-        inverse, a null-space pull for a redundant arm; see `resolve`)."""
+        inverse, a null-space pull for a redundant arm; see `resolve`).
+        `embed_arm_motion` False leaves the joint-space arms' share of cdot out of
+        Eq. (26) (the arms move, the legs do not compensate them)."""
         plant = robot.plant
         self._plant = plant
+        self._embed_arms = bool(embed_arm_motion)
         self._world = plant.world_frame()
         self._body_center = robot.body_center()
         self._leg_names = tuple(leg.name for leg in robot.legs)
@@ -204,7 +208,8 @@ class PlantedLegResolver:
         # cdot_emc = cdot - embedded (Eq. 24): the other leg's and the arms' shares;
         # under it the body center's angular velocity (omega_1 = 0).
         np.subtract(com_velocity, M.dot(other_leg_velocity), out=self._b_com)
-        self._b_com -= J_c[:, self._arm_v].dot(arm_qdot)
+        if self._embed_arms:
+            self._b_com -= J_c[:, self._arm_v].dot(arm_qdot)
         self._b_body[:] = body_angular_velocity
         G_A, damping_1 = damped_inverse(self._A)
         qdot_1 = G_A.dot(self._b)

@@ -6,6 +6,7 @@ import shutil
 import numpy as np
 from pydrake.geometry import StartMeshcat
 from drake_walk.analysis import save_log, true_com, write_report
+from drake_walk.builders.arm_motion import arm_motion_log
 from drake_walk.builders.fall_monitor import fall_monitor
 from drake_walk.builders.steered_walk import commanded_log
 from drake_walk.builders.walk import WalkDiagram, build_walk_diagram
@@ -41,6 +42,7 @@ def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool)
         support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
         resolver_damping=run.signals["resolver_damping"],
         **actuation_log(walk.sim, run),
+        **arm_motion_log(walk.diagram, walk.robot, run),
         footsteps=footstep_array(walk.footsteps),
         touchdown_times=np.array([step.touchdown_time for step in walk.footsteps.steps]),
         planned_duration_s=np.array(walk.duration),

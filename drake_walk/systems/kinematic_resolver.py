@@ -106,7 +106,8 @@ class KinematicResolver(LeafSystem):
                  hand_task_arm: int | None = None, sole_sink: float = 0.0,
                  sole_tilt: bool = False, foot_force_gain: float = 0.0,
                  foot_force_time_constant: float = 0.1,
-                 sole_tilt_reference: str = "anchor", com_height_input: bool = False):
+                 sole_tilt_reference: str = "anchor", com_height_input: bool = False,
+                 embed_arm_motion: bool = True):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
@@ -117,7 +118,8 @@ class KinematicResolver(LeafSystem):
         null-space pull of a redundant arm (the foot gains feed the hand's error
         back). `sole_sink` [m], `sole_tilt`, `foot_force_gain` [m/(N s)] and
         `foot_force_time_constant` [s], `sole_tilt_reference`, `com_height_input`: class
-        docstring."""
+        docstring. `embed_arm_motion` False leaves the arms' joint motions out of the
+        CoM equation (their share of cdot, Eq. 26): the legs do not compensate them."""
         super().__init__()
         if sole_tilt_reference not in SOLE_TILT_REFERENCES:
             raise ValueError(f"sole_tilt_reference = {sole_tilt_reference!r}: one of "
@@ -146,7 +148,8 @@ class KinematicResolver(LeafSystem):
         self._leg_names = tuple(leg.name for leg in robot.legs)
         # The per-tick fast path of body_kinematics + resolve (planted base leg, the
         # other leg's sole velocity, the arms in joint space), and its index views.
-        self._kinematics = PlantedLegResolver(robot, hand_task_arm)
+        self._kinematics = PlantedLegResolver(robot, hand_task_arm,
+                                              embed_arm_motion=embed_arm_motion)
         self._hand_task = hand_task_arm is not None
         self._sole_frames = robot.sole_frames()
         self._body_frame = robot.body_center_frame()
@@ -408,15 +411,20 @@ def _vector_to_pose(vector: np.ndarray) -> RigidTransform:
 
 
 def connect_planned_limb_motions(builder, resolver, foot_planner, support_phase_port,
-                                 arm_positions: np.ndarray) -> None:
+                                 arm_positions: np.ndarray, arm_source=None) -> None:
     """Feeds the resolver the planned embedded motions of a walk: both soles' poses and
     velocities and the body orientation (from `foot_planner`), the support phase, and
-    the arms held at `arm_positions` [rad] (sources named for their ports)."""
+    the arms held at `arm_positions` [rad] (sources named for their ports), or moved
+    by `arm_source` (a system with the ports arm_positions/velocities_desired)."""
     for port in ("left_sole_pose_desired", "left_sole_velocity_desired",
                  "right_sole_pose_desired", "right_sole_velocity_desired",
                  "body_orientation_desired"):
         builder.Connect(foot_planner.GetOutputPort(port), resolver.GetInputPort(port))
     builder.Connect(support_phase_port, resolver.GetInputPort("support_phase"))
+    if arm_source is not None:
+        for port in ("arm_positions_desired", "arm_velocities_desired"):
+            builder.Connect(arm_source.GetOutputPort(port), resolver.GetInputPort(port))
+        return
     for name, value in (("arm_positions_desired", arm_positions),
                         ("arm_velocities_desired", np.zeros(len(arm_positions)))):
         source = builder.AddNamedSystem(name, ConstantVectorSource(value))
