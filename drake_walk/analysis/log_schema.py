@@ -29,6 +29,8 @@ _OPTIONAL = {
     "robot_yaml": ("text", ()),
     "planned_duration_s": ("number", ()),
     "zmp_desired_step_start": ("number", ("N", 2)),
+    # A walk with arm motion (walk.arm_motion).
+    "sole_wrenches": ("number", ("N", 12)),
 }
 _BY_KIND = {
     "walk": {

@@ -16,6 +16,7 @@ import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from pydrake.common.yaml import yaml_load  # noqa: E402
 
+from drake_walk.analysis.arm_metrics import arm_motion_metrics  # noqa: E402
 from drake_walk.analysis.log_schema import check_log  # noqa: E402
 from drake_walk.analysis.plots import (  # noqa: E402
     plot_zmp_com_against_time,
@@ -199,6 +200,7 @@ def compute_metrics(log: dict) -> dict:
         metrics.update(dance_metrics(log))
     else:
         metrics.update(walk_metrics(log, log_robot(log)))
+        metrics.update(arm_motion_metrics(log, log_robot(log)))
     figures = {key: value for key, value in metrics.items()
                if key not in ("scenario", "real_time_factor")}
     metrics["non_finite_figures"] = non_finite_paths(figures)

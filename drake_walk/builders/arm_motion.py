@@ -144,3 +144,82 @@ def arm_motion_log(diagram, robot: Robot, run) -> dict:
                                             for k in source.hand_task_arms]),
                    hand_task_swings=np.array(source.hand_task_swings))
     return log
+
+
+def play_arm_motion(scenario: Scenario, model: Robot, q0: np.ndarray, footsteps,
+                    duration: float) -> dict:
+    """The scenario's arm references played without the robot (the ArmMotionSource
+    fed by the planned soles, every control tick of a walk of `duration` [s]): t (N),
+    positions and velocities (N, arm joints), each task hand's target and reached
+    position in the body center's frame (N, k, 3) and its arm indices."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import LogVectorOutput
+
+    from drake_walk.systems import SwingFootPlanner
+
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem("arm_motion", arm_motion_source(
+        scenario, model, q0, duration))
+    if source.HasInputPort("body_orientation_desired"):
+        planner = builder.AddNamedSystem("swing_foot_planner", SwingFootPlanner(
+            footsteps, scenario.walk.step_height,
+            max(size.length for size in model.sole_sizes),
+            max(size.width for size in model.sole_sizes)))
+        for port in ("left_sole_pose_desired", "left_sole_velocity_desired",
+                     "right_sole_pose_desired", "right_sole_velocity_desired",
+                     "body_orientation_desired"):
+            builder.Connect(planner.GetOutputPort(port), source.GetInputPort(port))
+    period = scenario.control_period
+    loggers = {name: LogVectorOutput(source.GetOutputPort(name), builder, period)
+               for name in ("arm_positions_desired", "arm_velocities_desired",
+                            "hand_positions_desired")}
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    simulator.AdvanceTo(duration)
+    root = simulator.get_context()
+    logs = {name: logger.FindLog(root) for name, logger in loggers.items()}
+    t = logs["arm_positions_desired"].sample_times()
+    positions = logs["arm_positions_desired"].data().T
+    k = source.hand_task_count
+    targets = logs["hand_positions_desired"].data().T.reshape(len(t), k, 3)
+    reached = np.zeros_like(targets)
+    if k:
+        context = model.plant.CreateDefaultContext()
+        q = np.array(q0, dtype=float)
+        body = model.body_center_frame()
+        hands = [model.end_frame(model.arms[a].name) for a in source.hand_task_arms]
+        for i, row in enumerate(positions):
+            q[model.arm_q_indices()] = row
+            model.plant.SetPositions(context, q)
+            for j, frame in enumerate(hands):
+                reached[i, j] = model.plant.CalcRelativeTransform(
+                    context, body, frame).translation()
+    return dict(t=t, positions=positions,
+                velocities=logs["arm_velocities_desired"].data().T,
+                targets=targets, reached=reached, arms=list(source.hand_task_arms),
+                swings=list(source.hand_task_swings))
+
+
+def arm_manipulability(model: Robot, q: np.ndarray) -> dict:
+    """Each arm's manipulability sqrt(det(J J^T)) at q, of its hand's 6-row Jacobian
+    in the body center's frame (0 at a singular posture; m^3/rad^3 units mixed, so
+    comparable between postures of one arm), and its smallest singular value."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    from drake_walk.dance.hand_ik import manipulability
+
+    plant = model.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q)
+    body = model.body_center_frame()
+    figures = {}
+    for arm in model.arms:
+        J = plant.CalcJacobianSpatialVelocity(
+            context, JacobianWrtVariable.kV, model.end_frame(arm.name), np.zeros(3),
+            body, body)[:, arm.v_indices]
+        figures[arm.name] = dict(joints=len(arm.v_indices),
+                                 manipulability=manipulability(J),
+                                 smallest_singular_value=float(
+                                     np.linalg.svd(J, compute_uv=False)[-1]))
+    return figures

@@ -118,6 +118,11 @@ class ArmMotionConfig:
             raise InputError(f"{where}.hands[{world[1]}].frame = 'world': one hand at "
                              f"most holds a world pose (hands[{world[0]}] does); use "
                              f"'body' for the others")
+        if world and not self.compensate:
+            raise InputError(f"{where}.compensate = False with {where}.hands[{world[0]}]"
+                             f".frame = 'world': a world-frame hand is an end-point "
+                             f"motion of the resolver, always embedded; use 'body' or "
+                             f"compensate: true")
         self.swing.validate()
         if self.swing.gain > 0 and self.hands:
             raise InputError(f"{where}.swing.gain = {self.swing.gain!r} with "

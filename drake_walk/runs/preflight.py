@@ -27,6 +27,7 @@ import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.planning.gait_plan import make_gait_plan
+from drake_walk.runs.arm_checks import check_arm_motion
 from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
@@ -154,6 +155,7 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
     footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
+    check_arm_motion(scenario, robot, q0, footsteps, plan.duration)
     if scenario.walk.push.force != 0 and scenario.walk.push.start_time >= plan.duration:
         raise InputError(
             f"walk.push.start_time = {scenario.walk.push.start_time!r}: the walk ends at "

@@ -27,8 +27,8 @@ class BodyHandTask:
 
     `offset` [m] (body frame) is added to the nominal hand position with the
     envelope; with `swing_side` (+1 an arm on the left, -1 on the right) the hand
-    swings fore and aft against the opposite foot instead, and only its position is
-    held (its orientation is left to the null-space pull)."""
+    swings fore and aft against the opposite foot instead, and only its fore-aft
+    position is held (the rest is left to the null-space pull)."""
 
     arm: int  # index into robot.arms
     offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -61,6 +61,7 @@ class ArmMotionSource(LeafSystem):
         - arm_positions_desired         # [rad], arm after arm (robot.arm_q_indices)
         - arm_velocities_desired        # [rad/s], the same joints
         - hand_positions_desired        # [m], each task hand's position, body frame
+                                        # (of a swinging hand, x is what is held)
     """
 
     def __init__(self, robot, initial_q: np.ndarray, control_period: float, timing,
@@ -140,8 +141,11 @@ class ArmMotionSource(LeafSystem):
                 if task.swing_side != 0:
                     (dx,), (dx_rate,) = swing_offsets(*lead, self._swing_gain,
                                                       [task.swing_side])
+                    # Only the fore-aft position is held: the hand rises on its
+                    # arc as a hanging arm swings (held level, the elbow would
+                    # stretch to its singularity).
                     offset, rate, rows = np.array([dx, 0, 0]), np.array(
-                        [dx_rate, 0, 0]), slice(0, 3)
+                        [dx_rate, 0, 0]), slice(0, 1)
                 else:
                     offset = s[0] * np.asarray(task.offset)
                     rate, rows = ds[0] * np.asarray(task.offset), slice(0, 6)

@@ -21,13 +21,16 @@ arms:
     joints: [L_SHOULDER_P, L_SHOULDER_R, L_SHOULDER_Y, L_ELBOW_P, L_ELBOW_Y,
              L_WRIST_R, L_WRIST_Y]
     hand: {body: L_WRIST_Y_S, position: [0.0, 0.0, 0.0]}  # the model's l_wrist frame
-    nominal_positions: [0.0, 0.2, 0.0, -0.5, 0.0, 0.0, 0.0]
+    # The wrist rolled 0.5 rad: at 0 the elbow's and the wrist's yaw axes line up
+    # and the arm is singular (its hand Jacobian's smallest singular value 2e-16;
+    # rolled, 0.035: a hand task can move it).
+    nominal_positions: [0.0, 0.2, 0.0, -0.5, 0.0, -0.5, 0.0]
     mirror_signs: [1, 1, 1, 1, 1, 1, 1]
   - name: right_arm
     joints: [R_SHOULDER_P, R_SHOULDER_R, R_SHOULDER_Y, R_ELBOW_P, R_ELBOW_Y,
              R_WRIST_R, R_WRIST_Y]
     hand: {body: R_WRIST_Y_S, position: [0.0, 0.0, 0.0]}
-    nominal_positions: [0.0, -0.2, 0.0, -0.5, 0.0, 0.0, 0.0]
+    nominal_positions: [0.0, -0.2, 0.0, -0.5, 0.0, 0.5, 0.0]
     mirror_signs: [1, -1, -1, 1, -1, -1, -1]
 held_joints: {WAIST_Y: 0.0, WAIST_P: 0.0, WAIST_R: 0.0, NECK_Y: 0.0, NECK_R: 0.0,
               NECK_P: 0.0, L_UTHUMB: 0.0, L_LTHUMB: 0.0, L_UINDEX: 0.0, L_LINDEX: 0.0,
