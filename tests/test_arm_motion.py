@@ -11,7 +11,7 @@ from hostile import one_line_error, run_main, write
 from numpy.testing import assert_allclose
 
 from drake_walk.analysis.arm_metrics import free_moments, support_intervals, yaw_slips
-from drake_walk.builders.arm_motion import arm_manipulability, play_arm_motion
+from drake_walk.planning.arm_plan import arm_manipulability, play_arm_motion
 from drake_walk.common.errors import InputError
 from drake_walk.config.arm_motion import (
     ArmMotionConfig,
@@ -156,7 +156,7 @@ def test_an_arm_motion_the_robot_cannot_follow_is_one_line_and_writes_nothing(
 def test_an_arm_motion_on_a_robot_without_arms_is_refused():
     armless = dataclasses.replace(load_robot_description("humanoid"), arms=[],
                                   arm_joint_labels=[], dance=[])
-    with pytest.raises(InputError, match=r"walk.arm_motion.swing.gain: robot "
+    with pytest.raises(InputError, match=r"walk.arm_motion.swing: robot "
                                          r"'humanoid' has no arms"):
         check_arm_motion_for_robot(ArmMotionConfig(swing=ArmSwingConfig(gain=0.5)),
                                    armless)

@@ -204,8 +204,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     connect(controller.GetOutputPort("com_velocity_command"),
             resolver.GetInputPort("com_velocity_command"))
     arm_source = add_arm_motion(builder, scenario, model, q0, resolver, foot_planner,
-                                com_planner, commanded.duration if commanded
-                                else plan.duration)
+                                com_planner, footsteps, None if commanded else plan,
+                                commanded.duration if commanded else plan.duration)
     connect_planned_limb_motions(builder, resolver, foot_planner,
                                  zmp_planner.GetOutputPort("support_phase"),
                                  q0[model.arm_q_indices()], arm_source)

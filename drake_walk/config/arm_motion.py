@@ -61,6 +61,14 @@ class ArmSwingConfig:
     the opposite foot's lead over the other foot (0: no swing)."""
 
     gain: float = 0.0  # [m/m]
+    # Choose the gain from the plan before the run: the one whose arms' yaw moment best
+    # cancels the planned free moment of the support sole (drake_walk.planning.
+    # arm_swing_gain); `gain` is then replaced by it (metrics.json's scenario shows it).
+    match_momentum: bool = False
+
+    @property
+    def on(self) -> bool:
+        return self.gain > 0 or self.match_momentum
 
     def validate(self) -> None:
         if not (math.isfinite(self.gain) and 0.0 <= self.gain <= MAX_SWING_GAIN):
@@ -124,7 +132,7 @@ class ArmMotionConfig:
                              f"motion of the resolver, always embedded; use 'body' or "
                              f"compensate: true")
         self.swing.validate()
-        if self.swing.gain > 0 and self.hands:
+        if self.swing.on and self.hands:
             raise InputError(f"{where}.swing.gain = {self.swing.gain!r} with "
                              f"{where}.hands set: a hand either swings or holds a pose; "
                              f"set one of them")
@@ -132,7 +140,7 @@ class ArmMotionConfig:
     @property
     def moves(self) -> bool:
         """Whether any arm moves (or only the contact wrenches are logged)."""
-        return bool(self.waves or self.robot_dance or self.hands or self.swing.gain > 0)
+        return bool(self.waves or self.robot_dance or self.hands or self.swing.on)
 
     def envelope_timing(self, walk_duration: float):
         """(start_time, duration, ramp_time) [s] of the envelope for a walk of
@@ -149,15 +157,20 @@ class _Timing:
     ramp_time: float
 
 
-def check_arm_motion_for_robot(config: ArmMotionConfig, description) -> None:
+def check_arm_motion_for_robot(config: ArmMotionConfig, description,
+                               steered: bool = False) -> None:
     """InputError naming the field that the robot of `description` (a
     RobotDescription) cannot do: an arm it does not have, a joint label it does not
-    have, any motion on a robot without arms."""
+    have, any motion on a robot without arms; a matched swing of a `steered` walk."""
     where = "walk.arm_motion"
     arms = [arm.name for arm in description.arms]
+    if config.swing.match_momentum and steered:
+        raise InputError(f"{where}.swing.match_momentum = True with a steered walk "
+                         f"(walk.commands): the gain is matched to a whole plan, and a "
+                         f"steered walk is planned step by step; give swing.gain")
     if config.moves and not arms:
         field_name = ("waves" if config.waves else "robot_dance" if config.robot_dance
-                      else "hands" if config.hands else "swing.gain")
+                      else "hands" if config.hands else "swing")
         raise InputError(f"{where}.{field_name}: robot '{description.name}' has no arms "
                          f"(its description lists none); leave walk.arm_motion out")
     if config.robot_dance and not description.dance:

@@ -442,7 +442,8 @@ class Scenario:
                     f"joint labels of robot '{robot.name}': "
                     f"{', '.join(robot.arm_joint_labels) or '(none)'}")
         if self.walk.arm_motion is not None:
-            check_arm_motion_for_robot(self.walk.arm_motion, robot)
+            check_arm_motion_for_robot(self.walk.arm_motion, robot,
+                                       steered=bool(self.walk.commands))
         for name in ("control_period", "log_period"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):

@@ -5,7 +5,9 @@ CoM, no angular momentum. The robot's multibody motion of a plan is what the kin
 resolver of the walking diagram makes of it fed open loop: the CoM velocity command is
 the planned CoM velocity plus closed-loop kinematics on the model's CoM error (the
 walking controller with k_p = 0), with the planned swing soles, body heading and arms;
-q(t), v(t) of the kinematic model, no contact simulation. Its whole-body ZMP
+q(t), v(t) of the kinematic model, no contact simulation. With walk.arm_motion the
+arms move as the walk will move them (drake_walk.planning.arm_plan), so the plan's
+whole-body ZMP includes their momentum. Its whole-body ZMP
 (`drake_walk.kinematics.multibody_zmp`) minus the plan's desired ZMP is the multibody
 error, which `drake_walk.gait.zmp_compensation` removes from the CoM plan.
 """
@@ -17,6 +19,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from drake_walk.planning.arm_plan import planned_arm_references
 from drake_walk.planning.resolved_plan import resolve_plan
 from drake_walk.gait import FootstepPlan, Side, ZmpComPlan, natural_frequency
 from drake_walk.gait.zmp_compensation import CompensationResult, compensate_multibody_zmp
@@ -60,7 +63,7 @@ def phase_boundaries(footsteps: FootstepPlan) -> np.ndarray:
 
 def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
                    model: Robot | None = None, com_gain: float = COM_GAIN,
-                   simulator: bool = False) -> PlannedMotion:
+                   simulator: bool = False, arm_references=None) -> PlannedMotion:
     """The multibody motion of `plan` (a ZmpComPlan or a compensated one): the kinematic
     resolver fed the plan (module docstring), on a kinematic model of the scenario's
     robot.
@@ -70,7 +73,9 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
     configuration integrated to t_k. By default the ticks run in a plain loop
     (`drake_walk.planning.resolved_plan.resolve_plan`, the same q(t) to round-off, a
     fraction of the cost); with `simulator` they run in the diagram of Drake systems
-    the walk uses (the reference the loop is tested against).
+    the walk uses (the reference the loop is tested against; its arms are held).
+    `arm_references`: the arms' (positions, velocities) at the ticks
+    (drake_walk.planning.arm_plan.planned_arm_references), or None (held).
     """
     gait = scenario.gait
     if model is None:
@@ -82,7 +87,8 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
     else:
         t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
                                  gait.com_height, scenario.walk.step_height,
-                                 scenario.resolver, com_gain)
+                                 scenario.resolver, com_gain,
+                                 arm_references=arm_references)
     v, momentum = momentum_of_positions(model.plant, t, q, phase_boundaries(footsteps),
                                         com=com)
     return PlannedMotion(t=t, q=q, v=v, momentum=momentum)
@@ -129,13 +135,13 @@ def _simulated_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComP
 
 def multibody_zmp_of_plan(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan,
                           model: Robot | None = None, com_gain: float = COM_GAIN,
-                          simulator: bool = False):
+                          simulator: bool = False, arm_references=None):
     """(t, multibody ZMP (N, 2) [m], the motion) of a plan: `planned_motion`, then the
     momentum ZMP of its samples (rates not differenced across phase boundaries)."""
     if model is None:
         _, model = make_robot_plant(scenario.robot_description())
     motion = planned_motion(scenario, footsteps, plan, model=model, com_gain=com_gain,
-                            simulator=simulator)
+                            simulator=simulator, arm_references=arm_references)
     zmp = zmp_from_momentum(motion.momentum, breaks=phase_boundaries(footsteps))
     return motion.t, zmp, motion
 
@@ -150,10 +156,17 @@ def compensated_plan(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPl
     if model is None:
         _, model = make_robot_plant(scenario.robot_description())
     passes = scenario.planner.compensation_passes if max_passes is None else max_passes
+    # The arms' motion (walk.arm_motion) is the same for every candidate: played once.
+    gait = scenario.gait
+    dt = scenario.control_period
+    arm_references = planned_arm_references(
+        scenario, model, nominal_posture(model, gait.com_height, gait.half_step_width),
+        footsteps, np.arange(int(np.floor(plan.duration / dt + 1e-9)) + 1) * dt)
 
     def error(candidate):
         t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, candidate, model=model,
-                                          simulator=simulator)
+                                          simulator=simulator,
+                                          arm_references=arm_references)
         return t, zmp - candidate.zmp(t)
 
     return compensate_multibody_zmp(plan, error, max_passes=passes)

@@ -37,14 +37,17 @@ from drake_walk.robots import Robot
 
 def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
                  plan: ZmpComPlan, control_period: float, com_height: float,
-                 step_height: float, gains: ResolverGains, com_gain: float):
+                 step_height: float, gains: ResolverGains, com_gain: float,
+                 arm_references=None):
     """(t (N,), q (N, nq), com (N, 3)) of the resolver fed `plan` open loop from q0.
 
     Sample k is the configuration before the update at t_k = k * control_period (what
     planned_motion's logger reads), for t_k up to plan.duration; com is its CoM.
     The CoM velocity command is cdot^d + com_gain (c^d - c) (Eq. 31 with k_p = 0),
     c the model's CoM; the soles and the body heading follow `footsteps` (swing arcs
-    of `step_height`), the arms are held at q0.
+    of `step_height`), the arms are held at q0 or, with `arm_references` (positions,
+    velocities), each (N, arm joints) at the ticks' times, follow them as the
+    resolver's arm ports would feed them.
     """
     plant = model.plant
     context = plant.CreateDefaultContext()
@@ -114,7 +117,10 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
                        sole_position[other][k], sole_rotation[other][k],
                        kin.sole_position(other), kin.sole_rotation(other), k_foot,
                        k_foot_rotation)
-        arm_qdot = k_arm * (arm_hold - q[arm_q])
+        if arm_references is None:
+            arm_qdot = k_arm * (arm_hold - q[arm_q])
+        else:
+            arm_qdot = arm_references[1][k] + k_arm * (arm_references[0][k] - q[arm_q])
         v = kin.resolve(leg_names[base], com_velocity, body_angular_velocity,
                         swing_velocity, arm_qdot)
         q[limb_q] += dt * v[limb_v]  # the limb joints, forward Euler

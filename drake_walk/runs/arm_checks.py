@@ -12,7 +12,8 @@ import copy
 
 import numpy as np
 
-from drake_walk.builders.arm_motion import play_arm_motion
+from drake_walk.planning.arm_plan import play_arm_motion
+from drake_walk.planning.arm_swing_gain import resolve_swing_gain
 from drake_walk.common.errors import InputError
 from drake_walk.config.arm_motion import HandPoseTask
 from drake_walk.config.scenario import Scenario
@@ -25,8 +26,9 @@ def _field_for_joint(config, arm_name: str, arms: list[str], label: str) -> str:
     for i, hand in enumerate(config.hands):
         if hand.arm == arm_name:
             return f"walk.arm_motion.hands[{i}]"
-    if config.swing.gain > 0:
-        return f"walk.arm_motion.swing.gain = {config.swing.gain!r}"
+    if config.swing.on:
+        return (f"walk.arm_motion.swing.gain = {config.swing.gain:.4g}"
+                + (" (matched to the plan)" if config.swing.match_momentum else ""))
     for i, wave in enumerate(config.waves):
         if wave.joint == label:
             return f"walk.arm_motion.waves[{i}]"
@@ -34,12 +36,15 @@ def _field_for_joint(config, arm_name: str, arms: list[str], label: str) -> str:
 
 
 def check_arm_motion(scenario: Scenario, robot, q0: np.ndarray, footsteps,
-                     duration: float) -> None:
+                     plan) -> None:
     """InputError (one line naming the field) for an arm motion the robot cannot
-    follow: a joint beyond its limits or its speed limit, a hand target out of reach."""
+    follow: a joint beyond its limits or its speed limit, a hand target out of reach.
+    A swing matched to the plan gets its gain first (written into the scenario)."""
     config = scenario.walk.arm_motion
     if config is None or not config.moves:
         return
+    resolve_swing_gain(scenario, robot, q0, footsteps, plan)
+    duration = plan.duration
     reach = copy.deepcopy(scenario)
     reach.walk.arm_motion.hands = [
         HandPoseTask(arm=h.arm, frame="body", offset=list(h.offset))

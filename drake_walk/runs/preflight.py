@@ -155,7 +155,7 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
     footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
-    check_arm_motion(scenario, robot, q0, footsteps, plan.duration)
+    check_arm_motion(scenario, robot, q0, footsteps, plan)
     if scenario.walk.push.force != 0 and scenario.walk.push.start_time >= plan.duration:
         raise InputError(
             f"walk.push.start_time = {scenario.walk.push.start_time!r}: the walk ends at "
