@@ -2,6 +2,7 @@
 wrench, the arms' differential inverse kinematics, the source system, refusals before
 the run, and a short walk that waves."""
 
+import copy
 import dataclasses
 import json
 
@@ -21,7 +22,10 @@ from drake_walk.config.arm_motion import (
 from drake_walk.config.scenario import load_scenario
 from drake_walk.dance.arm_swing import foot_lead, swing_offsets
 from drake_walk.dance.hand_ik import arm_rates, manipulability, pose_error
+from drake_walk.planning.arm_plan import planned_arm_references
+from drake_walk.planning.arm_swing_gain import matched_swing_gain, resolve_swing_gain
 from drake_walk.planning.gait_plan import make_gait_plan
+from drake_walk.planning.multibody_plan import multibody_zmp_of_plan
 from drake_walk.robots import load_robot_description, make_robot_plant, nominal_posture
 from drake_walk.systems.sole_wrenches import wrench_about_cop
 
@@ -184,3 +188,44 @@ def test_a_short_walk_that_waves_keeps_its_feet_and_reports_the_free_moment(
     assert np.abs(arms - log["arm_positions_desired"]).max() < 0.05
     assert 0 < metrics["support_free_moment_peak_nm"] < 50
     assert max(metrics["zmp_rms_error_m"]) < 0.03
+
+
+# ----- the plan: the arms' momentum and the matched swing ------------------------------
+
+
+def _short_plan(name: str, steps: int, robot: str = "humanoid"):
+    scenario = load_scenario(f"{SCENARIOS}/{name}.yaml", robot)
+    scenario.walk.steps = steps
+    _, model = make_robot_plant(scenario.robot_description())
+    q0 = nominal_posture(model, scenario.gait.com_height, scenario.gait.half_step_width)
+    footsteps, plan = make_gait_plan(scenario)
+    return scenario, model, q0, footsteps, plan
+
+
+def test_the_plans_multibody_zmp_moves_the_arms_as_the_walk_will():
+    scenario, model, q0, footsteps, plan = _short_plan("walk_and_wave", 1)
+    dt = scenario.control_period
+    t = np.arange(int(np.floor(plan.duration / dt + 1e-9)) + 1) * dt
+    references = planned_arm_references(scenario, model, q0, footsteps, t)
+    still = copy.deepcopy(scenario)
+    still.walk.arm_motion = ArmMotionConfig()
+    assert planned_arm_references(still, model, q0, footsteps, t) is None
+    _, held, _ = multibody_zmp_of_plan(scenario, footsteps, plan, model=model)
+    _, waving, motion = multibody_zmp_of_plan(scenario, footsteps, plan, model=model,
+                                              arm_references=references)
+    arms = motion.q[:, model.arm_q_indices()]
+    assert_allclose(arms, references[0], atol=0.02)  # the model's arms follow them
+    # The dance's shoulders (1 rad at 2 s periods) move the multibody ZMP by
+    # millimetres: the momentum the compensated plan now allows for.
+    assert 0.002 < np.nanmax(np.abs(waving - held)) < 0.05
+
+
+def test_the_matched_swing_gain_cancels_most_of_the_planned_free_moment():
+    # Two steps: the first (a start step, from the feet side by side) swings a leg
+    # half as far, and its yaw moment is mostly the body's.
+    scenario, model, q0, footsteps, plan = _short_plan("arm_swing", 2)
+    matched = matched_swing_gain(scenario, model, q0, footsteps, plan)
+    assert 0.5 < matched["gain"] < 1.2  # 0.87 (0.84 over 10 steps)
+    assert matched["planned_peak_swing_nm"] < 0.75 * matched["planned_peak_held_nm"]
+    resolve_swing_gain(scenario, model, q0, footsteps, plan)
+    assert scenario.walk.arm_motion.swing.gain == pytest.approx(matched["gain"])

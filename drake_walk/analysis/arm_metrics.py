@@ -117,3 +117,21 @@ def arm_motion_metrics(log: dict, robot_description) -> dict:
                           angles[:, k] ** 2)))})}
             for k, (arm, swing) in enumerate(zip(arms, swings))}
     return metrics
+
+
+def plot_free_moment(path, logs: dict) -> None:
+    """The support sole's free moment against time, one line per log (label -> a walk
+    log with arm motion), e.g. with and without arm swing."""
+    from drake_walk.analysis.plots import plt, save_figure
+
+    fig, ax = plt.subplots(figsize=(9, 3.2))
+    for label, log in logs.items():
+        moment = free_moments(log["sole_wrenches"], log["support"])
+        peak = np.nanmax(np.abs(moment))
+        ax.plot(log["t"], moment, linewidth=1, label=f"{label} (peak {peak:.2f} N m)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("free moment [N m]")
+    ax.set_title("Support sole's free moment about z (single support)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right")
+    save_figure(fig, path)

@@ -37,13 +37,13 @@ class HandPoseTask:
     with the arm motion's envelope."""
 
     arm: str = ""  # an arm (a limb name of the robot description)
-    frame: str = "body"  # "body": relative to the body center; "world": see module
-    offset: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # [m], x y z
+    # "body": held relative to the body center (carrying); "world": its nominal world
+    # orientation kept, riding the planned CoM (one hand at most).
+    frame: str = "body"
+    # [m], x y z in that frame, from the nominal hand position (eased in and out).
+    offset: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
 
     def validate(self, where: str) -> None:
-        if not self.arm:
-            raise InputError(f"{where}.arm is missing: name the arm whose hand holds "
-                             f"the pose")
         if self.frame not in HAND_FRAMES:
             raise InputError(f"{where}.frame = {self.frame!r}: must be one of "
                              f"{', '.join(HAND_FRAMES)}")
@@ -53,6 +53,9 @@ class HandPoseTask:
         if math.sqrt(sum(x * x for x in self.offset)) > MAX_HAND_OFFSET:
             raise InputError(f"{where}.offset = {self.offset!r}: must be within "
                              f"{MAX_HAND_OFFSET:g} m of the nominal hand position")
+        if not self.arm:
+            raise InputError(f"{where}.arm is missing: name the arm whose hand holds "
+                             f"the pose")
 
 
 @dataclass
@@ -60,7 +63,8 @@ class ArmSwingConfig:
     """Counter-phase arm swing: each hand leads (along the body's x) by `gain` times
     the opposite foot's lead over the other foot (0: no swing)."""
 
-    gain: float = 0.0  # [m/m]
+    # [m/m], the hand's fore-aft lead per metre of the opposite foot's lead.
+    gain: float = 0.0
     # Choose the gain from the plan before the run: the one whose arms' yaw moment best
     # cancels the planned free moment of the support sole (drake_walk.planning.
     # arm_swing_gain); `gain` is then replaced by it (metrics.json's scenario shows it).
@@ -85,13 +89,15 @@ class ArmMotionConfig:
     # The envelope of waves and hand offsets: eased in over ramp_time from start_time,
     # out over ramp_time before start_time + duration (null: until the walk's end).
     start_time: float = 1.0  # [s]
-    duration: typing.Optional[float] = None  # [s]
-    ramp_time: float = 1.0  # [s]
+    duration: typing.Optional[float] = None  # [s], null: until the walk ends
+    ramp_time: float = 1.0  # [s], each ramp
     # Per-joint waves (the dance's kind: joint labels of the robot description).
     waves: list[ArmJointWave] = field(default_factory=list)
     # Play the robot description's own dance (its `dance` waves) while walking.
     robot_dance: bool = False
+    # Hand pose tasks, one per arm at most (an arm with one takes no wave).
     hands: list[HandPoseTask] = field(default_factory=list)
+    # Counter-phase arm swing (both arms; not with `hands`).
     swing: ArmSwingConfig = field(default_factory=ArmSwingConfig)
     # False: the resolver leaves the arms' CoM motion out (the legs do not compensate).
     compensate: bool = True
