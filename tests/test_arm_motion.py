@@ -68,6 +68,8 @@ def test_the_support_soles_moment_and_turn_are_read_per_single_support():
     moment = free_moments(wrenches, support)
     assert np.isnan(moment[[0, 3, 7]]).all()
     assert_allclose(moment[[1, 2, 4, 5, 6]], [1, 2, -4, -5, -6])
+    wrenches[6, 5] = 50.0  # the left foot touches down early: no longer alone
+    assert np.isnan(free_moments(wrenches, support)[6])
     assert support_intervals(support) == [(1, 3, 0), (4, 7, 1)]
     yaws = np.zeros((8, 2))
     yaws[:, 0] = [0, 0.01, 0.03, 0.5, 0.5, 0.5, 0.5, 0.5]  # the left turns 0.02 alone

@@ -4,7 +4,9 @@ yaw slip, and how closely each hand held its pose in the body center's frame.
 - The free moment is the z component of the support sole's contact moment about its
   center of pressure (the log's sole_wrenches, drake_walk.systems.SoleWrenches): the
   yaw torque the ground gives so that the sole does not turn. A swing leg's angular
-  momentum about the vertical needs it; counter-phase arm swing lowers it.
+  momentum about the vertical needs it; counter-phase arm swing lowers it. It is
+  taken where the support sole carries the robot alone (a swing foot that touches
+  down early shares it, with an impact).
 - The yaw slip is how far the support sole turns while it supports alone (its yaw from
   the true state, largest minus smallest over each single support).
 - A hand's error is its position in the body center's frame (from the true state)
@@ -15,20 +17,25 @@ yaw slip, and how closely each hand held its pose in the body center's frame.
 import numpy as np
 
 from drake_walk.robots import make_robot_plant
+from drake_walk.systems.zmp_estimator import MIN_NORMAL_FORCE
 
 # support_phase values: 1 the left sole supports alone, 2 the right.
 _SINGLE_SUPPORTS = ((1, 0), (2, 1))
 
 
-def free_moments(sole_wrenches: np.ndarray, support: np.ndarray) -> np.ndarray:
-    """The support sole's free moment [N m] at each sample (N), NaN in double support:
-    the z torque about its center of pressure, of the left sole (wrench columns 0-5)
-    when support is 1, of the right (6-11) when 2."""
+def free_moments(sole_wrenches: np.ndarray, support: np.ndarray,
+                 min_normal_force: float = MIN_NORMAL_FORCE) -> np.ndarray:
+    """The support sole's free moment [N m] at each sample (N) where it carries the
+    robot alone: the z torque about its center of pressure, of the left sole (wrench
+    columns 0-5) when support is 1, of the right (6-11) when 2; NaN in double support
+    and wherever the other sole touches with `min_normal_force` [N] or more (a swing
+    foot landing early shares the yaw moment, and its impact is no leg's swing)."""
     phase = np.round(np.asarray(support, dtype=float).reshape(-1))
     wrenches = np.asarray(sole_wrenches, dtype=float)
     moment = np.full(len(phase), np.nan)
     for value, sole in _SINGLE_SUPPORTS:
-        rows = phase == value
+        other = 1 - sole
+        rows = (phase == value) & (wrenches[:, 6 * other + 5] < min_normal_force)
         moment[rows] = wrenches[rows, 6 * sole + 2]
     return moment
 
