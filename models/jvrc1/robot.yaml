@@ -52,8 +52,8 @@ arm_joint_labels: [shoulder_pitch, shoulder_roll, shoulder_yaw, elbow, elbow_yaw
                    wrist_roll, wrist_yaw]
 # Half the arm motion of the other robots' dances: to hold the CoM under arms that
 # rise to 1 rad, JVRC-1's legs lowered its body center 10.2 cm (knees 0.93 to 1.46
-# rad, the knee servos at 47 % of their effort limit); with half it is 4.4 cm (33 %)
-# and the CoM moves 0.47 mm (drake-walk dance --robot jvrc1 --no-replay).
+# rad, the knee servos at 47 % of their effort limit); with half it is 4.3 cm (33 %)
+# and the CoM moves 0.45 mm (drake-walk dance --robot jvrc1 --no-replay).
 dance:
   - {joint: shoulder_pitch, offset: -0.25, amplitude: 0.25, period: 2.0,
      phase: -1.5707963267948966}
