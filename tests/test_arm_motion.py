@@ -11,6 +11,7 @@ import pytest
 from hostile import one_line_error, run_main, write
 from numpy.testing import assert_allclose
 
+from drake_walk import cli
 from drake_walk.analysis.arm_metrics import free_moments, support_intervals, yaw_slips
 from drake_walk.planning.arm_plan import arm_manipulability, play_arm_motion
 from drake_walk.common.errors import InputError
@@ -231,3 +232,29 @@ def test_the_matched_swing_gain_cancels_most_of_the_planned_free_moment():
     assert matched["planned_peak_swing_nm"] < 0.75 * matched["planned_peak_held_nm"]
     resolve_swing_gain(scenario, model, q0, footsteps, plan)
     assert scenario.walk.arm_motion.swing.gain == pytest.approx(matched["gain"])
+
+
+@pytest.mark.slow
+def test_arms_still_with_their_wrenches_logged_is_the_walk_without_arm_motion(tmp_path):
+    figures = []
+    for name, extra in (("plain", []), ("still", ["--scenario",
+                                                  f"{SCENARIOS}/arms_still.yaml"])):
+        out = tmp_path / name
+        code = cli.main(["walk", "--robot", "humanoid", "--steps", "2", *extra,
+                         "--no-replay", "--out", str(out)])
+        assert code == 0
+        metrics = json.loads((out / "metrics.json").read_text())
+        figures.append((metrics["zmp_rms_error_m"], metrics["com_rms_error_m"]))
+    assert figures[0] == figures[1]  # the same walk, to the last digit
+
+
+@pytest.mark.slow
+def test_a_world_frame_hand_keeps_its_pose_while_walking(tmp_path):
+    out = tmp_path / "out"
+    code = cli.main(["walk", "--robot", "talos", "--scenario",
+                     f"{SCENARIOS}/world_hand.yaml", "--steps", "2", "--no-replay",
+                     "--out", str(out)])
+    assert code == 0
+    task = json.loads((out / "metrics.json").read_text())["world_hand_task"]
+    assert task["arm"] == "left_arm"
+    assert task["position_rms_error_m"] < 0.004 and task["orientation_rms_error_rad"] < 0.01

@@ -93,6 +93,9 @@ def arm_motion_metrics(log: dict, robot_description) -> dict:
     finite = moment[np.isfinite(moment)]
     arms = [str(a) for a in log.get("hand_task_arms", [])]
     swings = list(log.get("hand_task_swings", [False] * len(arms)))
+    if (len(swings) != len(arms) or "hand_positions_desired" not in log
+            or log["hand_positions_desired"].shape[1] != 3 * len(arms)):
+        arms, swings = [], []  # no hand targets to judge (or a log that disagrees)
     yaws, positions, rotations = _sole_yaws_and_hands(log, robot_description, arms)
     slips = yaw_slips(yaws, log["support"])
     metrics = {
@@ -123,7 +126,33 @@ def arm_motion_metrics(log: dict, robot_description) -> dict:
                       "orientation_rms_error_rad": float(np.sqrt(np.mean(
                           angles[:, k] ** 2)))})}
             for k, (arm, swing) in enumerate(zip(arms, swings))}
+    if "world_hand_position_desired" in log:
+        metrics["world_hand_task"] = world_hand_metrics(log, robot_description)
     return metrics
+
+
+def world_hand_metrics(log: dict, robot_description) -> dict:
+    """The world-frame hand's position error against its target, and its orientation
+    error against its pose at the start (the nominal one it keeps), from the true
+    state."""
+    _, robot = make_robot_plant(robot_description)
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    arm = str(log["world_hand_arm"])
+    frame = robot.end_frame(arm)
+    positions, angles, start = [], [], None
+    for row in log["q"]:
+        plant.SetPositions(context, row)
+        X = frame.CalcPoseInWorld(context)
+        start = X.rotation() if start is None else start
+        positions.append(X.translation())
+        relative = start.inverse().multiply(X.rotation()).matrix()
+        angles.append(np.arccos(np.clip((np.trace(relative) - 1) / 2, -1.0, 1.0)))
+    errors = np.linalg.norm(np.array(positions) - log["world_hand_position_desired"],
+                            axis=1)
+    return {"arm": arm, "position_rms_error_m": float(np.sqrt(np.mean(errors**2))),
+            "position_max_error_m": float(errors.max()),
+            "orientation_rms_error_rad": float(np.sqrt(np.mean(np.square(angles))))}
 
 
 def plot_free_moment(path, logs: dict) -> None:

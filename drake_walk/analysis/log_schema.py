@@ -31,6 +31,8 @@ _OPTIONAL = {
     "zmp_desired_step_start": ("number", ("N", 2)),
     # A walk with arm motion (walk.arm_motion).
     "sole_wrenches": ("number", ("N", 12)),
+    "hand_positions_desired": ("number", ("N", "3 per hand task")),
+    "world_hand_position_desired": ("number", ("N", 3)),
 }
 _BY_KIND = {
     "walk": {

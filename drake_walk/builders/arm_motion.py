@@ -66,13 +66,14 @@ def add_arm_motion(builder, scenario: Scenario, model: Robot, q0: np.ndarray,
             builder.Connect(com_planner.GetOutputPort(port), world.GetInputPort(port))
         for port in ("hand_pose_desired", "hand_velocity_desired"):
             builder.Connect(world.GetOutputPort(port), resolver.GetInputPort(port))
+        source.world_hand = (k, world)  # its arm and source, for the log
     return source
 
 
 def arm_motion_log_ports(builder, sim, source) -> dict:
     """The extra signals a walk with an arm motion `source` (add_arm_motion's; None:
     none) logs: the soles' contact wrenches about their centers of pressure, the arms'
-    references and the body-frame hand targets."""
+    references, the body-frame hand targets and the world-frame hand's."""
     if source is None:
         return {}
     wrenches = builder.AddNamedSystem("sole_wrenches", SoleWrenches(
@@ -83,6 +84,9 @@ def arm_motion_log_ports(builder, sim, source) -> dict:
              "arm_positions_desired": source.GetOutputPort("arm_positions_desired")}
     if source.hand_task_count:
         ports["hand_positions_desired"] = source.GetOutputPort("hand_positions_desired")
+    if getattr(source, "world_hand", None) is not None:
+        ports["world_hand_position_desired"] = source.world_hand[1].GetOutputPort(
+            "hand_position_desired")
     return ports
 
 
@@ -102,6 +106,9 @@ def arm_motion_log(diagram, robot: Robot, run) -> dict:
                    hand_task_arms=np.array([robot.arms[k].name
                                             for k in source.hand_task_arms]),
                    hand_task_swings=np.array(source.hand_task_swings))
+    if "world_hand_position_desired" in run.signals:
+        log.update(world_hand_position_desired=run.signals["world_hand_position_desired"],
+                   world_hand_arm=np.array(robot.arms[source.world_hand[0]].name))
     return log
 
 

@@ -184,6 +184,7 @@ class WorldHandSource(LeafSystem):
         output_ports:
         - hand_pose_desired       # RigidTransform, in world
         - hand_velocity_desired   # [rad/s, m/s], (omega; v) in world
+        - hand_position_desired   # [m], the pose's position (for the log)
     """
 
     def __init__(self, nominal_pose: RigidTransform, initial_com: np.ndarray,
@@ -199,17 +200,22 @@ class WorldHandSource(LeafSystem):
             "hand_pose_desired", lambda: AbstractValue.Make(RigidTransform()),
             self._calc_pose)
         self.DeclareVectorOutputPort("hand_velocity_desired", 6, self._calc_velocity)
+        self.DeclareVectorOutputPort(
+            "hand_position_desired", 3,
+            lambda context, output: output.SetFromVector(self._position(context)))
 
     def _envelope(self, context):
         s, ds = envelope(np.array([context.get_time() - self._timing.start_time]),
                          self._timing.duration, self._timing.ramp_time)
         return s[0], ds[0]
 
-    def _calc_pose(self, context, output):
+    def _position(self, context) -> np.ndarray:
         s, _ = self._envelope(context)
-        position = (self._nominal.translation() + self._com_port.Eval(context)
-                    - self._initial_com + s * self._offset)
-        output.set_value(RigidTransform(self._nominal.rotation(), position))
+        return (self._nominal.translation() + self._com_port.Eval(context)
+                - self._initial_com + s * self._offset)
+
+    def _calc_pose(self, context, output):
+        output.set_value(RigidTransform(self._nominal.rotation(), self._position(context)))
 
     def _calc_velocity(self, context, output):
         _, ds = self._envelope(context)
