@@ -15,6 +15,7 @@ from drake_walk import cli
 from drake_walk.analysis.arm_metrics import free_moments, support_intervals, yaw_slips
 from drake_walk.planning.arm_plan import arm_manipulability, play_arm_motion
 from drake_walk.common.errors import InputError
+from drake_walk.common.paths import scenarios_dir
 from drake_walk.config.arm_motion import (
     ArmMotionConfig,
     ArmSwingConfig,
@@ -30,7 +31,7 @@ from drake_walk.planning.multibody_plan import multibody_zmp_of_plan
 from drake_walk.robots import load_robot_description, make_robot_plant, nominal_posture
 from drake_walk.systems.sole_wrenches import wrench_about_cop
 
-SCENARIOS = "drake_walk/config/scenarios"
+SCENARIOS = scenarios_dir()
 
 
 # ----- pure math ----------------------------------------------------------------------
