@@ -6,6 +6,8 @@
 - `walk_metrics`: a walk's figures (ZMP and CoM errors, support polygon, footsteps
   landed, falls) and its plots.
 - `plots`: figures like the paper's (Fig. 3, 7) and top views.
+- `arm_metrics`: a walk with arm motion's figures (the support sole's free moment and
+  yaw slip, the hands' errors) and the free-moment plot.
 """
 
 from drake_walk.analysis.plots import plot_top_view, plot_zmp_com_against_time

@@ -84,7 +84,7 @@ def arm_motion_log_ports(builder, sim, source) -> dict:
              "arm_positions_desired": source.GetOutputPort("arm_positions_desired")}
     if source.hand_task_count:
         ports["hand_positions_desired"] = source.GetOutputPort("hand_positions_desired")
-    if getattr(source, "world_hand", None) is not None:
+    if source.world_hand is not None:
         ports["world_hand_position_desired"] = source.world_hand[1].GetOutputPort(
             "hand_position_desired")
     return ports

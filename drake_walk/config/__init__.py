@@ -8,6 +8,8 @@ files beside them (`scenarios/`, `campaigns/`).
 - `perturbations`: the simulated world's departures from the nominal one
   (`ModelErrorConfig`, `SensorConfig`, `GroundConfig`).
 - `dance`: `DanceConfig`, the dance section.
+- `arm_motion`: `ArmMotionConfig` (walk.arm_motion: waves, hand tasks, arm swing
+  while walking) with `HandPoseTask` and `ArmSwingConfig`.
 - `drake_checks`: Drake's own configs (`MultibodyPlantConfig`, `SimulatorConfig`)
   checked before Drake sees them.
 - `limits`: bounds shared by the command line and the scenario (`MAX_STEPS`).
@@ -19,6 +21,7 @@ scenario holds. The checked YAML reader they all go through is
 `drake_walk.common.yaml_files`, below every layer (robot descriptions use it too).
 """
 
+from drake_walk.config.arm_motion import ArmMotionConfig, ArmSwingConfig, HandPoseTask
 from drake_walk.config.dance import DanceConfig
 from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.config.scenario import (
@@ -35,7 +38,7 @@ from drake_walk.config.scenario import (
 )
 
 __all__ = [
-    "DanceConfig", "GroundConfig", "ModelErrorConfig", "SensorConfig",
+    "ArmMotionConfig", "ArmSwingConfig", "HandPoseTask", "DanceConfig", "GroundConfig", "ModelErrorConfig", "SensorConfig",
     "ControllerConfig", "FootstepRow", "PlannerConfig", "PushConfig", "RobotConfig",
     "Scenario", "WalkCommand", "WalkConfig", "default_scenario", "load_scenario",
 ]

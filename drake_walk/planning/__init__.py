@@ -8,6 +8,9 @@ whole robot's multibody ZMP.
   (`multibody_zmp_of_plan`, `compensated_plan`).
 - `resolved_plan`: `resolve_plan`, the resolver's ticks over a plan in a plain loop
   (the same q(t) as the Simulator's to round-off, at a fraction of the cost).
+- `arm_plan`: a walk's arm motion as a plan (its ArmMotionSource, its references
+  played before the run, the arms' manipulability); `arm_swing_gain`: the swing gain
+  that cancels the plan's support-sole free moment.
 """
 
 from drake_walk.planning.gait_plan import make_footstep_plan, make_gait_plan

@@ -25,7 +25,8 @@ desired-ZMP filter as a LinearSystem), `FastZmpEstimator`.
 
 Sources and helpers of the runs:
 - `ArmDanceSource` (the dance's arm references), `HandPoseSource` (a dance's hand
-  pose task), `ComRegulator` (the dance's CoM
+  pose task), `ArmMotionSource` and `WorldHandSource` (a walk's arm motion),
+  `SoleWrenches` (the soles' contact wrenches about their centers of pressure), `ComRegulator` (the dance's CoM
   feedback), `FixedLegsCommand` (the dance without compensation), `BodyPush`.
 - `SimplifiedBipedPlant`: the rolling-sphere plant of Sec. V (Eq. 30).
 
@@ -33,6 +34,7 @@ Each system's docstring lists its ports, their units and the paper's equations.
 """
 
 from drake_walk.systems.arm_dance_source import ArmDanceSource
+from drake_walk.systems.arm_motion_source import ArmMotionSource, WorldHandSource
 from drake_walk.systems.body_push import BodyPush
 from drake_walk.systems.com_estimator import ComEstimator
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
@@ -49,6 +51,7 @@ from drake_walk.systems.kinematic_resolver import (
 from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
+from drake_walk.systems.sole_wrenches import SoleWrenches
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner
 from drake_walk.systems.walk_blocks import WalkBlocks
 from drake_walk.systems.walking_controller import WalkingController
@@ -66,4 +69,5 @@ __all__ = [
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
     "ZmpFilter", "CommandedFootstepPlanner", "MeshcatWalkCommand", "ScriptedWalkCommand",
     "WalkBlocks",
+    "ArmMotionSource", "WorldHandSource", "SoleWrenches",
 ]

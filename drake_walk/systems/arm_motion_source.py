@@ -95,6 +95,8 @@ class ArmMotionSource(LeafSystem):
         # Each hand_positions_desired entry's arm (index into robot.arms) and kind.
         self.hand_task_arms = [task.arm for task in hand_tasks]
         self.hand_task_swings = [task.swing_side != 0 for task in hand_tasks]
+        # (arm index, its WorldHandSource) when the builder adds a world-frame hand.
+        self.world_hand = None
         self._positions_index = self.DeclareDiscreteState(self._nominal.copy())
         self._velocities_index = self.DeclareDiscreteState(len(self._nominal))
         self._hands_index = self.DeclareDiscreteState(
