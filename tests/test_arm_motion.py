@@ -8,7 +8,9 @@ import json
 
 import numpy as np
 import pytest
-from hostile import one_line_error, run_main, write
+from hostile import FAST, HOSTILE, one_line_error, run_main, write
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
 from drake_walk import cli
@@ -29,6 +31,7 @@ from drake_walk.planning.arm_swing_gain import matched_swing_gain, resolve_swing
 from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.planning.multibody_plan import multibody_zmp_of_plan
 from drake_walk.robots import load_robot_description, make_robot_plant, nominal_posture
+from drake_walk.runs.preflight import check_runnable
 from drake_walk.systems.sole_wrenches import wrench_about_cop
 
 SCENARIOS = scenarios_dir()
@@ -259,3 +262,24 @@ def test_a_world_frame_hand_keeps_its_pose_while_walking(tmp_path):
     task = json.loads((out / "metrics.json").read_text())["world_hand_task"]
     assert task["arm"] == "left_arm"
     assert task["position_rms_error_m"] < 0.004 and task["orientation_rms_error_rad"] < 0.01
+
+
+ARM_FIELDS = ["start_time", "duration", "ramp_time", "swing.gain", "compensate",
+              "robot_dance"]
+
+
+@settings(FAST, max_examples=15)
+@given(field=st.sampled_from(ARM_FIELDS), value=st.sampled_from(HOSTILE))
+def test_a_hostile_arm_motion_value_is_accepted_or_named(tmp_path, field, value):
+    """Property: any arm-motion field given any hostile value either loads and passes
+    every check of a walk, or is refused in one line naming the field."""
+    text = value
+    for part in reversed(["walk", "arm_motion", *field.split(".")]):
+        text = f"{{{part}: {text}}}"
+    path = write(tmp_path, text + "\n")
+    try:
+        scenario = load_scenario(path, "humanoid")
+        check_runnable(scenario, "walk", steps=1)
+    except InputError as e:
+        assert "\n" not in str(e)
+        assert field.split(".")[-1] in str(e) or "walk.arm_motion" in str(e), str(e)
