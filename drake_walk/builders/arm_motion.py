@@ -11,7 +11,11 @@ wrenches, the hand targets). Without walk.arm_motion none of them adds anything.
 import numpy as np
 
 from drake_walk.config.scenario import Scenario
-from drake_walk.planning.arm_plan import arm_motion_source, world_hand_arm
+from drake_walk.planning.arm_plan import (
+    arm_motion_source,
+    hand_task_layout,
+    world_hand_arm,
+)
 from drake_walk.planning.arm_swing_gain import resolve_swing_gain
 from drake_walk.robots import Robot
 from drake_walk.systems.arm_motion_source import WorldHandSource
@@ -66,7 +70,7 @@ def add_arm_motion(builder, scenario: Scenario, model: Robot, q0: np.ndarray,
             builder.Connect(com_planner.GetOutputPort(port), world.GetInputPort(port))
         for port in ("hand_pose_desired", "hand_velocity_desired"):
             builder.Connect(world.GetOutputPort(port), resolver.GetInputPort(port))
-        source.world_hand = (k, world)  # its arm and source, for the log
+        source.world_hand = world  # for the log
     return source
 
 
@@ -85,17 +89,18 @@ def arm_motion_log_ports(builder, sim, source) -> dict:
     if source.hand_task_count:
         ports["hand_positions_desired"] = source.GetOutputPort("hand_positions_desired")
     if source.world_hand is not None:
-        ports["world_hand_position_desired"] = source.world_hand[1].GetOutputPort(
+        ports["world_hand_position_desired"] = source.world_hand.GetOutputPort(
             "hand_position_desired")
     return ports
 
 
-def arm_motion_log(diagram, robot: Robot, run) -> dict:
+def arm_motion_log(scenario: Scenario, robot: Robot, run) -> dict:
     """log.npz's arrays of a walk's arm motion (none without one): the soles' wrenches,
-    the arms' references and joints, each hand target and its arm."""
+    the arms' references and joints, each hand target and its arm (as the scenario's
+    ArmMotionSource orders them)."""
     if "sole_wrenches" not in run.signals:
         return {}
-    source = diagram.GetSubsystemByName("arm_motion")
+    source = hand_task_layout(scenario.walk.arm_motion, robot)
     log = dict(sole_wrenches=run.signals["sole_wrenches"],
                arm_positions_desired=run.signals["arm_positions_desired"],
                arm_q_indices=np.asarray(robot.arm_q_indices(), dtype=int),
@@ -108,7 +113,7 @@ def arm_motion_log(diagram, robot: Robot, run) -> dict:
                    hand_task_swings=np.array(source.hand_task_swings))
     if "world_hand_position_desired" in run.signals:
         log.update(world_hand_position_desired=run.signals["world_hand_position_desired"],
-                   world_hand_arm=np.array(robot.arms[source.world_hand[0]].name))
+                   world_hand_arm=np.array(robot.arms[source.world_hand].name))
     return log
 
 

@@ -9,6 +9,8 @@ follows) and of time, so they are known before the walk: preflight judges them
 that the plan allows for the arms' momentum.
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from drake_walk.config.arm_motion import ArmMotionConfig
@@ -40,23 +42,44 @@ def arm_sides(model: Robot, q0: np.ndarray) -> list[float]:
         for arm in model.arms]
 
 
+@dataclass(frozen=True)
+class HandTaskLayout:
+    """The hand tasks of an arm motion as its ArmMotionSource orders them: each
+    body-frame task's arm (index into robot.arms) and whether it swings, and the
+    world-frame hand's arm (or None)."""
+
+    hand_task_arms: tuple[int, ...]
+    hand_task_swings: tuple[bool, ...]
+    world_hand: int | None
+
+
+def hand_task_layout(config: ArmMotionConfig, model: Robot) -> HandTaskLayout:
+    """The HandTaskLayout of `config` on `model` (what arm_motion_source builds)."""
+    if config.swing.on:
+        arms = list(range(len(model.arms)))
+        return HandTaskLayout(tuple(arms), tuple(True for _ in arms),
+                              world_hand_arm(config, model))
+    arms = [_arm_index(model, hand.arm) for hand in config.hands if hand.frame == "body"]
+    return HandTaskLayout(tuple(arms), tuple(False for _ in arms),
+                          world_hand_arm(config, model))
+
+
 def arm_motion_source(scenario: Scenario, model: Robot, q0: np.ndarray,
                       duration: float) -> ArmMotionSource:
     """The ArmMotionSource of the scenario's walk.arm_motion for a walk of
     `duration` [s] (a pure function of its plan: preflight plays it too)."""
     config = scenario.walk.arm_motion
     layout = model.arm_layout()
-    tasks = []
+    order = hand_task_layout(config, model)
+    sides = arm_sides(model, q0)
+    body_hands = [hand for hand in config.hands if hand.frame == "body"]
+    tasks = [BodyHandTask(arm=k, swing_side=sides[k]) if swings
+             else BodyHandTask(arm=k, offset=tuple(body_hands[i].offset))
+             for i, (k, swings) in enumerate(zip(order.hand_task_arms,
+                                                 order.hand_task_swings))]
     signs = [list(row) for row in layout.mirror_signs]
-    if config.swing.on:
-        tasks = [BodyHandTask(arm=k, swing_side=side)
-                 for k, side in enumerate(arm_sides(model, q0))]
-    for hand in config.hands:
-        k = _arm_index(model, hand.arm)
-        if hand.frame == "body":
-            tasks.append(BodyHandTask(arm=k, offset=tuple(hand.offset)))
-    for k in [task.arm for task in tasks] + [
-            i for i in [world_hand_arm(config, model)] if i is not None]:
+    for k in list(order.hand_task_arms) + (
+            [] if order.world_hand is None else [order.world_hand]):
         signs[k] = [0.0] * len(signs[k])  # a task arm takes no wave
     layout = ArmLayout(labels=layout.labels,
                        mirror_signs=tuple(tuple(row) for row in signs))

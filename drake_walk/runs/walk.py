@@ -42,7 +42,7 @@ def walk_log(walk: WalkDiagram, run, scenario: Scenario, feedforward_only: bool)
         support=run.signals["support"], non_sole_contacts=run.signals["non_sole_contacts"],
         resolver_damping=run.signals["resolver_damping"],
         **actuation_log(walk.sim, run),
-        **arm_motion_log(walk.diagram, walk.robot, run),
+        **arm_motion_log(scenario, walk.robot, run),
         footsteps=footstep_array(walk.footsteps),
         touchdown_times=np.array([step.touchdown_time for step in walk.footsteps.steps]),
         planned_duration_s=np.array(walk.duration),
@@ -61,7 +61,7 @@ def run_walk(scenario: Scenario, out_dir, steps: int | None = None,
         scenario.walk.steps = steps
     meshcat = StartMeshcat() if replay else None
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only,
-                              meshcat=meshcat)
+                              meshcat=meshcat, stepped=True)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, meshcat=meshcat, monitor=fall_monitor(walk),
                    setup=walk.setup)
