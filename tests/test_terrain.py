@@ -397,15 +397,18 @@ def test_the_swing_foot_planner_tilts_the_soles_with_the_ramp():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["step", "ramp"])
-def test_the_humanoid_walks_onto_a_platform_and_up_a_ramp(name, tmp_path):
+@pytest.mark.parametrize("name, zmp_rms_limit", [
+    # Measured 2.38, 1.68 / 1.78, 1.52 / 2.00, 1.57 / 2.41, 1.40 cm (docs/terrain.md);
+    # the limits leave a few millimetres for the simulator's round-off across versions.
+    ("step", 0.026), ("ramp", 0.020), ("sideways_ramp", 0.022), ("stairs", 0.026)])
+def test_the_humanoid_walks_the_bundled_terrain(name, zmp_rms_limit, tmp_path):
     from drake_walk.runs.walk import run_walk
 
     scenario = load_scenario(SCENARIOS / f"{name}.yaml")
     metrics = run_walk(scenario, tmp_path / name, replay=False)
     assert not metrics["fell"]
     assert metrics["steps_completed"] == metrics["steps_planned"]
-    assert max(metrics["zmp_rms_error_m"]) < 0.05
+    assert max(metrics["zmp_rms_error_m"]) < zmp_rms_limit
 
 
 def test_the_zmp_on_the_contacts_plane_is_the_soles_own_on_a_raised_tread():
