@@ -9,6 +9,12 @@ estimator (joint encoders, anchored at the support sole) -> back to the controll
 from dataclasses import dataclass
 
 import numpy as np
+
+from drake_walk.builders.arm_motion import (
+    add_arm_motion,
+    arm_motion_log_ports,
+    arm_motion_resolver_options,
+)
 from drake_walk.builders.steered_walk import add_commanded_planner
 from drake_walk.builders.stepping import ROBOT, LoopBuilder
 from drake_walk.planning.gait_plan import make_gait_plan
@@ -149,7 +155,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         foot_force_gain=gains.foot_force_difference_gain,
         foot_force_time_constant=gains.foot_force_difference_time_constant,
         sole_tilt_reference=scenario.robot.sole_tilt_reference,
-        com_height_input=True))
+        com_height_input=True, **arm_motion_resolver_options(scenario, model)))
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
@@ -199,9 +205,12 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
             controller.GetInputPort("zmp_measured"))
     connect(controller.GetOutputPort("com_velocity_command"),
             resolver.GetInputPort("com_velocity_command"))
+    arm_source = add_arm_motion(builder, scenario, model, q0, resolver, foot_planner,
+                                com_planner, footsteps, None if commanded else plan,
+                                commanded.duration if commanded else plan.duration)
     connect_planned_limb_motions(builder, resolver, foot_planner,
                                  zmp_planner.GetOutputPort("support_phase"),
-                                 q0[model.arm_q_indices()])
+                                 q0[model.arm_q_indices()], arm_source)
     with builder.on(ROBOT):
         add_servo_command_hold(builder, sim, resolver, q0)
     if scenario.robot.servo_feedforward:
@@ -246,6 +255,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         "resolver_damping": resolver.GetOutputPort("damping"),
         "actuation": sim.net_actuation_output(),
         **(commanded.log_ports() if commanded is not None else {}),
+        **arm_motion_log_ports(builder, sim, arm_source),
     })
     add_replay_visualization(builder.robot, meshcat)
     name = "walk_feedforward_only" if feedforward_only else "walk"

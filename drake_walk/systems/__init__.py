@@ -21,7 +21,8 @@ What the robot measures:
 
 Sources and helpers of the runs:
 - `ArmDanceSource` (the dance's arm references), `HandPoseSource` (a dance's hand
-  pose task), `ComRegulator` (the dance's CoM
+  pose task), `ArmMotionSource` and `WorldHandSource` (a walk's arm motion),
+  `SoleWrenches` (the soles' contact wrenches about their centers of pressure), `ComRegulator` (the dance's CoM
   feedback), `FixedLegsCommand` (the dance without compensation), `BodyPush`.
 - `SimplifiedBipedPlant`: the rolling-sphere plant of Sec. V (Eq. 30).
 
@@ -29,6 +30,7 @@ Each system's docstring lists its ports, their units and the paper's equations.
 """
 
 from drake_walk.systems.arm_dance_source import ArmDanceSource
+from drake_walk.systems.arm_motion_source import ArmMotionSource, WorldHandSource
 from drake_walk.systems.body_push import BodyPush
 from drake_walk.systems.com_estimator import ComEstimator
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
@@ -45,6 +47,7 @@ from drake_walk.systems.kinematic_resolver import (
 from drake_walk.systems.meshcat_walk_command import MeshcatWalkCommand
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 from drake_walk.systems.simplified_biped import SimplifiedBipedPlant
+from drake_walk.systems.sole_wrenches import SoleWrenches
 from drake_walk.systems.swing_foot_planner import SwingFootPlanner
 from drake_walk.systems.walking_controller import WalkingController
 from drake_walk.systems.zmp_estimator import (
@@ -60,4 +63,5 @@ __all__ = [
     "KinematicResolver", "connect_planned_limb_motions", "SimplifiedBipedPlant", "SwingFootPlanner",
     "WalkingController", "MIN_NORMAL_FORCE", "ZmpEstimator", "zmp_on_ground",
     "ZmpFilter", "CommandedFootstepPlanner", "MeshcatWalkCommand", "ScriptedWalkCommand",
+    "ArmMotionSource", "WorldHandSource", "SoleWrenches",
 ]
