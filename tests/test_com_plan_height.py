@@ -190,23 +190,32 @@ def test_stairs_climb_the_whole_rise_and_come_back():
     assert np.abs(cz - zc.zmp_height(t) - h).max() < RISE / 2
 
 
-def test_flat_plan_is_bit_for_bit_the_plan_before_heights():
+def test_flat_plan_is_the_plan_before_heights():
     """Recorded from the commit before heights existed (paper's default walk, 10
-    steps): every array of the plan, equal bit for bit."""
+    steps). The sweep's parameters equal bit for bit and its values at the sample
+    times to an ulp or two (numpy's vectorised exp differs by that between releases:
+    numpy 2.4.6 puts one CoM value of 603 7e-18 m off); the dense method goes through
+    LAPACK, whose builds differ in the last digits (2e-13 relative here)."""
     reference = np.load(Path(__file__).parent / "data" / "flat_plan_before_heights.npz")
     plan = straight_walk(GAIT, 10)
     t = reference["t"]
+    tolerance = {"sweep": dict(rtol=4e-16, atol=1e-17), "dense": dict(rtol=1e-12,
+                                                                      atol=1e-15)}
     for method in ("sweep", "dense"):
         zc = plan_zmp_and_com(plan, GAIT, method)
         assert zc.flat
-        assert_array_equal(zc.parameters(), reference[f"{method}_parameters"])
+        if method == "sweep":
+            assert_array_equal(zc.parameters(), reference[f"{method}_parameters"])
+        else:
+            assert_allclose(zc.parameters(), reference[f"{method}_parameters"],
+                            **tolerance[method])
         for field in ("zmp", "com", "com_velocity", "com_acceleration"):
-            assert_array_equal(getattr(zc, field)(t), reference[f"{method}_{field}"],
-                               err_msg=f"{method} {field}")
+            assert_allclose(getattr(zc, field)(t), reference[f"{method}_{field}"],
+                            err_msg=f"{method} {field}", **tolerance[method])
         samples = np.array(
             [np.r_[s.zmp, s.com, s.com_velocity, s.com_acceleration, s.support_phase]
              for s in (zc.sample(float(x)) for x in t)])
-        assert_array_equal(samples, reference[f"{method}_sample"])
+        assert_allclose(samples, reference[f"{method}_sample"], **tolerance[method])
         assert_array_equal(zc.zmp_height(t), 0.0)
 
 
