@@ -237,8 +237,6 @@ class SteppedSimulator:
         self._robot_context = robot_simulator.get_mutable_context()
         self._controller_sim = Simulator(loop.controller)
         self._controller_context = self._controller_sim.get_mutable_context()
-        self._direct_update = _updates_once_a_tick(
-            loop.controller, self._controller_context, loop.control_period)
         self._period, self._log_period = loop.control_period, loop.log_period
         self._half_step = 0.5 * loop.time_step
         parts, contexts = loop.parts, {CONTROLLER: self._controller_context,
@@ -316,26 +314,11 @@ class SteppedSimulator:
             t = self._robot_context.get_time()
             self._robot_sim.AdvanceTo(min(t + self._half_step, target))
             self._fix(self._to_controller)
-            self._advance_controller(self._tick * self._period)
+            self._controller_sim.AdvanceTo(self._tick * self._period)
             self._fix(self._to_robot)
             self._pending_tick = False
         self._robot_sim.AdvanceTo(target)
         self._arrive()
-
-    def _advance_controller(self, tick_time: float) -> None:
-        """The controller's update at its time (the tick reached), then its time moved
-        on to `tick_time`, the next tick, as its Simulator leaves it."""
-        if not self._direct_update:
-            self._controller_sim.AdvanceTo(tick_time)
-            return
-        # Its only events are the periodic discrete updates of the control period: one
-        # evaluation of all of them, as the Simulator's step would run them, without
-        # the Simulator's per-step work (witness functions asked of every Python
-        # system, through pybind11, each time).
-        context = self._controller_context
-        update = self.loop.controller.EvalUniquePeriodicDiscreteUpdate(context)
-        context.get_mutable_discrete_state().SetFrom(update)
-        context.SetTime(tick_time)
 
     def _arrive(self) -> None:
         """At the robot's new time: the log, the pacing."""
@@ -400,19 +383,6 @@ class SteppedSimulator:
                    for (name, port, _, _), values in
                    zip(self._logged, self._samples.values())}
         return np.array(self._log_times), signals
-
-
-def _updates_once_a_tick(controller, context, period: float) -> bool:
-    """Whether the controller's only state changes are periodic discrete updates at
-    `period` from time 0, so that a tick can run them without a Simulator: all its
-    periodic discrete updates share that period and offset, and it holds no
-    continuous or abstract state (which an unrestricted update or an integrator would
-    change)."""
-    attribute = controller.GetUniquePeriodicDiscreteUpdateAttribute()
-    return (attribute is not None and attribute.period_sec() == period
-            and attribute.offset_sec() == 0.0
-            and context.num_continuous_states() == 0
-            and context.num_abstract_states() == 0)
 
 
 class LoopContext:
