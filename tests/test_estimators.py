@@ -21,9 +21,11 @@ from drake_walk.systems.com_estimator import ComEstimator
 from drake_walk.builders.stepping import find_system
 from drake_walk.systems.zmp_estimator import (
     MIN_NORMAL_FORCE,
+    add_contact,
     contact_height,
     zmp_on_ground,
     zmp_on_plane,
+    zmp_of_sums,
 )
 
 MASS = 67.68  # [kg], the paper's robot and ours
@@ -93,6 +95,26 @@ def test_below_the_minimum_force_the_zmp_is_nan():
     assert np.all(np.isnan(zmp)) and fz == 0.0
     zmp, fz = zmp_on_ground(np.zeros((0, 3)), np.zeros((0, 3)))
     assert np.all(np.isnan(zmp)) and fz == 0.0
+
+
+def test_the_summed_form_gives_what_the_arrays_give():
+    # What ZmpEstimator computes per tick from running sums equals the array forms to
+    # round-off, on the plane of contact and on z = 0, loaded, unloaded and empty.
+    rng = np.random.default_rng(3)
+    for count in (0, 1, 4, 9):
+        points = rng.uniform([-0.2, -0.2, -0.01], [0.2, 0.2, 0.01], (count, 3))
+        for scale in (1.0, 0.001):
+            forces = scale * rng.uniform([-30.0, -30.0, 10.0], [30.0, 30.0, 200.0],
+                                         (count, 3))
+            sums = [0.0] * 9
+            for point, force in zip(points, forces):
+                add_contact(sums, point.tolist(), force.tolist())
+            for on_surface in (True, False):
+                height = contact_height(points, forces) if on_surface else 0.0
+                expected, expected_fz = zmp_on_plane(points, forces, height)
+                zmp, fz = zmp_of_sums(sums, on_surface)
+                assert_allclose(zmp, expected, rtol=0, atol=1e-13)
+                assert fz == pytest.approx(expected_fz, rel=1e-13, abs=1e-13)
 
 
 # ----- ComEstimator (one system) ----------------------------------------------------

@@ -34,22 +34,32 @@ def tilt_vector(R_anchor: np.ndarray, up_in_sole: np.ndarray) -> np.ndarray:
     R_tilt R_anchor with R_tilt the smallest rotation taking R_anchor up_in_sole to up.
     """
     v = np.asarray(R_anchor) @ np.asarray(up_in_sole, dtype=float)
-    axis = np.cross(v, (0.0, 0.0, 1.0))
-    sin_angle = float(np.linalg.norm(axis))
+    # axis = v x e_z = (v_y, -v_x, 0), in Python floats (np.cross and norm cost ten
+    # times the arithmetic on a 3-vector, and this runs every control tick).
+    v_x, v_y, v_z = v.tolist()
+    sin_angle = math.sqrt(v_y * v_y + v_x * v_x)
     if sin_angle < 1e-15:
         return np.zeros(3)
-    return axis * (math.atan2(sin_angle, float(v[2])) / sin_angle)
+    scale = math.atan2(sin_angle, v_z) / sin_angle
+    return np.array([v_y * scale, -v_x * scale, 0.0])
 
 
 def rotation_from_vector(theta: np.ndarray) -> np.ndarray:
     """The rotation matrix of a rotation vector (Rodrigues' formula)."""
-    theta = np.asarray(theta, dtype=float)
-    angle = float(np.linalg.norm(theta))
+    t_x, t_y, t_z = np.asarray(theta, dtype=float).tolist()
+    angle = math.sqrt(t_x * t_x + t_y * t_y + t_z * t_z)
     if angle < 1e-15:
         return np.eye(3)
-    kx, ky, kz = theta / angle
-    K = np.array([[0.0, -kz, ky], [kz, 0.0, -kx], [-ky, kx, 0.0]])
-    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
+    # I + sin K + (1 - cos) K^2 with K = [k x], written out in Python floats (the
+    # estimator and the resolver call it every control tick).
+    kx, ky, kz = t_x / angle, t_y / angle, t_z / angle
+    s, c = math.sin(angle), 1.0 - math.cos(angle)
+    xx, yy, zz = kx * kx, ky * ky, kz * kz
+    xy, xz, yz = kx * ky, kx * kz, ky * kz
+    return np.array([
+        [1.0 + c * (-zz - yy), s * -kz + c * xy, s * ky + c * xz],
+        [s * kz + c * xy, 1.0 + c * (-zz - xx), s * -kx + c * yz],
+        [s * -ky + c * xz, s * kx + c * yz, 1.0 + c * (-yy - xx)]])
 
 
 def relative_tilt(theta: np.ndarray, theta_reference: np.ndarray) -> np.ndarray:

@@ -62,7 +62,7 @@ class ServoFeedforward(LeafSystem):
         plant.SetPositions(self._context, self._q_port.Eval(context))
         generalized = plant.CalcGravityGeneralizedForces(self._context)
         soles = self._soles
-        support = int(round(self._support_port.Eval(context)[0]))
+        support = int(round(float(self._support_port.Eval(context)[0])))
         left = right = None  # single support puts the load on one sole, wherever it is
         if support == SupportPhase.DOUBLE:
             left, right = (sole.CalcPoseInWorld(self._context).translation()[:2]

@@ -93,7 +93,7 @@ class ComEstimator(LeafSystem):
     def _set_measured(self, context) -> int:
         """Sets the model to the measured q; returns the base limb."""
         self._plant.SetPositions(self._context, self._state_port.Eval(context)[:self._nq])
-        return int(round(self._base_port.Eval(context)[0]))
+        return int(round(float(self._base_port.Eval(context)[0])))
 
     def _anchor(self, context, base: int, R_WS=None) -> RigidTransform:
         """The base sole's anchor, tilted as measured with sole_tilt (model at the

@@ -255,7 +255,7 @@ class KinematicResolver(LeafSystem):
         plant.SetPositions(self._context, q)
         kin.update(self._context)  # the kinematics snapshot (Eq. 14-27) at q
 
-        support = int(round(self._support_port.Eval(context)[0]))
+        support = int(round(float(self._support_port.Eval(context)[0])))
         wanted_base = {SupportPhase.LEFT: 0, SupportPhase.RIGHT: 1}.get(support, base)
         base_changed = wanted_base != base
         if base_changed:

@@ -139,36 +139,70 @@ class ZmpEstimator(LeafSystem):
     def _calc_estimate(self, context, value):
         results = self._contact_port.Eval(context)
         require_point_contacts(results)
-        points, forces = [[], []], [[], []]
         count = results.num_point_pair_contacts()
         offsets = self._force_offsets(context, count)
+        # Each foot's force and moment sums (`contact_sums`), accumulated contact by
+        # contact in Python floats: a handful of contacts, where numpy's per-call cost
+        # on (N, 3) arrays outweighs the arithmetic.
+        sums = [[0.0] * _SUMS, [0.0] * _SUMS]
+        feet = self._feet
         for i in range(count):
             info = results.point_pair_contact_info(i)
             body_a, body_b = info.bodyA_index(), info.bodyB_index()
-            for k, foot in enumerate(self._feet):
+            for k, foot in enumerate(feet):
                 if foot == body_b or foot == body_a:
                     force = info.contact_force()
                     if offsets is not None:
                         force = force + offsets[i]
-                    points[k].append(info.contact_point())
-                    forces[k].append(force if foot == body_b else -force)
+                    if foot != body_b:
+                        force = -force
+                    add_contact(sums[k], info.contact_point().tolist(), force.tolist())
                     break
-        per_foot = [(np.array(p).reshape(-1, 3), np.array(f).reshape(-1, 3))
-                    for p, f in zip(points, forces)]
-        on_surface = self._on_contact_surface
-
-        def zmp(points, forces):
-            height = contact_height(points, forces) if on_surface else 0.0
-            return zmp_on_plane(points, forces, height, self._min_normal_force)
-
+        on_surface, minimum = self._on_contact_surface, self._min_normal_force
         cops, normal_forces = [], []
-        for foot_points, foot_forces in per_foot:
-            cop, fz = zmp(foot_points, foot_forces)
+        for foot_sums in sums:
+            cop, fz = zmp_of_sums(foot_sums, on_surface, minimum)
             cops.append(cop)
             normal_forces.append(fz)
-        zmp, _ = zmp(np.vstack([p for p, _ in per_foot]),
-                     np.vstack([f for _, f in per_foot]))
+        zmp, _ = zmp_of_sums([a + b for a, b in zip(*sums)], on_surface, minimum)
         value.set_value(dict(zmp=zmp, valid=bool(np.all(np.isfinite(zmp))), cop=cops,
                              normal_forces=np.array(normal_forces)))
 
 
+# The sums `add_contact` keeps: F_x, F_y, F_z, sum y f_z, sum z f_y, sum z f_x,
+# sum x f_z, sum z f_z, and the number of contacts.
+_SUMS = 9
+
+
+def add_contact(sums: list, point, force) -> None:
+    """Adds a contact force (3) [N] at a point (3) [m], in world, to `sums` (a list of
+    _SUMS floats, zeros for none): what `zmp_of_sums` needs of them."""
+    x, y, z = point
+    fx, fy, fz = force
+    sums[0] += fx
+    sums[1] += fy
+    sums[2] += fz
+    sums[3] += y * fz
+    sums[4] += z * fy
+    sums[5] += z * fx
+    sums[6] += x * fz
+    sums[7] += z * fz
+    sums[8] += 1.0
+
+
+def zmp_of_sums(sums, on_contact_surface: bool,
+                min_normal_force: float = MIN_NORMAL_FORCE):
+    """(zmp (2,), normal force [N]) of the contacts summed in `sums` (`add_contact`):
+    `zmp_on_plane` at their `contact_height` with `on_contact_surface`, else
+    `zmp_on_ground`, from the sums instead of the (N, 3) arrays (equal to round-off)."""
+    fx, fy, fz, y_fz, z_fy, z_fx, x_fz, z_fz, count = sums
+    if count == 0:
+        return np.full(2, np.nan), 0.0
+    if fz < min_normal_force:
+        return np.full(2, np.nan), float(max(fz, 0.0))
+    moment_x, moment_y = y_fz - z_fy, z_fx - x_fz
+    zmp_x, zmp_y = -moment_y / fz, moment_x / fz
+    height = z_fz / fz if on_contact_surface else 0.0
+    if height != 0.0:
+        zmp_x, zmp_y = zmp_x + height * fx / fz, zmp_y + height * fy / fz
+    return np.array([zmp_x, zmp_y]), float(fz)
