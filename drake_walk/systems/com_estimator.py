@@ -69,7 +69,11 @@ class ComEstimator(LeafSystem):
         see the class docstring."""
         super().__init__()
         self._plant = robot.plant
-        self._context = self._plant.CreateDefaultContext()
+        self._context = self._plant.CreateDefaultContext()  # the anchored model
+        # The model at the measured q as it is (its floating base the plant's): the
+        # tilt and the CoM read its kinematics, computed once per measured q.
+        self._measured_context = self._plant.CreateDefaultContext()
+        self._measured_key = None  # the bytes of the q it holds
         self._body_center_frame = robot.body_center_frame()
         self._body_center = self._body_center_frame.body()
         self._sole_frames = robot.sole_frames()
@@ -91,8 +95,13 @@ class ComEstimator(LeafSystem):
             self.DeclareVectorOutputPort("base_sole_tilt", 3, self._calc_tilt)
 
     def _set_measured(self, context) -> int:
-        """Sets the model to the measured q; returns the base limb."""
-        self._plant.SetPositions(self._context, self._state_port.Eval(context)[:self._nq])
+        """Sets the measured model to the measured q (unless it holds it already, bit
+        for bit: a tick's CoM and tilt read the same q); returns the base limb."""
+        q = self._state_port.Eval(context)[:self._nq]
+        key = q.tobytes()
+        if key != self._measured_key:
+            self._plant.SetPositions(self._measured_context, q)
+            self._measured_key = key
         return int(round(float(self._base_port.Eval(context)[0])))
 
     def _anchor(self, context, base: int, R_WS=None) -> RigidTransform:
@@ -125,7 +134,7 @@ class ComEstimator(LeafSystem):
         gravity through the encoders' body-to-sole rotation, yaw-free."""
         if R_WS is None:
             R_WS = self._sole_frames[base].CalcPoseInWorld(
-                self._context).rotation().matrix()
+                self._measured_context).rotation().matrix()
         return R_WS[2, :]
 
     def _calc_com(self, context, output):
@@ -133,7 +142,8 @@ class ComEstimator(LeafSystem):
         base = self._set_measured(context)
         anchor = self._anchor(context, base)
         X_PS = plant.CalcRelativeTransform(
-            self._context, self._body_center_frame, self._sole_frames[base])
+            self._measured_context, self._body_center_frame, self._sole_frames[base])
+        plant.SetPositions(self._context, plant.GetPositions(self._measured_context))
         plant.SetFreeBodyPose(self._context, self._body_center, anchor @ X_PS.inverse())
         output.SetFromVector(plant.CalcCenterOfMassPositionInWorld(self._context))
 
