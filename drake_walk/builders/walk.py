@@ -155,7 +155,9 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         foot_force_gain=gains.foot_force_difference_gain,
         foot_force_time_constant=gains.foot_force_difference_time_constant,
         sole_tilt_reference=scenario.robot.sole_tilt_reference,
-        com_height_input=True, **arm_motion_resolver_options(scenario, model)))
+        com_height_input=True, anchor_landed_sole=scenario.robot.anchor_landed_sole,
+        plant_state_size=plant.num_positions() + plant.num_velocities(),
+        **arm_motion_resolver_options(scenario, model)))
     if resolver.HasInputPort("zmp_desired"):
         builder.Connect(zmp_planner.GetOutputPort("zmp_desired"),
                         resolver.GetInputPort("zmp_desired"))
@@ -232,6 +234,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         measured_state, measured_contacts, sensors_setup = disturbances.add_sensors(
             builder, sensors, plant, sim.robot, scenario.control_period)
     connect(measured_state, com_estimator.GetInputPort("plant_state"))
+    if resolver.HasInputPort("plant_state"):
+        connect(measured_state, resolver.GetInputPort("plant_state"))
     for port in ("base_sole_pose", "base_limb"):
         connect(resolver.GetOutputPort(port), com_estimator.GetInputPort(port))
     connect(measured_contacts, zmp_estimator.GetInputPort("contact_results"))

@@ -339,6 +339,12 @@ class RobotConfig:
     # (drake_walk.systems.ZmpEstimator): on a slope the soles are above or below z = 0,
     # and the ZMP on z = 0 is off by that height times F_xy / F_z.
     zmp_on_contact_surface: bool = True
+    # Anchor each new stance sole where it landed, measured from the previous stance
+    # sole through the joint encoders (x, y, yaw; drake_walk.systems.KinematicResolver),
+    # not where it was commanded: on uneven ground each landing misses its footprint a
+    # little and, anchored at the commanded pose, the misses add up step after step
+    # unseen by the CoM estimate.
+    anchor_landed_sole: bool = False
 
     def validate(self) -> None:
         if self.sole_tilt_reference not in SOLE_TILT_REFERENCES:

@@ -10,6 +10,8 @@ their references with closed-loop kinematics (task-space error fed back into the
 embedded velocities), so integration does not drift either.
 """
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
@@ -66,6 +68,18 @@ class KinematicResolver(LeafSystem):
     which is what the plan gives on flat ground. The base sole's anchor height is the
     planned sole's (its footprint's surface: a stair, a ramp), less the sink.
 
+    With `anchor_landed_sole` the new base sole is anchored where it landed, not where
+    the model has it: at each change of base the measured joints and the body's
+    measured orientation (`plant_state`: its floating base's rotation stands for an
+    IMU whose yaw is the gyro's integral, which drifts little over a walk; its
+    position is not read) give the new base sole's offset from the old one, added to
+    the old anchor, and its yaw (its height, roll and pitch stay the model's, the
+    planned surface's). A sole that slipped in yaw under the swing leg's moment turns
+    the walk unseen without it. The commanded model is moved with it, so the CoM estimate
+    anchored there sees where the feet really are, and the next swing goes to its
+    planned footprint in world rather than to its planned offset from a sole that
+    landed off its own: landing errors no longer add up step after step.
+
     With `foot_force_gain` > 0 the soles' height difference is fed back from the
     measured normal forces (`foot_normal_forces`) to the planned load share
     (`control.foot_force_difference`, time constant `foot_force_time_constant`).
@@ -90,6 +104,7 @@ class KinematicResolver(LeafSystem):
         - zmp_desired                   # (with a sink, sole_tilt or a force gain) [m]
         - base_sole_tilt                # (with sole_tilt) [rad], rotation vector
         - foot_normal_forces            # (with foot_force_gain) [N], (left, right)
+        - plant_state                   # (with anchor_landed_sole) measured (q; v)
         output_ports:
         - q_desired                     # the commanded model's configuration (nq)
         - servo_state_desired           # [rad, rad/s], (q; v) of the actuated joints
@@ -107,7 +122,8 @@ class KinematicResolver(LeafSystem):
                  sole_tilt: bool = False, foot_force_gain: float = 0.0,
                  foot_force_time_constant: float = 0.1,
                  sole_tilt_reference: str = "anchor", com_height_input: bool = False,
-                 embed_arm_motion: bool = True):
+                 embed_arm_motion: bool = True, anchor_landed_sole: bool = False,
+                 plant_state_size: int | None = None):
         """`robot` (drake_walk.robots.Robot) must live in a plant of its own (a
         kinematic model); its q and v layout is the simulated robot's.
         `actuated_v_indices` lists the velocity index of each actuated joint in
@@ -119,7 +135,9 @@ class KinematicResolver(LeafSystem):
         back). `sole_sink` [m], `sole_tilt`, `foot_force_gain` [m/(N s)] and
         `foot_force_time_constant` [s], `sole_tilt_reference`, `com_height_input`: class
         docstring. `embed_arm_motion` False leaves the arms' joint motions out of the
-        CoM equation (their share of cdot, Eq. 26): the legs do not compensate them."""
+        CoM equation (their share of cdot, Eq. 26): the legs do not compensate them.
+        `anchor_landed_sole` (class docstring) needs `plant_state_size`, the size of
+        the measured plant state (nq + nv)."""
         super().__init__()
         if sole_tilt_reference not in SOLE_TILT_REFERENCES:
             raise ValueError(f"sole_tilt_reference = {sole_tilt_reference!r}: one of "
@@ -207,6 +225,13 @@ class KinematicResolver(LeafSystem):
             self._tilt_port = self.DeclareVectorInputPort("base_sole_tilt", 3)
         if self._force_gain > 0:
             self._forces_port = self.DeclareVectorInputPort("foot_normal_forces", 2)
+        self._anchor_landed = bool(anchor_landed_sole)
+        if self._anchor_landed:
+            if plant_state_size is None:
+                raise ValueError("anchor_landed_sole needs plant_state_size")
+            self._measured_state_port = self.DeclareVectorInputPort(
+                "plant_state", plant_state_size)
+            self._measured_context = self._plant.CreateDefaultContext()
         if self._hand_task:
             self._hand_pose_port = self.DeclareAbstractInputPort(
                 "hand_pose_desired", AbstractValue.Make(RigidTransform()))
@@ -263,8 +288,13 @@ class KinematicResolver(LeafSystem):
         base_changed = wanted_base != base
         if base_changed:
             # The new base sole is anchored where the model has it (the snapshot's pose).
-            base = wanted_base
+            old_anchor = self._anchor_pose(
+                context.get_discrete_state(self._anchor_index).value())
+            old_base, base = base, wanted_base
             anchor_vector = _pose_to_vector(kin.sole_pose[base])
+            if self._anchor_landed:
+                anchor_vector = self._landed_anchor(context, old_base, base,
+                                                    old_anchor, kin.sole_pose[base])
         else:
             anchor_vector = context.get_discrete_state(self._anchor_index).value()
         sinks, share_left = (0.0, 0.0), 0.5
@@ -393,6 +423,27 @@ class KinematicResolver(LeafSystem):
             return held_tilt(held[:3], base_share, held[3]), None
         beyond = held_tilt(relative_tilt(held[:3], ground), base_share, held[3])
         return composed_tilt(beyond, ground), ground
+
+    def _landed_anchor(self, context, old_base: int, base: int,
+                       old_anchor: RigidTransform, model_pose: RigidTransform):
+        """The new base sole's anchor (as a state vector) where the robot's sensors
+        put it: its offset from the old base sole through the joints and the body's
+        measured orientation, added to the old anchor, and its measured yaw; its
+        height, roll and pitch stay the model's."""
+        nq = self._plant.num_positions()
+        measured = self._measured_context
+        self._plant.SetPositions(measured, self._measured_state_port.Eval(context)[:nq])
+        X_old = self._sole_frames[old_base].CalcPoseInWorld(measured)
+        X_new = self._sole_frames[base].CalcPoseInWorld(measured)
+        offset = X_new.translation() - X_old.translation()
+        R_model = model_pose.rotation().matrix()
+        R_landed = X_new.rotation().matrix()
+        yaw_change = (math.atan2(R_landed[1, 0], R_landed[0, 0])
+                      - math.atan2(R_model[1, 0], R_model[0, 0]))
+        rotation = RotationMatrix.MakeZRotation(yaw_change) @ model_pose.rotation()
+        position = old_anchor.translation() + offset
+        position[2] = model_pose.translation()[2]
+        return _pose_to_vector(RigidTransform(rotation, position))
 
     def _anchor_pose(self, anchor_vector: np.ndarray) -> RigidTransform:
         """The anchor state as a RigidTransform, rebuilt only when it changes."""
