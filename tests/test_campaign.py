@@ -55,6 +55,29 @@ scenario:
     assert trial_id(a[1].scenario, True) != a[1].trial_id
 
 
+def test_a_robot_axis_gives_each_trial_its_robots_own_gait(tmp_path):
+    from drake_walk.config.scenario import default_scenario
+
+    trials = expand_trials(_load(tmp_path, """
+scenario:
+  gait: {half_step_length: 0.05}
+grid:
+  - field: robot.description
+    texts: [humanoid, g1, jvrc1]
+  - field: gait.step_period
+    values: [1.2]
+"""))
+    for trial in trials:
+        robot = trial.parameters["robot.description"]
+        own = default_scenario(robot).gait
+        gait = trial.scenario["gait"]
+        # What the campaign sets, inline or by an axis, stays; the rest is the robot's.
+        assert gait["half_step_length"] == 0.05 and gait["step_period"] == 1.2
+        assert gait["com_height"] == own.com_height
+        assert gait["half_step_width"] == own.half_step_width
+    assert len({t.scenario["gait"]["com_height"] for t in trials}) == 3
+
+
 def test_random_samples_are_drawn_from_the_seed(tmp_path):
     text = """
 samples:

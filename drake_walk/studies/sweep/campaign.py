@@ -26,6 +26,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 
 from drake_walk.common.errors import InputError
 from drake_walk.config.scenario import Scenario
+from drake_walk.robots.catalog import DEFAULT_ROBOT, load_robot_description
 from drake_walk.common.yaml_files import check_keys, check_value, load_yaml_file
 from drake_walk.common.paths import scenarios_dir
 
@@ -258,6 +259,9 @@ class LoadedCampaign:
     path: Path
     base: dict  # the whole base scenario as a mapping
     text: str  # the campaign file as written
+    # The gait fields the campaign's scenarios set (base_scenario, inline): each
+    # trial's other gait fields are its robot's own.
+    gait_fields_set: frozenset = frozenset()
 
     def axis_fields(self) -> list[str]:
         fields = [a.field for a in self.campaign.grid]
@@ -279,13 +283,17 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
     campaign = load_yaml_file(path, Campaign, "campaign")
     raw = yaml_load(filename=str(path)) or {}
     base = yaml_load(data=yaml_dump_typed(Scenario()))
+    gait_fields_set = set()
     if campaign.base_scenario:
         scenario_path = path.parent / campaign.base_scenario
         if not scenario_path.is_file():
             scenario_path = _bundled_scenario(campaign.base_scenario) or scenario_path
         load_yaml_file(scenario_path, Scenario, "scenario")  # checks its keys
-        base = _merge(base, yaml_load(filename=str(scenario_path)) or {})
+        base_file = yaml_load(filename=str(scenario_path)) or {}
+        gait_fields_set |= set(base_file.get("gait") or {})
+        base = _merge(base, base_file)
     inline = raw.get("scenario") or {}
+    gait_fields_set |= set(inline.get("gait") or {})
     check_keys(inline, Scenario, "scenario", "campaign")
     base = _merge(base, inline)
     scenario_from_mapping(base, "campaign base scenario")
@@ -293,7 +301,24 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
         raise InputError("campaign feedforward_only = []: list at least one mode "
                          "(false: feedback, true: feed-forward only)")
     return LoadedCampaign(campaign=campaign, path=path, base=base,
-                          text=path.read_text())
+                          text=path.read_text(),
+                          gait_fields_set=frozenset(gait_fields_set))
+
+
+def _with_the_robots_own_gait(data: dict, fields_set: set, own_gaits: dict) -> None:
+    """Gives the trial's scenario mapping its robot's own gait (as `walk --robot`
+    does), but for the gait fields in `fields_set`, which the campaign chose."""
+    robot = (data.get("robot") or {}).get("description", DEFAULT_ROBOT)
+    if robot not in own_gaits:
+        try:
+            gait = load_robot_description(robot).gait
+        except InputError:
+            return  # the trial's validation names the bad robot
+        own_gaits[robot] = yaml_load(data=yaml_dump_typed(gait))
+    gait = data.setdefault("gait", {})
+    for key, value in own_gaits[robot].items():
+        if key not in fields_set:
+            gait[key] = value
 
 
 def expand_trials(loaded: LoadedCampaign) -> list[Trial]:
@@ -315,6 +340,13 @@ def expand_trials(loaded: LoadedCampaign) -> list[Trial]:
             check_value(v, kind, axis.field)
         grid.append((axis.field, keys, values))
     draws = _sample_draws(campaign.samples)
+    gait_fields_set = set(loaded.gait_fields_set)
+    for axis in [*campaign.grid, *campaign.samples.axes]:
+        if axis.field.startswith("gait."):
+            gait_fields_set.add(axis.field.split(".")[1])
+    if campaign.bisect is not None and campaign.bisect.field.startswith("gait."):
+        gait_fields_set.add(campaign.bisect.field.split(".")[1])
+    own_gaits = {}
     trials = []
     seen = set()
     for combination in itertools.product(*[values for _, _, values in grid]):
@@ -330,6 +362,7 @@ def expand_trials(loaded: LoadedCampaign) -> list[Trial]:
                     parameters[name] = value
                 if len(campaign.feedforward_only) > 1:
                     parameters[FEEDFORWARD_ONLY] = mode
+                _with_the_robots_own_gait(data, gait_fields_set, own_gaits)
                 trial = Trial(scenario=data, feedforward_only=mode,
                               parameters=parameters)
                 if trial.trial_id in seen:
