@@ -196,6 +196,20 @@ def test_a_walk_that_raises_inside_the_trial_is_an_error_row():
     assert row["error"].startswith("InputError") and "yaw" in row["error"]
 
 
+def test_a_trial_the_walk_command_would_refuse_is_an_error_row_not_a_fall():
+    # JVRC-1 at a 0.76 m CoM: its knees need more than the robot's checks allow, which
+    # `drake-walk walk` refuses before simulating; a sweep's trial must not simulate it.
+    from pydrake.common.yaml import yaml_dump_typed, yaml_load
+
+    from drake_walk.config.scenario import default_scenario
+    scenario = yaml_load(data=yaml_dump_typed(default_scenario("jvrc1")))
+    scenario["gait"]["com_height"] = 0.76
+    row = run_trial(scenario, False)
+    assert row["outcome"] == "error" and row["survived"] is False
+    assert "L_KNEE" in row["error"] and "effort limit" in row["error"]
+    assert "steps_completed" not in row  # refused, not walked
+
+
 def test_a_campaign_through_a_scheduler_and_worker_on_localhost(tmp_path):
     dask = Path(sys.executable).with_name("dask")
     scheduler_file = tmp_path / "scheduler.json"

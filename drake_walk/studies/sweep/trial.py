@@ -47,8 +47,12 @@ def walk_row(scenario, feedforward_only: bool) -> dict:
     from drake_walk.builders.simulation import simulate
     from drake_walk.builders.walk import build_walk_diagram
     from drake_walk.builders.fall_monitor import fall_monitor
+    from drake_walk.runs.preflight import check_runnable
     from drake_walk.runs.walk import walk_log
 
+    # What `drake-walk walk` refuses (the robot's checks, a rise beyond its legs) is
+    # an error row, never a simulated fall.
+    check_runnable(scenario, "walk")
     walk = build_walk_diagram(scenario, feedforward_only=feedforward_only, stepped=True)
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, monitor=fall_monitor(walk), setup=walk.setup)
