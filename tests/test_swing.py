@@ -254,7 +254,7 @@ def test_swing_velocity_is_the_derivative_of_the_pose(make):
         # C1 across the joins of rise, plateau, window and descent: no velocity jump.
         if foot.flat:
             continue
-        for j, (_, _, tau_a, tau_b) in enumerate(foot._shape):
+        for j, (_, _, tau_a, tau_b, _) in enumerate(foot._shape):
             start, duration = foot._liftoff[j], foot._touchdown[j] - foot._liftoff[j]
             joins = start + duration * np.array([0.4, 0.6, tau_a, tau_b])
             jump = foot.evaluate(joins + 1e-10).velocity - foot.evaluate(

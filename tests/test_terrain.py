@@ -29,6 +29,7 @@ from drake_walk.config.terrain import (
 )
 from drake_walk.gait.footsteps import Side
 from drake_walk.planning.gait_plan import (
+    SWING_EDGE_MARGIN,
     TREAD_MARGIN,
     make_footstep_plan,
     move_onto_tread,
@@ -212,14 +213,15 @@ def test_ramp_footsteps_are_moved_off_its_creases_and_tilted_with_it():
 
 def test_ramp_swings_glide_and_stair_swings_lift_over_the_nosing():
     ramp_plan = make_footstep_plan(load_scenario(SCENARIOS / "ramp.yaml"))
-    # The swings onto the slope (over its concave foot) and along it glide; the ones
-    # off it onto the top cross the crest near their landing, lower than the 3 cm
-    # margin, and lift over it instead.
+    # The swings onto the slope (over its concave foot) and along it glide at the
+    # walk's step height; the ones off it onto the top cross the crest near their
+    # landing: one glides lifted higher, the other clears it by the 3 cm margin only
+    # by lifting over it.
     onto_or_along = [s for s in ramp_plan.steps if s.pitch != 0.0]
     onto_top = [s for j, s in enumerate(ramp_plan.steps) if s.pitch == 0.0 and s.z > 0
                 and [p for p in ramp_plan.steps[:j] if p.side == s.side][-1].pitch != 0.0]
-    assert onto_or_along and all(s.glide for s in onto_or_along)
-    assert onto_top and not any(s.glide for s in onto_top)
+    assert onto_or_along and all(s.glide and s.glide_lift == 0.0 for s in onto_or_along)
+    assert [(s.glide, s.glide_lift) for s in onto_top] == [(False, 0.0), (True, 0.02)]
     stairs_plan = make_footstep_plan(load_scenario(SCENARIOS / "stairs.yaml"))
     assert not any(s.glide for s in stairs_plan.steps)
 
@@ -246,6 +248,36 @@ def test_a_glide_along_the_ramp_moves_as_the_flat_swing_does():
     lift = scenario.walk.step_height * 64 * tau ** 3 * (1 - tau) ** 3
     assert_allclose(sample.position[:, 2], before.z + blend * (step.z - before.z) + lift,
                     atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["ramp", "sideways_ramp"])
+def test_a_lifted_glide_takes_the_lowest_lift_that_clears(name):
+    scenario = load_scenario(SCENARIOS / f"{name}.yaml")
+    plan = make_footstep_plan(scenario)
+    height = terrain_profile(scenario.ground).height
+    lifted = [j for j, s in enumerate(plan.steps) if s.glide_lift > 0.0]
+    assert lifted
+    for j in lifted:
+        step = plan.steps[j]
+
+        def clearance(lift):
+            trial = dataclasses.replace(plan, steps=tuple(
+                dataclasses.replace(s, glide_lift=lift) if k == j else s
+                for k, s in enumerate(plan.steps)))
+            foot = SwingFootTrajectory(trial, step.side, scenario.walk.step_height,
+                                       sole_length=SOLE[0], sole_width=SOLE[1])
+            return swing_clearance(foot, height, *SOLE, steps={j})
+
+        assert clearance(step.glide_lift).clears(SWING_EDGE_MARGIN)
+        assert not clearance(step.glide_lift - 0.01).clears(SWING_EDGE_MARGIN)
+
+
+def test_a_glide_lift_out_of_range_is_refused():
+    plan = make_footstep_plan(load_scenario(SCENARIOS / "ramp.yaml"))
+    with pytest.raises(InputError, match=r"plan.steps\[3\].glide_lift = -0.01: must be"):
+        dataclasses.replace(plan, steps=tuple(
+            dataclasses.replace(s, glide_lift=-0.01) if k == 3 else s
+            for k, s in enumerate(plan.steps)))
 
 
 def test_a_glide_is_refused_where_it_passes_a_crest_below_the_margin():

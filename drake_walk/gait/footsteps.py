@@ -49,6 +49,9 @@ MAX_SURFACE_TILT = math.pi / 4
 """The largest roll or pitch [rad] of a sole's surface that a plan accepts (a foot does
 not stand on steeper ground)."""
 
+MAX_GLIDE_LIFT = 0.1
+"""The most [m] a planner may add to the step height over one glide."""
+
 FLAT = (0.0, 0.0, 0.0)
 """The surface (z [m], roll [rad], pitch [rad]) of a sole on flat ground at z = 0."""
 
@@ -105,6 +108,9 @@ class Footstep:
     # checked it against the terrain, where no edge between the footprints needs the
     # lift-move-set-down swing.
     glide: bool = False
+    # [m] added to the walk's step height over this landing's glide, set by a planner
+    # where the glide clears a crest by the edge margin only lifted higher.
+    glide_lift: float = 0.0
     # (tau_a, tau_b): the phases between which a lift-move-set-down swing to this
     # landing moves horizontally, set by a planner that checked them against the
     # terrain; () for the swing's own conservative window (drake_walk.gait.swing).
@@ -271,6 +277,7 @@ class FootstepPlan:
             out.append(Footstep(side, *pose, liftoff_time=liftoff,
                                 touchdown_time=liftoff + T - 2 * t_d, z=z, roll=roll,
                                 pitch=pitch, glide=bool(step.glide),
+                                glide_lift=_glide_lift(j, step.glide_lift),
                                 swing_window=_window(j, step.swing_window)))
         return tuple(out)
 
@@ -456,6 +463,15 @@ def _window(j: int, window) -> tuple:
         raise InputError(f"plan.steps[{j}].swing_window = {window!r}: must be () or "
                          f"(tau_a, tau_b) with 0 <= tau_a < tau_b <= 1")
     return (float(window[0]), float(window[1]))
+
+
+def _glide_lift(j: int, lift) -> float:
+    """A step's glide_lift [m], checked: finite, in [0, MAX_GLIDE_LIFT]."""
+    if not (isinstance(lift, (int, float, np.floating)) and math.isfinite(lift)
+            and 0.0 <= lift <= MAX_GLIDE_LIFT):
+        raise InputError(f"plan.steps[{j}].glide_lift = {lift!r}: must be in "
+                         f"[0, {MAX_GLIDE_LIFT}] m")
+    return float(lift)
 
 
 # ----- generators ------------------------------------------------------------------------

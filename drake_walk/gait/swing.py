@@ -228,6 +228,7 @@ class SwingFootTrajectory:
         surfaces = np.array([start_surface] + [s.surface for s in mine],
                             dtype=float).reshape(-1, 3)
         self._glides = [s.glide for s in mine]
+        self._glide_lifts = [s.glide_lift for s in mine]
         self._windows = [s.swing_window for s in mine]
         # Flat: every footprint level at z = 0, the code paths of flat ground only.
         self.flat = bool((surfaces == 0.0).all())
@@ -236,15 +237,16 @@ class SwingFootTrajectory:
             self._shape = self._swing_shapes(poses, surfaces)
 
     def _swing_shapes(self, poses, surfaces) -> np.ndarray:
-        """Per swing (rows): shaped (1) or level at one height (0), z_top, tau_a, tau_b
-        (module docstring)."""
+        """Per swing (rows): shaped (1), level at one height (0) or a glide (2), z_top,
+        tau_a, tau_b (module docstring), and the height [m] of the lift on top of a
+        level swing or a glide."""
         H, m = self.step_height, self.edge_clearance
         L, W = self.sole_length, self.sole_width
         rows = []
         for j in range(len(poses) - 1):
             (z0, r0, p0), (z1, r1, p1) = surfaces[j], surfaces[j + 1]
             if z0 == z1 and r0 == r1 == p0 == p1 == 0.0:
-                rows.append((0.0, z0 + H, 0.0, 1.0))
+                rows.append((0.0, z0 + H, 0.0, 1.0, H))
                 continue
             if self._glides[j] or _on_one_plane(poses[j], surfaces[j], poses[j + 1],
                                                 surfaces[j + 1]):
@@ -253,7 +255,8 @@ class SwingFootTrajectory:
                 # its horizontal motion spread over the whole swing. The shaped swing
                 # would squeeze it into the apex plateau (about half the swing), four
                 # times the swing leg's acceleration and its push on the ZMP.
-                rows.append((2.0, max(z0, z1) + H, 0.0, 1.0))
+                lift = H + self._glide_lifts[j]
+                rows.append((2.0, max(z0, z1) + lift, 0.0, 1.0, lift))
                 continue
             if not H > m:
                 raise InputError(
@@ -270,8 +273,8 @@ class SwingFootTrajectory:
             tau_b = 1.0 - r + r * _inverse_quintic((z_top - clear) / (z_top - z1))
             if self._windows[j]:
                 tau_a, tau_b = self._windows[j]
-            rows.append((1.0, z_top, tau_a, tau_b))
-        return np.array(rows, dtype=float).reshape(-1, 4)
+            rows.append((1.0, z_top, tau_a, tau_b, H))
+        return np.array(rows, dtype=float).reshape(-1, 5)
 
     def horizontal_window(self, swing: int) -> tuple[float, float]:
         """(tau_a, tau_b) of this foot's swing number `swing` (0: its first): the
@@ -335,7 +338,7 @@ class SwingFootTrajectory:
         if len(self._liftoff):
             started, jj, duration, tau, swinging = self._swing_phase(t)
             start, end = footprints[jj], footprints[jj + 1]
-            shaped, z_top, tau_a, tau_b = self._shape[jj].T
+            shaped, z_top, tau_a, tau_b, lift = self._shape[jj].T
             shaped = shaped == 1.0  # 0: level at one height, 2: a glide
             # Level at one height: the flat swing, lifted to it.
             s_flat, ds_flat = quintic_blend(tau)
@@ -353,9 +356,8 @@ class SwingFootTrajectory:
             ds = np.where(shaped, ds_win / window, ds_flat)
             # Level or along one plane: z follows the flat blend from z0 to z1 (z1 = z0
             # when level, the flat swing lifted) with the step height on top.
-            z = np.where(shaped, z_shaped, z0 + s_flat * (z1 - z0) + self.step_height * hz)
-            dz = np.where(shaped, dz_shaped,
-                          ds_flat * (z1 - z0) + self.step_height * dhz)
+            z = np.where(shaped, z_shaped, z0 + s_flat * (z1 - z0) + lift * hz)
+            dz = np.where(shaped, dz_shaped, ds_flat * (z1 - z0) + lift * dhz)
             delta = end - start
             moving = start + s[:, None] * delta
             moving[:, 3] = z
@@ -579,7 +581,7 @@ def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
                 over_footprint |= _inside(xy, corners, tolerance)
                 low = np.minimum(low, _plane_height(xy, pose, surface))
             if not foot.flat and foot._shape[k, 0] == 2.0:
-                lift = np.repeat(foot.step_height * height_profile(fraction)[0],
+                lift = np.repeat(foot._shape[k, 4] * height_profile(fraction)[0],
                                  len(local))
                 edge = ~over_footprint & (ground > points[:, 2] - lift + GLIDE_TOLERANCE)
             else:

@@ -24,6 +24,10 @@ from drake_walk.gait.swing import EDGE_CLEARANCE, SwingFootTrajectory, swing_cle
 TREAD_MARGIN = 0.01
 # A swing must clear every edge it passes over by this much [m].
 SWING_EDGE_MARGIN = EDGE_CLEARANCE
+GLIDE_LIFTS = (0.0, 0.01, 0.02, 0.03)
+"""The lifts [m] above walk.step_height a glide is tried with, lowest first: over a
+crest a glide a little higher still moves the whole swing long, where the
+lift-move-set-down swing would squeeze its horizontal motion into half of it."""
 
 
 def known_terrain(scenario: Scenario) -> TerrainProfile | None:
@@ -117,24 +121,27 @@ def glide_where_clear(scenario: Scenario, plan: FootstepPlan,
                       profile: TerrainProfile, soles: dict | None = None
                       ) -> FootstepPlan:
     """The plan with each swing between differently tilted footprints (a ramp's foot or
-    crest) marked to glide (drake_walk.gait.swing) where the glide clears the terrain
-    by SWING_EDGE_MARGIN wherever the terrain rises into its path, and touches nothing
-    else. Swings between level footprints or along one plane already glide; swings
+    crest) marked to glide (drake_walk.gait.swing) where the glide, lifted by the
+    lowest of GLIDE_LIFTS that does, clears the terrain by SWING_EDGE_MARGIN wherever
+    the terrain rises into its path, and touches nothing else. Swings between level footprints or along one plane already glide; swings
     over a riser keep the lift-move-set-down swing."""
     soles = soles or sole_sizes(scenario)
     steps = list(plan.steps)
     for j, step in enumerate(steps):
         if step.roll == step.pitch == 0.0 and _previous_level(steps, plan, j):
             continue  # level to level: the flat swing, or the shaped one over a riser
-        candidate = dataclasses.replace(plan, steps=tuple(
-            dataclasses.replace(s, glide=True) if k == j else s
-            for k, s in enumerate(steps)))
         length, width = soles[step.side]
-        trajectory = SwingFootTrajectory(candidate, step.side, scenario.walk.step_height,
-                                         sole_length=length, sole_width=width)
-        if swing_clearance(trajectory, profile.height, length, width,
-                           steps={j}).clears(SWING_EDGE_MARGIN):
-            steps[j] = candidate.steps[j]
+        for lift in GLIDE_LIFTS:
+            candidate = dataclasses.replace(plan, steps=tuple(
+                dataclasses.replace(s, glide=True, glide_lift=lift) if k == j else s
+                for k, s in enumerate(steps)))
+            trajectory = SwingFootTrajectory(candidate, step.side,
+                                             scenario.walk.step_height,
+                                             sole_length=length, sole_width=width)
+            if swing_clearance(trajectory, profile.height, length, width,
+                               steps={j}).clears(SWING_EDGE_MARGIN):
+                steps[j] = candidate.steps[j]
+                break
     return dataclasses.replace(plan, steps=tuple(steps))
 
 
