@@ -146,6 +146,20 @@ def test_a_short_walk_through_every_perturbation_at_once_lands_its_steps():
     assert not metrics["fell"] and metrics["steps_completed"] == 2, metrics
 
 
+def test_preflight_times_a_push_by_its_phase_when_it_has_one():
+    from drake_walk.runs.preflight import check_runnable
+
+    scenario = Scenario()
+    scenario.walk.steps = 2
+    # start_time keeps its default (5 s, after this walk's end): the phase decides.
+    scenario.walk.push = PushConfig(force=60.0, start_phase=0.5, phase_step=1)
+    check_runnable(scenario, "walk")
+    scenario.walk.push = PushConfig(force=60.0, start_time=5.0)
+    with pytest.raises(InputError, match=r"^walk.push.start_time = 5.0: the walk ends at "
+                                         r"4.8 s, so the push .* would never happen"):
+        check_runnable(scenario, "walk")
+
+
 def test_gains_outside_the_exact_region_run_only_when_allowed():
     from drake_walk.builders.walk import build_walk_diagram
 

@@ -31,6 +31,7 @@ import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.planning.gait_plan import make_gait_plan
+from drake_walk.plant.disturbances import push_start_time
 from drake_walk.runs.arm_checks import check_arm_motion
 from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
@@ -162,11 +163,15 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
     check_arm_motion(scenario, robot, q0, footsteps, plan)
-    if scenario.walk.push.force != 0 and scenario.walk.push.start_time >= plan.duration:
+    push = scenario.walk.push
+    if push.force != 0 and push_start_time(push, footsteps) >= plan.duration:
+        field = (f"walk.push.start_time = {push.start_time!r}" if push.start_phase is None
+                 else f"walk.push.start_phase = {push.start_phase!r} of step "
+                      f"walk.push.phase_step = {push.phase_step!r} (t = "
+                      f"{push_start_time(push, footsteps):.4g} s)")
         raise InputError(
-            f"walk.push.start_time = {scenario.walk.push.start_time!r}: the walk ends at "
-            f"{plan.duration:.4g} s, so the push (walk.push.force = "
-            f"{scenario.walk.push.force!r} N) would never happen; push earlier")
+            f"{field}: the walk ends at {plan.duration:.4g} s, so the push "
+            f"(walk.push.force = {push.force!r} N) would never happen; push earlier")
     return plan.duration
 
 
