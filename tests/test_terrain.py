@@ -29,6 +29,7 @@ from drake_walk.config.terrain import (
 )
 from drake_walk.gait.footsteps import Side
 from drake_walk.planning.gait_plan import (
+    DESCENT_KEEPING_ITS_END,
     SWING_EDGE_MARGIN,
     TREAD_MARGIN,
     make_footstep_plan,
@@ -295,6 +296,36 @@ def test_a_glide_is_refused_where_it_passes_a_crest_below_the_margin():
     ramp = scenario.ground.ramps[0]
     assert ramp.start < clearance.point[0] < ramp.start + ramp.length
     assert 0.0 < clearance.edge_clearance < 0.03 and not clearance.clears(0.03)
+
+
+def _windows(scenario):
+    """Per step of the scenario's plan: (drop [m], planned window, the swing's own)."""
+    plan = make_footstep_plan(scenario)
+    own_plan = dataclasses.replace(plan, steps=tuple(
+        dataclasses.replace(s, swing_window=()) for s in plan.steps))
+    kwargs = dict(sole_length=SOLE[0], sole_width=SOLE[1])
+    rows = []
+    for side in Side:
+        foot = SwingFootTrajectory(plan, side, scenario.walk.step_height, **kwargs)
+        own = SwingFootTrajectory(own_plan, side, scenario.walk.step_height, **kwargs)
+        z = 0.0
+        for k, step in enumerate(s for s in plan.steps if s.side == side):
+            rows.append((z - step.z, foot.horizontal_window(k), own.horizontal_window(k)))
+            z = step.z
+    return rows
+
+
+def test_a_swing_down_a_stair_keeps_its_own_landing_end_but_not_down_a_crest():
+    stairs = load_scenario(SCENARIOS / "stairs.yaml")
+    stairs.ground.stairs[0].direction = "down"
+    down_stairs = [(w, own) for drop, w, own in _windows(stairs)
+                   if drop > DESCENT_KEEPING_ITS_END]
+    assert down_stairs and all(w[1] == own[1] for w, own in down_stairs)
+    ramp = load_scenario(SCENARIOS / "ramp.yaml")
+    ramp.ground.ramps[0].angle_degrees = -8.0
+    onto_slope = [(w, own) for drop, w, own in _windows(ramp)
+                  if 0.0 < drop <= DESCENT_KEEPING_ITS_END and own != (0.0, 1.0)]
+    assert onto_slope and all(w[1] > own[1] for w, own in onto_slope)
 
 
 @pytest.mark.parametrize("direction", ["up", "down"])

@@ -25,6 +25,9 @@ TREAD_MARGIN = 0.01
 # A swing must clear every edge it passes over by this much [m].
 SWING_EDGE_MARGIN = EDGE_CLEARANCE
 GLIDE_LIFTS = (0.0, 0.01, 0.02, 0.03)
+DESCENT_KEEPING_ITS_END = 0.04
+"""A swing that lands more than this [m] lower than it left keeps its own window's
+landing end (`_descends`); a smaller drop (a ramp's crest, a kerb) widens it too."""
 """The lifts [m] above walk.step_height a glide is tried with, lowest first: over a
 crest a glide a little higher still moves the whole swing long, where the
 lift-move-set-down swing would squeeze its horizontal motion into half of it."""
@@ -194,16 +197,19 @@ def widen_swing_windows(scenario: Scenario, plan: FootstepPlan,
 
 
 def _descends(steps, plan: FootstepPlan, j: int) -> bool:
-    """Whether the swing to steps[j] lands lower than it left. Such a swing keeps its
-    own end of the window: moving on while it drops, it passes the nosing it steps off
-    closer than its margin once the servos lag (humanoid, 0.08 m stairs down: 13 log
-    samples of horizontal contact force on the swing sole's corner with the end
-    widened, 3 without)."""
+    """Whether the swing to steps[j] lands more than DESCENT_KEEPING_ITS_END lower
+    than it left. Such a swing keeps its own end of the window: moving on while it
+    drops, it passes the nosing it steps off closer than its margin once the servos lag
+    (humanoid, 0.08 m stairs down: 13 log samples of horizontal contact force on the
+    swing sole's corner with the end widened, 3 without). Down a ramp's crest (1.7 and
+    3.8 cm at -8 degrees) or a sideways ramp's 6 mm kerb the widened end is what keeps
+    the swing leg's acceleration down: the humanoid's -8 degree ramp gives a ZMP RMS x
+    of 2.03 cm with it, 2.17 without."""
     side = steps[j].side
     earlier = [s for s in steps[:j] if s.side == side]
     z0 = earlier[-1].z if earlier else (plan.initial_left_surface if side == Side.LEFT
                                         else plan.initial_right_surface)[0]
-    return steps[j].z < z0
+    return steps[j].z < z0 - DESCENT_KEEPING_ITS_END
 
 
 def _widest(clears, iterations: int) -> float:
