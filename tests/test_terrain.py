@@ -116,6 +116,48 @@ def test_preflight_refuses_a_rise_the_legs_do_not_reach():
     check_runnable(scenario, "walk")
 
 
+def test_preflight_refuses_a_slope_beyond_the_ankles_range():
+    # G1's ankle roll reaches +-0.262 rad; standing on a 12 degree sideways ramp its
+    # left sole would need 0.273 rad. The humanoid's +-0.5 rad take it.
+    g1 = load_scenario(SCENARIOS / "sideways_ramp.yaml", robot="g1")
+    g1.ground.ramps[0].cross_angle_degrees = 12.0
+    with pytest.raises(InputError, match=r"^ground.ramps\[0\].cross_angle_degrees = 12.0: "
+                                         r"beyond the ankle range of robot 'g1': standing "
+                                         r"on it needs joint 'left_ankle_roll_joint' at "
+                                         r"0.273 rad, outside its limits \[-0.262, 0.262\]"):
+        check_runnable(g1, "walk")
+    g1.ground.ramps[0].cross_angle_degrees = 10.0
+    check_runnable(g1, "walk")
+    flat = load_scenario(robot="g1")
+    flat.ground.tilt_degrees = [-12.0, 0.0]  # unknown to the controller, as real
+    with pytest.raises(InputError, match=r"^ground.tilt_degrees = \[-12.0, 0.0\]: beyond "
+                                         r"the ankle range .* 'right_ankle_roll_joint'"):
+        check_runnable(flat, "walk")
+    humanoid = load_scenario(SCENARIOS / "sideways_ramp.yaml")
+    humanoid.ground.ramps[0].cross_angle_degrees = 12.0
+    check_runnable(humanoid, "walk")
+
+
+def test_the_ankle_angles_on_a_tilt_turn_the_sole_exactly():
+    from pydrake.math import RotationMatrix
+
+    from drake_walk.runs.preflight import ankle_angles_on_tilt
+    from humanoid_model import make_humanoid_plant, nominal_posture
+
+    _, humanoid = make_humanoid_plant()
+    q0 = nominal_posture(humanoid, COM_HEIGHT)
+    nominal = ankle_angles_on_tilt(humanoid, q0, RotationMatrix())
+    for tilt, turned in ((RotationMatrix.MakeXRotation(0.2), 1),
+                         (RotationMatrix.MakeYRotation(-0.3), 0)):
+        # The humanoid's ankle pitch axis is the sole's y, its roll axis the sole's x:
+        # the tilt is all one joint's.
+        for leg, before in zip(ankle_angles_on_tilt(humanoid, q0, tilt), nominal):
+            change = [after[1] - was[1] for after, was in zip(leg, before)]
+            assert abs(change[turned]) == pytest.approx(abs(tilt.ToAngleAxis().angle()),
+                                                        abs=1e-9)
+            assert change[1 - turned] == pytest.approx(0.0, abs=1e-9)
+
+
 def test_a_steered_walk_on_known_terrain_is_refused():
     with pytest.raises(InputError, match=r"ground.stairs\[0\].known = True: a steered "
                                          r"walk"):

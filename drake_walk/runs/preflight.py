@@ -28,6 +28,7 @@ import copy
 import math
 
 import numpy as np
+from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.planning.gait_plan import make_gait_plan
@@ -159,6 +160,7 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
                               f"{walk.initial_standing_time!r} s and "
                               f"walk.final_standing_time = {walk.final_standing_time!r} s")
     _check_terrain(scenario, robot, q0)
+    _check_ankle_range(scenario, robot, q0)
     footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
@@ -289,6 +291,70 @@ def _width_hint(scenario: Scenario) -> str:
         return (f"; walk.sideways_step = {walk.sideways_step!r} with "
                 f"gait.half_step_width = {scenario.gait.half_step_width!r}")
     return f"; gait.half_step_width = {scenario.gait.half_step_width!r}"
+
+
+def ankle_angles_on_tilt(robot, q0: np.ndarray, tilt: RotationMatrix,
+                         iterations: int = 20) -> list:
+    """Per leg, [(joint, q [rad], lower, upper)] of its two joints nearest the sole
+    (the ankle) that turn the sole, the body held as at q0, by `tilt` (world): the
+    sole standing flat on ground tilted so. Newton steps on the sole's rotation error
+    with the two joints' angular Jacobian, to 1e-10 rad."""
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    out = []
+    for leg, sole in zip(robot.legs, robot.sole_frames()):
+        q = q0.copy()
+        plant.SetPositions(context, q)
+        target = tilt @ sole.CalcRotationMatrixInWorld(context)
+        ankle = leg.q_indices[-2:]
+        for _ in range(iterations):
+            plant.SetPositions(context, q)
+            error = (target @ sole.CalcRotationMatrixInWorld(context).inverse()
+                     ).ToAngleAxis()
+            if error.angle() < 1e-10:
+                break
+            J = plant.CalcJacobianSpatialVelocity(
+                context, JacobianWrtVariable.kV, sole, np.zeros(3),
+                plant.world_frame(), plant.world_frame())[:3, leg.v_indices[-2:]]
+            step, *_ = np.linalg.lstsq(J, error.angle() * error.axis(), rcond=None)
+            q[ankle] += step
+        rows = []
+        for name, index in zip(leg.joint_names[-2:], ankle):
+            joint = plant.GetJointByName(name, robot.model_instance)
+            rows.append((name, float(q[index]), float(joint.position_lower_limits()[0]),
+                         float(joint.position_upper_limits()[0])))
+        out.append(rows)
+    return out
+
+
+def _check_ankle_range(scenario: Scenario, robot, q0: np.ndarray) -> None:
+    """Each sloped surface of the ground (a ramp, the tilted floor) against the ankles:
+    standing upright on it, each sole flat on it, must leave every ankle joint inside
+    its limits. A necessary condition: walking on it needs more."""
+    ground = scenario.ground
+    slopes = []
+    for i, ramp in enumerate(ground.ramps):
+        if ramp.angle_degrees:
+            slopes.append((f"ground.ramps[{i}].angle_degrees", ramp.angle_degrees,
+                           RotationMatrix.MakeYRotation(-math.radians(ramp.angle_degrees))))
+        if ramp.cross_angle_degrees:
+            slopes.append((f"ground.ramps[{i}].cross_angle_degrees",
+                           ramp.cross_angle_degrees,
+                           RotationMatrix.MakeXRotation(
+                               math.radians(ramp.cross_angle_degrees))))
+    if any(ground.tilt_degrees):
+        about_x, about_y = (math.radians(a) for a in ground.tilt_degrees)
+        slopes.append(("ground.tilt_degrees", list(ground.tilt_degrees),
+                       RotationMatrix(RollPitchYaw(about_x, about_y, 0.0))))
+    for field_name, value, tilt in slopes:
+        for rows in ankle_angles_on_tilt(robot, q0, tilt):
+            for name, q, lower, upper in rows:
+                if not lower <= q <= upper:
+                    raise InputError(
+                        f"{field_name} = {value!r}: beyond the ankle range of robot "
+                        f"'{robot.description.name}': standing on it needs joint "
+                        f"'{name}' at {q:.3f} rad, outside its limits [{lower:.3f}, "
+                        f"{upper:.3f}] rad; a gentler slope")
 
 
 def _leg_jacobians(robot, q0: np.ndarray):
