@@ -1,5 +1,6 @@
 """Campaign files: loading, expansion into trials, trial identity, bisection cells."""
 
+import re
 from pathlib import Path
 
 import pytest
@@ -76,6 +77,38 @@ grid:
         assert gait["com_height"] == own.com_height
         assert gait["half_step_width"] == own.half_step_width
     assert len({t.scenario["gait"]["com_height"] for t in trials}) == 3
+
+
+def test_per_robot_overrides_go_over_the_base_and_under_the_axes(tmp_path):
+    trials = expand_trials(_load(tmp_path, """
+scenario:
+  gait: {half_step_length: 0.125}
+grid:
+  - field: robot.description
+    texts: [humanoid, g1]
+  - field: gait.step_period
+    values: [1.2]
+per_robot:
+  g1: {gait: {com_height: 0.6, step_period: 0.9}, walk: {steps: 3}}
+"""))
+    by_robot = {t.parameters["robot.description"]: t.scenario for t in trials}
+    assert by_robot["g1"]["gait"]["com_height"] == 0.6  # the override
+    assert by_robot["g1"]["gait"]["step_period"] == 1.2  # the axis wins
+    assert by_robot["g1"]["walk"]["steps"] == 3
+    assert by_robot["g1"]["gait"]["half_step_length"] == 0.125  # the base
+    assert by_robot["humanoid"]["gait"]["com_height"] == 0.687  # its own
+    assert by_robot["humanoid"]["walk"]["steps"] == 10
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("per_robot:\n  g1: {gait: {height: 0.6}}\n", "unknown campaign field "
+     "'per_robot.g1.gait.height'"),
+    ("per_robot:\n  g1: {gait: {com_height: 0.6}}\n", "per_robot.g1: no trial of the "
+     "campaign walks robot 'g1' (its trials walk humanoid)"),
+])
+def test_bad_per_robot_overrides_are_refused(tmp_path, text, expected):
+    with pytest.raises(InputError, match=re.escape(expected)):
+        expand_trials(_load(tmp_path, text))
 
 
 def test_random_samples_are_drawn_from_the_seed(tmp_path):

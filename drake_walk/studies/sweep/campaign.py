@@ -100,6 +100,10 @@ class Campaign:
     feedforward_only: list[bool] = field(default_factory=lambda: [False])
     bisect: typing.Optional[Bisection] = None
     plots: Plots = field(default_factory=Plots)
+    # Scenario overrides for the trials of one robot (keyed by robot.description: a
+    # robot's own CoM height on stairs, say), over the base scenario and under the
+    # axes.
+    per_robot: dict[str, Scenario] = field(default_factory=dict)
 
 
 @dataclass
@@ -262,6 +266,8 @@ class LoadedCampaign:
     # The gait fields the campaign's scenarios set (base_scenario, inline): each
     # trial's other gait fields are its robot's own.
     gait_fields_set: frozenset = frozenset()
+    # per_robot as written: robot name -> the scenario fields it overrides.
+    per_robot: dict = field(default_factory=dict)
 
     def axis_fields(self) -> list[str]:
         fields = [a.field for a in self.campaign.grid]
@@ -294,6 +300,9 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
         base = _merge(base, base_file)
     inline = raw.get("scenario") or {}
     gait_fields_set |= set(inline.get("gait") or {})
+    per_robot = raw.get("per_robot") or {}
+    for robot, overrides in per_robot.items():
+        check_keys(overrides or {}, Scenario, f"per_robot.{robot}", "campaign")
     check_keys(inline, Scenario, "scenario", "campaign")
     base = _merge(base, inline)
     scenario_from_mapping(base, "campaign base scenario")
@@ -302,13 +311,18 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
                          "(false: feedback, true: feed-forward only)")
     return LoadedCampaign(campaign=campaign, path=path, base=base,
                           text=path.read_text(),
-                          gait_fields_set=frozenset(gait_fields_set))
+                          gait_fields_set=frozenset(gait_fields_set),
+                          per_robot={str(k): v or {} for k, v in per_robot.items()})
+
+
+def _robot_of(data: dict) -> str:
+    return (data.get("robot") or {}).get("description", DEFAULT_ROBOT)
 
 
 def _with_the_robots_own_gait(data: dict, fields_set: set, own_gaits: dict) -> None:
     """Gives the trial's scenario mapping its robot's own gait (as `walk --robot`
     does), but for the gait fields in `fields_set`, which the campaign chose."""
-    robot = (data.get("robot") or {}).get("description", DEFAULT_ROBOT)
+    robot = _robot_of(data)
     if robot not in own_gaits:
         try:
             gait = load_robot_description(robot).gait
@@ -362,13 +376,27 @@ def expand_trials(loaded: LoadedCampaign) -> list[Trial]:
                     parameters[name] = value
                 if len(campaign.feedforward_only) > 1:
                     parameters[FEEDFORWARD_ONLY] = mode
-                _with_the_robots_own_gait(data, gait_fields_set, own_gaits)
+                trial_gait_fields = gait_fields_set
+                overrides = loaded.per_robot.get(_robot_of(data))
+                if overrides:
+                    data = _merge(data, overrides)
+                    for (name, keys, _), value in zip(grid, combination):
+                        set_path(data, keys, value, name)  # the axes win
+                    for name, (keys, value) in draw.items():
+                        set_path(data, keys, value, name)
+                    trial_gait_fields = gait_fields_set | set(overrides.get("gait") or {})
+                _with_the_robots_own_gait(data, trial_gait_fields, own_gaits)
                 trial = Trial(scenario=data, feedforward_only=mode,
                               parameters=parameters)
                 if trial.trial_id in seen:
                     continue
                 seen.add(trial.trial_id)
                 trials.append(trial)
+    walked = {_robot_of(t.scenario) for t in trials}
+    for robot in loaded.per_robot:
+        if robot not in walked:
+            raise InputError(f"per_robot.{robot}: no trial of the campaign walks robot "
+                             f"{robot!r} (its trials walk {', '.join(sorted(walked))})")
     with _robot_descriptions_loaded_once():
         for trial in trials:
             where = ", ".join(f"{k} = {v!r}" for k, v in trial.parameters.items())
