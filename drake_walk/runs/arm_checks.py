@@ -35,6 +35,34 @@ def _field_for_joint(config, arm_name: str, arms: list[str], label: str) -> str:
     return "walk.arm_motion.robot_dance"
 
 
+def check_arm_joint_motion(robot, positions: np.ndarray, velocities: np.ndarray,
+                           field_of, position_hint: str = "",
+                           speed_hint: str = "") -> None:
+    """InputError for the first arm joint whose motion leaves its position limits or
+    passes its speed limit, naming the field `field_of(column)` that moves it; the
+    hints end the messages. `positions` [rad] and `velocities` [rad/s]: samples x the
+    arm joints, in the order of robot.arm_q_indices()."""
+    plant = robot.plant
+    arm_q = robot.arm_q_indices()
+    lower = plant.GetPositionLowerLimits()[arm_q]
+    upper = plant.GetPositionUpperLimits()[arm_q]
+    speed_limits = plant.GetVelocityUpperLimits()[robot.arm_v_indices()]
+    names = [name for arm in robot.arms for name in arm.joint_names]
+    low, high = positions.min(axis=0), positions.max(axis=0)
+    speed = np.abs(velocities).max(axis=0)
+    for column, joint in enumerate(names):
+        if low[column] < lower[column] - 1e-9 or high[column] > upper[column] + 1e-9:
+            raise InputError(
+                f"{field_of(column)}: joint '{joint}' would reach [{low[column]:.3g}, "
+                f"{high[column]:.3g}] rad, outside its limits [{lower[column]:.3g}, "
+                f"{upper[column]:.3g}] rad{position_hint}")
+        if speed[column] > speed_limits[column]:
+            raise InputError(
+                f"{field_of(column)}: joint '{joint}' would move at up to "
+                f"{speed[column]:.3g} rad/s, beyond its limit of "
+                f"{speed_limits[column]:g} rad/s{speed_hint}")
+
+
 def check_arm_motion(scenario: Scenario, robot, q0: np.ndarray, footsteps,
                      plan) -> None:
     """InputError (one line naming the field) for an arm motion the robot cannot
@@ -50,18 +78,10 @@ def check_arm_motion(scenario: Scenario, robot, q0: np.ndarray, footsteps,
         HandPoseTask(arm=h.arm, frame="body", offset=list(h.offset))
         for h in config.hands]
     played = play_arm_motion(reach, robot, q0, footsteps, duration)
-    plant = robot.plant
-    arm_q = robot.arm_q_indices()
-    lower = plant.GetPositionLowerLimits()[arm_q]
-    upper = plant.GetPositionUpperLimits()[arm_q]
-    speed_limits = plant.GetVelocityUpperLimits()[robot.arm_v_indices()]
     arm_names = [arm.name for arm in robot.arms]
-    columns = [(arm.name, name, label) for arm in robot.arms
-               for name, label in zip(arm.joint_names,
-                                      robot.description.arm_joint_labels
-                                      or [""] * len(arm.joint_names))]
-    low, high = played["positions"].min(axis=0), played["positions"].max(axis=0)
-    speed = np.abs(played["velocities"]).max(axis=0)
+    columns = [(arm.name, label) for arm in robot.arms
+               for label in (robot.description.arm_joint_labels
+                             or [""] * len(arm.joint_names))]
     timing = config.envelope_timing(duration)
     for k, arm in enumerate(played["arms"]):
         if played["swings"][k]:
@@ -81,14 +101,7 @@ def check_arm_motion(scenario: Scenario, robot, q0: np.ndarray, footsteps,
                 f"the hand of '{arm_names[arm]}' cannot reach it (it stays "
                 f"{miss:.3g} m short; valid: a target within the arm's reach, within "
                 f"{REACH_TOLERANCE:g} m)")
-    for column, (arm_name, joint, label) in enumerate(columns):
-        where = _field_for_joint(config, arm_name, arm_names, label)
-        if low[column] < lower[column] - 1e-9 or high[column] > upper[column] + 1e-9:
-            raise InputError(
-                f"{where}: joint '{joint}' would reach [{low[column]:.3g}, "
-                f"{high[column]:.3g}] rad, outside its limits [{lower[column]:.3g}, "
-                f"{upper[column]:.3g}] rad")
-        if speed[column] > speed_limits[column]:
-            raise InputError(
-                f"{where}: joint '{joint}' would move at up to {speed[column]:.3g} "
-                f"rad/s, beyond its limit of {speed_limits[column]:g} rad/s")
+    check_arm_joint_motion(
+        robot, played["positions"], played["velocities"],
+        lambda column: _field_for_joint(config, columns[column][0], arm_names,
+                                        columns[column][1]))

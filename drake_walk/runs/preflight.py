@@ -33,7 +33,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_walk.planning.gait_plan import make_gait_plan
 from drake_walk.plant.disturbances import push_start_time
-from drake_walk.runs.arm_checks import check_arm_motion
+from drake_walk.runs.arm_checks import check_arm_joint_motion, check_arm_motion
 from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
@@ -166,11 +166,12 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
     check_arm_motion(scenario, robot, q0, footsteps, plan)
     push = scenario.walk.push
-    if push.force != 0 and push_start_time(push, footsteps) >= plan.duration:
+    push_start = push_start_time(push, footsteps) if push.force != 0 else None
+    if push_start is not None and push_start >= plan.duration:
         field = (f"walk.push.start_time = {push.start_time!r}" if push.start_phase is None
                  else f"walk.push.start_phase = {push.start_phase!r} of step "
                       f"walk.push.phase_step = {push.phase_step!r} (t = "
-                      f"{push_start_time(push, footsteps):.4g} s)")
+                      f"{push_start:.4g} s)")
         raise InputError(
             f"{field}: the walk ends at {plan.duration:.4g} s, so the push "
             f"(walk.push.force = {push.force!r} N) would never happen; push earlier")
@@ -438,31 +439,12 @@ def _check_dance(scenario: Scenario, robot, q0: np.ndarray,
     t = np.linspace(dance.start_time, run_time, count)
     arm_q = robot.arm_q_indices()
     positions, velocities = arm_motion(config, waves, layout, q0[arm_q], t)
-    plant = robot.plant
-    lower = plant.GetPositionLowerLimits()[arm_q]
-    upper = plant.GetPositionUpperLimits()[arm_q]
-    speed_limits = plant.GetVelocityUpperLimits()[robot.arm_v_indices()]
-    names = [plant.get_joint(index).name() for index in _arm_joint_indices(robot)]
-    low, high = positions.min(axis=0), positions.max(axis=0)
-    speed = np.abs(velocities).max(axis=0)
-    for column in range(len(arm_q)):
-        if low[column] < lower[column] - 1e-9 or high[column] > upper[column] + 1e-9:
-            raise InputError(
-                f"dance.waves: joint '{names[column]}' would reach [{low[column]:.3g}, "
-                f"{high[column]:.3g}] rad, outside its limits [{lower[column]:.3g}, "
-                f"{upper[column]:.3g}] rad (a smaller offset or amplitude)")
-        if speed[column] > speed_limits[column]:
-            raise InputError(
-                f"dance.waves: joint '{names[column]}' would move at up to "
-                f"{speed[column]:.3g} rad/s, beyond its limit of "
-                f"{speed_limits[column]:g} rad/s (a smaller amplitude, a longer period, "
-                f"or a longer dance: its ramps last {ramp:.3g} s)")
+    check_arm_joint_motion(
+        robot, positions, velocities, lambda column: "dance.waves",
+        position_hint=" (a smaller offset or amplitude)",
+        speed_hint=(f" (a smaller amplitude, a longer period, or a longer dance: its "
+                    f"ramps last {ramp:.3g} s)"))
     return run_time
-
-
-def _arm_joint_indices(robot):
-    return [robot.plant.GetJointByName(name, robot.model_instance).index()
-            for arm in robot.arms for name in arm.joint_names]
 
 
 def load_runnable_scenario(command: str, scenario_file=None, robot: str | None = None,
