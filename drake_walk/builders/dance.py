@@ -153,11 +153,8 @@ def build_dance_diagram(scenario: Scenario, compensate: bool = True,
     })
     add_replay_visualization(builder.robot, meshcat)
     name = "dance" if compensate else "dance_without_compensation"
-    if stepped:
-        diagram, loggers = builder.build_loop(
-            name, scenario.log_period, scenario.control_period, plant.time_step()), {}
-    else:
-        diagram, loggers = builder.build_diagram(name, scenario.log_period)
+    diagram, loggers = builder.build(name, stepped, scenario.log_period,
+                                     scenario.control_period, plant.time_step())
     return DanceDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                         initial_q=q0, com_desired=com_desired, loggers=loggers,
                         model=model, hand_arm=hand_arm, hand_source=hand_source,

@@ -158,6 +158,14 @@ class LoopBuilder:
         diagram.set_name(name)
         return diagram, loggers
 
+    def build(self, name: str, stepped: bool, log_period: float, control_period: float,
+              time_step: float):
+        """(diagram, loggers): the SteppedLoop (`stepped`; it logs itself, so no
+        loggers) or the one Diagram with its loggers (`build_diagram`)."""
+        if stepped:
+            return self.build_loop(name, log_period, control_period, time_step), {}
+        return self.build_diagram(name, log_period)
+
     def build_loop(self, name: str, log_period: float, control_period: float,
                    time_step: float) -> "SteppedLoop":
         parts = self._parts()

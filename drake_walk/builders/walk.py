@@ -263,11 +263,8 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     })
     add_replay_visualization(builder.robot, meshcat)
     name = "walk_feedforward_only" if feedforward_only else "walk"
-    if stepped:
-        diagram, loggers = builder.build_loop(
-            name, scenario.log_period, scenario.control_period, plant.time_step()), {}
-    else:
-        diagram, loggers = builder.build_diagram(name, scenario.log_period)
+    diagram, loggers = builder.build(name, stepped, scenario.log_period,
+                                     scenario.control_period, plant.time_step())
     return WalkDiagram(diagram=diagram, plant=plant, robot=sim.robot, sim=sim,
                        footsteps=footsteps, plan=plan, initial_q=q0, loggers=loggers,
                        duration=commanded.duration if commanded else plan.duration,
