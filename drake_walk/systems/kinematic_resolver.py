@@ -287,14 +287,16 @@ class KinematicResolver(LeafSystem):
         wanted_base = {SupportPhase.LEFT: 0, SupportPhase.RIGHT: 1}.get(support, base)
         base_changed = wanted_base != base
         if base_changed:
-            # The new base sole is anchored where the model has it (the snapshot's pose).
-            old_anchor = self._anchor_pose(
-                context.get_discrete_state(self._anchor_index).value())
+            # The new base sole is anchored where the model has it (the snapshot's
+            # pose), or where it landed.
             old_base, base = base, wanted_base
-            anchor_vector = _pose_to_vector(kin.sole_pose[base])
             if self._anchor_landed:
+                old_anchor = self._anchor_pose(
+                    context.get_discrete_state(self._anchor_index).value())
                 anchor_vector = self._landed_anchor(context, old_base, base,
                                                     old_anchor, kin.sole_pose[base])
+            else:
+                anchor_vector = _pose_to_vector(kin.sole_pose[base])
         else:
             anchor_vector = context.get_discrete_state(self._anchor_index).value()
         sinks, share_left = (0.0, 0.0), 0.5

@@ -315,6 +315,13 @@ def load_campaign(path: str | Path) -> LoadedCampaign:
                           per_robot={str(k): v or {} for k, v in per_robot.items()})
 
 
+def _with_settings(data: dict, settings) -> dict:
+    """`data` with each (field name, keys, value) of `settings` set in it."""
+    for name, keys, value in settings:
+        set_path(data, keys, value, name)
+    return data
+
+
 def _robot_of(data: dict) -> str:
     return (data.get("robot") or {}).get("description", DEFAULT_ROBOT)
 
@@ -366,24 +373,17 @@ def expand_trials(loaded: LoadedCampaign) -> list[Trial]:
     for combination in itertools.product(*[values for _, _, values in grid]):
         for draw in draws:
             for mode in campaign.feedforward_only:
-                data = copy.deepcopy(loaded.base)
-                parameters = {}
-                for (name, keys, _), value in zip(grid, combination):
-                    set_path(data, keys, value, name)
-                    parameters[name] = value
-                for name, (keys, value) in draw.items():
-                    set_path(data, keys, value, name)
-                    parameters[name] = value
+                settings = [(name, keys, value) for (name, keys, _), value
+                            in zip(grid, combination)]
+                settings += [(name, keys, value) for name, (keys, value) in draw.items()]
+                parameters = {name: value for name, _, value in settings}
                 if len(campaign.feedforward_only) > 1:
                     parameters[FEEDFORWARD_ONLY] = mode
+                data = _with_settings(copy.deepcopy(loaded.base), settings)
                 trial_gait_fields = gait_fields_set
                 overrides = loaded.per_robot.get(_robot_of(data))
-                if overrides:
-                    data = _merge(data, overrides)
-                    for (name, keys, _), value in zip(grid, combination):
-                        set_path(data, keys, value, name)  # the axes win
-                    for name, (keys, value) in draw.items():
-                        set_path(data, keys, value, name)
+                if overrides:  # over the base, under the axes
+                    data = _with_settings(_merge(loaded.base, overrides), settings)
                     trial_gait_fields = gait_fields_set | set(overrides.get("gait") or {})
                 _with_the_robots_own_gait(data, trial_gait_fields, own_gaits)
                 trial = Trial(scenario=data, feedforward_only=mode,
