@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from pydrake.math import RollPitchYaw
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces
 
 from drake_walk.planning.multibody_plan import (
@@ -259,6 +260,51 @@ def test_the_plain_loop_resolves_the_plan_as_the_simulator_does(robot):
     assert np.abs(loop.v - reference.v).max() < 1e-6
     # The walk does move (the comparison is not of a robot standing still).
     assert np.abs(reference.q - reference.q[0]).max() > 0.25  # [rad], the knees bend
+
+
+def _ramp_walk(robot: str, angle_degrees: float, steps: int = 8):
+    """A walk onto a known ramp along x that starts under the first steps."""
+    from drake_walk.config.terrain import RampConfig
+
+    scenario = load_scenario(None, robot)
+    scenario.walk.steps = steps
+    scenario.walk.initial_standing_time = scenario.walk.final_standing_time = 0.3
+    scenario.ground.ramps = [RampConfig(start=0.43, length=1.0,
+                                        angle_degrees=angle_degrees)]
+    footsteps, plan = make_gait_plan(scenario)
+    _, model = make_robot_plant(scenario.robot_description())
+    return scenario, footsteps, plan, model
+
+
+@pytest.mark.parametrize("robot, angle", [("g1", -8.0), ("humanoid", 8.0)])
+def test_the_planned_motion_follows_the_ramp(robot, angle):
+    """On a known ramp the plan's multibody motion holds the CoM on the plan's rising or
+    falling height and lands each sole tilted with its footprint, as the walk's resolver
+    does (com_height_input, tilted sole targets): the loop and the Simulator give the
+    same q(t), and the multibody ZMP error stays centimetres, not the metres of a
+    flat-ground resolution whose legs straighten down the slope."""
+    scenario, footsteps, plan, model = _ramp_walk(robot, angle)
+    assert not plan.flat
+    loop = planned_motion(scenario, footsteps, plan, model=model)
+    reference = planned_motion(scenario, footsteps, plan, model=model, simulator=True)
+    # The Simulator's log may lack the sample at the plan's very end (a duration that
+    # is a whole number of ticks); the rest is sample for sample.
+    n = len(reference.t)
+    assert len(loop.t) - n in (0, 1) and np.array_equal(loop.t[:n], reference.t)
+    assert np.abs(loop.q[:n] - reference.q).max() < 1e-9
+    drop = plan.com(loop.t)[:, 2]
+    assert abs(drop[-1] - drop[0]) > 0.03  # [m], the plan does climb or descend
+    assert np.abs(loop.momentum.com[:, 2] - drop).max() < 2e-3  # [m]
+    plant = model.plant
+    context = plant.CreateDefaultContext()
+    for step in footsteps.steps:
+        k = int(np.searchsorted(loop.t, step.touchdown_time + 0.1))
+        plant.SetPositions(context, loop.q[k])
+        frame = model.sole_frames()[int(step.side)]
+        pitch = RollPitchYaw(frame.CalcPoseInWorld(context).rotation()).pitch_angle()
+        assert abs(pitch - step.pitch) < 2e-3, (step, pitch)
+    t, zmp, _ = multibody_zmp_of_plan(scenario, footsteps, plan, model=model)
+    assert np.abs(zmp - plan.zmp(t)).max() < 0.1  # [m]
 
 
 def test_the_fast_compensation_gives_the_plain_iterations_plan():

@@ -84,13 +84,6 @@ def _log_step_start_zmp_desired(loop, zmp_planner, plant):
              lag=plant.time_step())
 
 
-def swing_sole_size(robot) -> tuple[float, float]:
-    """(length, width) [m] of the larger sole rectangle, the one a swing's corners are
-    checked with (gait.swing)."""
-    return (max(size.length for size in robot.sole_sizes),
-            max(size.width for size in robot.sole_sizes))
-
-
 def scenario_sole_sink(scenario: Scenario) -> float:
     """The depth [m] the scenario's robot sinks into flat ground of its friction under
     its whole weight (drake_walk.plant.measure_sole_sink)."""
@@ -138,7 +131,7 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
         com_planner = builder.AddNamedSystem("com_planner", ComPlanner(plan))
         foot_planner = builder.AddNamedSystem(
             "swing_foot_planner", SwingFootPlanner(
-                footsteps, scenario.walk.step_height, *swing_sole_size(model)))
+                footsteps, scenario.walk.step_height, *model.swing_sole_size))
     gains = scenario.controller
     controller = builder.AddNamedSystem("walking_controller", WalkingController(
         [0.0, 0.0] if feedforward_only else gains.k_p,

@@ -126,7 +126,18 @@ def rotation_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
                      [-sp, cp * sr, cp * cr]])
 
 
-def _rotations_rpy(roll, pitch, yaw) -> np.ndarray:
+def angular_velocity_of_rpy_rates(pitch, yaw, roll_rate, pitch_rate, yaw_rate):
+    """(omega_x, omega_y, omega_z) [rad/s] in world of R = Rz(yaw) Ry(pitch) Rx(roll)
+    moving at the angle rates: yaw_rate e_z + pitch_rate Rz e_y + roll_rate Rz Ry e_x
+    (floats or arrays of the same shape)."""
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    return (-sy * pitch_rate + cy * cp * roll_rate,
+            cy * pitch_rate + sy * cp * roll_rate,
+            yaw_rate - sp * roll_rate)
+
+
+def rotations_rpy(roll, pitch, yaw) -> np.ndarray:
     """rotation_rpy for arrays (N,): (N, 3, 3)."""
     cr, sr, cp, sp = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch)
     cy, sy = np.cos(yaw), np.sin(yaw)
@@ -567,7 +578,7 @@ def swing_clearance(trajectory, height, sole_length: float, sole_width: float,
             fraction = (np.arange(samples_per_swing) + 0.5) / samples_per_swing
             t = step.liftoff_time + fraction * (step.touchdown_time - step.liftoff_time)
             sample = foot.evaluate(t)
-            R = _rotations_rpy(sample.roll, sample.pitch, sample.yaw)  # (N, 3, 3)
+            R = rotations_rpy(sample.roll, sample.pitch, sample.yaw)  # (N, 3, 3)
             points = (sample.position[:, None, :]
                       + np.einsum("nij,gj->ngi", R, local)).reshape(-1, 3)  # (N G, 3)
             xy = points[:, :2]

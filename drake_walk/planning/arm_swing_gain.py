@@ -36,7 +36,7 @@ def planned_free_moment(scenario: Scenario, model, q0: np.ndarray, footsteps, pl
     about the plan's desired ZMP, NaN in double support."""
     gait = scenario.gait
     t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
-                             gait.com_height, scenario.walk.step_height,
+                             scenario.walk.step_height,
                              scenario.resolver, COM_GAIN, arm_references=arm_references)
     breaks = phase_boundaries(footsteps)
     _, momentum = momentum_of_positions(model.plant, t, q, breaks, com=com)

@@ -86,7 +86,7 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
         com = None
     else:
         t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
-                                 gait.com_height, scenario.walk.step_height,
+                                 scenario.walk.step_height,
                                  scenario.resolver, com_gain,
                                  arm_references=arm_references)
     v, momentum = momentum_of_positions(model.plant, t, q, phase_boundaries(footsteps),
@@ -103,11 +103,12 @@ def _simulated_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComP
     builder = DiagramBuilder()
     zmp_planner = builder.AddSystem(FootstepZmpPlanner(plan))
     com_planner = builder.AddSystem(ComPlanner(plan))
-    foot_planner = builder.AddSystem(SwingFootPlanner(footsteps, scenario.walk.step_height))
+    foot_planner = builder.AddSystem(SwingFootPlanner(
+        footsteps, scenario.walk.step_height, *model.swing_sole_size))
     first_support = footsteps.steps[0].side.other() if footsteps.steps else Side.RIGHT
     resolver = builder.AddSystem(KinematicResolver(
         model, q0, dt, gait.com_height, initial_base=int(first_support),
-        gains=scenario.resolver))
+        gains=scenario.resolver, com_height_input=True))
     # u = cdot^d + k (c^d - c_model): Eq. (31) without its ZMP term.
     command = builder.AddSystem(WalkingController(
         [0.0, 0.0], [com_gain, com_gain], natural_frequency(gait.com_height),
@@ -115,6 +116,7 @@ def _simulated_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComP
     connect = builder.Connect
     for port in ("com_desired", "com_velocity_desired"):
         connect(com_planner.GetOutputPort(port), command.GetInputPort(port))
+        connect(com_planner.GetOutputPort(port), resolver.GetInputPort(port))
     for port in ("zmp_desired", "zmp_measured"):  # no ZMP term (k_p = 0)
         connect(zmp_planner.GetOutputPort("zmp_desired"), command.GetInputPort(port))
     connect(resolver.GetOutputPort("com_commanded"), command.GetInputPort("com_measured"))

@@ -26,7 +26,11 @@ import numpy as np
 
 from drake_walk.gait import FootstepPlan, Side, ZmpComPlan
 from drake_walk.gait.footsteps import SupportPhase
-from drake_walk.gait.swing import SwingFootTrajectory
+from drake_walk.gait.swing import (
+    SwingFootTrajectory,
+    angular_velocity_of_rpy_rates,
+    rotations_rpy,
+)
 from drake_walk.kinematics.com_jacobian import contiguous_index
 from drake_walk.kinematics.planted_leg import PlantedLegResolver
 from drake_walk.kinematics.resolver_gains import ResolverGains
@@ -36,15 +40,14 @@ from drake_walk.robots import Robot
 
 
 def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
-                 plan: ZmpComPlan, control_period: float, com_height: float,
-                 step_height: float, gains: ResolverGains, com_gain: float,
+                 plan: ZmpComPlan, control_period: float, step_height: float, gains: ResolverGains, com_gain: float,
                  arm_references=None):
     """(t (N,), q (N, nq), com (N, 3)) of the resolver fed `plan` open loop from q0.
 
     Sample k is the configuration before the update at t_k = k * control_period (what
     planned_motion's logger reads), for t_k up to plan.duration; com is its CoM.
     The CoM velocity command is cdot^d + com_gain (c^d - c) (Eq. 31 with k_p = 0),
-    c the model's CoM; the soles and the body heading follow `footsteps` (swing arcs
+    c the model's CoM, its height held on the plan's c_z^d; the soles and the body heading follow `footsteps` (swing arcs
     of `step_height`), the arms are held at q0 or, with `arm_references` (positions,
     velocities), each (N, arm joints) at the ticks' times, follow them as the
     resolver's arm ports would feed them.
@@ -58,7 +61,9 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
     limb_v = np.concatenate([limb.v_indices for limb in model.limbs.values()])
     limb_q, limb_v = contiguous_index(limb_v + 1), contiguous_index(limb_v)
     arm_q = contiguous_index(model.arm_q_indices())
-    feet = [SwingFootTrajectory(footsteps, side, step_height)
+    sole_length, sole_width = model.swing_sole_size
+    feet = [SwingFootTrajectory(footsteps, side, step_height, sole_length=sole_length,
+                                sole_width=sole_width)
             for side in (Side.LEFT, Side.RIGHT)]
     base_of_support = {SupportPhase.LEFT: 0, SupportPhase.RIGHT: 1}
 
@@ -70,14 +75,22 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
 
     # Every input of every tick at once (the planners' array methods: the scalar
     # per-tick ones to round-off), as Python floats or rows for the loop.
-    com_desired = plan.com(t_all)[:, :2].tolist()
-    com_velocity_desired = plan.com_velocity(t_all)[:, :2].tolist()
+    # On terrain the CoM height follows the plan (the walk's com_height_input) and the
+    # soles tilt with their footprints; on flat ground these are the constant height
+    # and rotations about z, to the bit.
+    com_plan, com_rate_plan = plan.com(t_all), plan.com_velocity(t_all)
+    com_desired = com_plan[:, :2].tolist()
+    com_velocity_desired = com_rate_plan[:, :2].tolist()
+    com_height_desired = com_plan[:, 2].tolist()
+    com_height_rate = com_rate_plan[:, 2].tolist()
     support_phase = plan.support_phase(t_all).tolist()
     soles = [foot.evaluate(t_all) for foot in feet]
     sole_position = [sole.position for sole in soles]
     sole_velocity = [sole.velocity for sole in soles]
-    sole_rate = [np.column_stack([np.zeros((count, 2)), sole.yaw_rate]) for sole in soles]
-    sole_rotation = [_z_rotations(sole.yaw) for sole in soles]
+    sole_rate = [np.column_stack(angular_velocity_of_rpy_rates(
+        sole.pitch, sole.yaw, sole.roll_rate, sole.pitch_rate, sole.yaw_rate))
+        for sole in soles]
+    sole_rotation = [rotations_rpy(sole.roll, sole.pitch, sole.yaw) for sole in soles]
     body_rotation = _z_rotations(0.5 * (soles[0].yaw + soles[1].yaw))
 
     q = np.asarray(q0, dtype=float).copy()
@@ -108,7 +121,8 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
         (cx, cy), (vx, vy) = com_desired[k], com_velocity_desired[k]
         x, y, z = com.tolist()
         com_velocity = np.array([vx + k_c * (cx - x), vy + k_c * (cy - y),
-                                 k_height * (com_height - z)])
+                                 com_height_rate[k] + k_height
+                                 * (com_height_desired[k] - z)])
         body_angular_velocity = k_body * rotation_error_fast(body_rotation[k],
                                                              kin.body_rotation)
         # The other sole's embedded motion with its pose error fed back: [v; omega].

@@ -74,6 +74,13 @@ class Robot:
         return tuple(SoleSize(leg.sole.length, leg.sole.width)
                      for leg in self.description.legs)
 
+    @property
+    def swing_sole_size(self) -> tuple[float, float]:
+        """(length, width) [m] of the larger sole rectangle, the one a swing's corners
+        are checked with against the terrain (gait.swing)."""
+        return (max(size.length for size in self.sole_sizes),
+                max(size.width for size in self.sole_sizes))
+
     def body_center(self) -> Body:
         """The floating body (the paper's body center)."""
         return self.plant.GetBodyByName(self.description.body_center, self.model_instance)

@@ -6,7 +6,11 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.framework import LeafSystem
 
 from drake_walk.gait.footsteps import FootstepPlan, Side
-from drake_walk.gait.swing import SwingFootTrajectory, rotation_rpy
+from drake_walk.gait.swing import (
+    SwingFootTrajectory,
+    angular_velocity_of_rpy_rates,
+    rotation_rpy,
+)
 from drake_walk.systems.time_cache import time_cache
 
 
@@ -75,10 +79,6 @@ class SwingFootPlanner(LeafSystem):
         if state.roll == 0.0 and state.pitch == 0.0 and state.roll_rate == 0.0 \
                 and state.pitch_rate == 0.0:
             return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
-        # omega = yaw_rate e_z + pitch_rate Rz e_y + roll_rate Rz Ry e_x (world).
-        cy, sy = np.cos(state.yaw), np.sin(state.yaw)
-        cp, sp = np.cos(state.pitch), np.sin(state.pitch)
-        omega = (-sy * state.pitch_rate + cy * cp * state.roll_rate,
-                 cy * state.pitch_rate + sy * cp * state.roll_rate,
-                 state.yaw_rate - sp * state.roll_rate)
+        omega = angular_velocity_of_rpy_rates(state.pitch, state.yaw, state.roll_rate,
+                                              state.pitch_rate, state.yaw_rate)
         return np.array([*omega, *state.velocity])
