@@ -14,3 +14,15 @@ ground:
       length: 3.0
       angle_degrees: 0.0
       cross_angle_degrees: 4.0
+# The plan's multibody compensation and the three for the compliant ground
+# (compensated.yaml), which the plan makes on the terrain's heights and tilts: on every
+# bundled robot they take the ZMP RMS error on ramps and stairs from 1.5-3.6 cm to
+# 0.7-2.5 cm (docs/terrain.md).
+planner:
+  multibody_compensation: true
+robot:
+  sole_sink_compensation: true
+  sole_tilt_compensation: true
+controller:
+  foot_force_difference_gain: 5.0e-5   # [m/(N s)]
+  foot_force_difference_time_constant: 0.1  # [s]
