@@ -503,9 +503,9 @@ def test_the_swing_foot_planner_tilts_the_soles_with_the_ramp():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name, zmp_rms_limit", [
-    # Measured 2.38, 1.68 / 1.78, 1.52 / 2.00, 1.57 / 2.41, 1.40 cm (docs/terrain.md);
+    # Measured 2.38, 1.68 / 1.07, 1.18 / 1.00, 1.14 / 1.72, 1.61 cm (docs/terrain.md);
     # the limits leave a few millimetres for the simulator's round-off across versions.
-    ("step", 0.026), ("ramp", 0.020), ("sideways_ramp", 0.022), ("stairs", 0.026)])
+    ("step", 0.026), ("ramp", 0.014), ("sideways_ramp", 0.014), ("stairs", 0.020)])
 def test_the_humanoid_walks_the_bundled_terrain(name, zmp_rms_limit, tmp_path):
     from drake_walk.runs.walk import run_walk
 

@@ -10,8 +10,8 @@ ground:
       angle_degrees: 5.0
 # The plan's multibody compensation and the three for the compliant ground
 # (compensated.yaml), which the plan makes on the terrain's heights and tilts: on every
-# bundled robot they take the ZMP RMS error on ramps and stairs from 1.5-3.6 cm to
-# 0.7-2.5 cm (docs/terrain.md).
+# bundled robot they bring the ZMP RMS error on +-8 degree ramps from 1.7-2.3 cm to
+# 0.7-1.3 cm in x, and on stairs from 2.2-3.6 to 1.5-2.5 cm (docs/terrain.md).
 planner:
   multibody_compensation: true
 robot:
