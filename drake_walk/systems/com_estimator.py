@@ -69,13 +69,11 @@ class ComEstimator(LeafSystem):
         see the class docstring."""
         super().__init__()
         self._plant = robot.plant
-        self._context = self._plant.CreateDefaultContext()  # the anchored model
         # The model at the measured q as it is (its floating base the plant's): the
-        # tilt and the CoM read its kinematics, computed once per measured q.
+        # tilt and the CoM read its kinematics, computed once per measured q. The
+        # anchored model is that one moved rigidly, so it needs no context of its own.
         self._measured_context = self._plant.CreateDefaultContext()
         self._measured_key = None  # the bytes of the q it holds
-        self._body_center_frame = robot.body_center_frame()
-        self._body_center = self._body_center_frame.body()
         self._sole_frames = robot.sole_frames()
         self._state_port = self.DeclareVectorInputPort(
             "plant_state", plant_num_positions + plant_num_velocities)
@@ -118,8 +116,11 @@ class ComEstimator(LeafSystem):
         else:
             tilt = self._measured_tilt(context, base, R_WS)
         if self._min_tilt > 0.0:
-            tilt = tilt * min(max(math.sqrt(float(tilt @ tilt)) / self._min_tilt - 1.0,
-                                  0.0), 1.0)
+            weight = min(max(math.sqrt(float(tilt @ tilt)) / self._min_tilt - 1.0, 0.0),
+                         1.0)
+            if weight == 0.0:  # a flat walk's usual case: the anchor as it is
+                return anchor
+            tilt = tilt * weight
         return RigidTransform(RotationMatrix(rotation_from_vector(tilt) @ R),
                               anchor.translation())
 
@@ -138,14 +139,17 @@ class ComEstimator(LeafSystem):
         return R_WS[2, :]
 
     def _calc_com(self, context, output):
-        plant = self._plant
+        # The anchored model is the measured one moved rigidly so that its base sole S
+        # sits on the anchor A: its CoM is c_A = X_WA X_WS^-1 c, from the measured
+        # model's sole pose and CoM (the same kinematics, to round-off, as placing the
+        # floating base in a second context, for one forward kinematics instead of two).
         base = self._set_measured(context)
-        anchor = self._anchor(context, base)
-        X_PS = plant.CalcRelativeTransform(
-            self._measured_context, self._body_center_frame, self._sole_frames[base])
-        plant.SetPositions(self._context, plant.GetPositions(self._measured_context))
-        plant.SetFreeBodyPose(self._context, self._body_center, anchor @ X_PS.inverse())
-        output.SetFromVector(plant.CalcCenterOfMassPositionInWorld(self._context))
+        measured = self._measured_context
+        X_WS = self._sole_frames[base].CalcPoseInWorld(measured).GetAsMatrix34()
+        c = self._plant.CalcCenterOfMassPositionInWorld(measured)
+        X_WA = self._anchor(context, base, X_WS[:, :3]).GetAsMatrix34()
+        c_S = (c - X_WS[:, 3]).dot(X_WS[:, :3])  # R_WS^T (c - p_WS)
+        output.SetFromVector(X_WA[:, :3].dot(c_S) + X_WA[:, 3])
 
     def _update_tilt(self, context, discrete_state):
         tilt = self._measured_tilt(context, self._set_measured(context))
