@@ -252,10 +252,11 @@ class SteppedSimulator:
         self._contexts = contexts
         self._to_controller, self._to_robot = [], []
         for source, output, destination, input in loop.links:
+            # (output, its context, input, its context, held: [] until the first
+            # fix, then [its FixedInputPortValue, its vector or None if abstract])
             pair = (parts[source].GetOutputPort(output), contexts[source],
-                    parts[destination].GetInputPort(input), contexts[destination])
+                    parts[destination].GetInputPort(input), contexts[destination], [])
             (self._to_robot if destination == ROBOT else self._to_controller).append(pair)
-        self._fixed = {}  # id of a vector pair -> (its FixedInputPortValue, its vector)
         self._logged = [(name, parts[side].GetOutputPort(output), side, lag)
                         for name, (side, output, lag) in loop.logs.items()]
         self._samples = {name: [] for name in loop.logs}
@@ -307,24 +308,26 @@ class SteppedSimulator:
 
     # --- the stepping ----------------------------------------------------------------
     def _fix(self, pairs) -> None:
-        for pair in pairs:
-            output, output_context, input, input_context = pair
-            if output.get_data_type() != PortDataType.kVectorValued:
-                input.FixValue(input_context, output.EvalAbstract(output_context))
+        for output, output_context, input, input_context, held in pairs:
+            if not held:
+                if output.get_data_type() == PortDataType.kVectorValued:
+                    fixed = input.FixValue(input_context, output.Eval(output_context))
+                    held += [fixed, fixed.GetMutableData().get_mutable_value()]
+                else:
+                    fixed = input.FixValue(input_context,
+                                           output.EvalAbstract(output_context))
+                    held += [fixed, None]
                 continue
-            value = output.Eval(output_context)
-            held = self._fixed.get(id(pair))
-            if held is None:
-                fixed = input.FixValue(input_context, value)
-                self._fixed[id(pair)] = (fixed, fixed.GetMutableData().get_mutable_value())
+            # The value fixed at the first tick, rewritten in place: half the cost of a
+            # new FixValue (which converts, allocates and subscribes a new value each
+            # time); GetMutableData tells the port's dependents that it changed. Only
+            # this runner fixes these inputs, so the held value stays the context's.
+            fixed, vector = held
+            if vector is None:
+                fixed.GetMutableData().SetFrom(output.EvalAbstract(output_context))
             else:
-                # The vector fixed at the first tick, rewritten in place: half the cost
-                # of a new FixValue (which converts and allocates each time);
-                # GetMutableData tells the port's dependents that it changed. Only this
-                # runner fixes these inputs, so the held value stays the context's.
-                fixed, vector = held
                 fixed.GetMutableData()
-                vector.SetFromVector(value)
+                vector.SetFromVector(output.Eval(output_context))
 
     def _step(self, target: float) -> None:
         """From a reached time t to `target`, the next tick, log sample or boundary."""
