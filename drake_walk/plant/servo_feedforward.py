@@ -46,6 +46,13 @@ class ServoFeedforward(LeafSystem):
         self._plant = robot.plant
         self._context = self._plant.CreateDefaultContext()
         self._mass = self._plant.CalcTotalMass(self._context)
+        self._world = self._plant.world_frame()
+        self._origin = np.zeros(3)
+        self._gravity = np.array(self._plant.gravity_field().gravity_vector())
+        # The mass matrix's rows of the floating base's translational velocity (in
+        # world) hold the linear momentum's Jacobian, M_tot J_c.
+        translational = robot.floating_v_indices()[3:]
+        self._momentum_rows = slice(int(translational[0]), int(translational[-1]) + 1)
         self._actuated_v = np.asarray(actuated_v_indices, dtype=int)
         self._q_port = self.DeclareVectorInputPort(
             "q_desired", self._plant.num_positions())
@@ -58,9 +65,12 @@ class ServoFeedforward(LeafSystem):
         self.DeclareStateOutputPort("actuation_feedforward", self._torques)
 
     def _update(self, context, discrete_state):
-        plant, world = self._plant, self._plant.world_frame()
+        plant, world = self._plant, self._world
         plant.SetPositions(self._context, self._q_port.Eval(context))
-        generalized = plant.CalcGravityGeneralizedForces(self._context)
+        # tau_g = sum_i m_i J_i^T g = M_tot J_c^T g, from the mass matrix's momentum
+        # rows: Drake's composite-body mass matrix costs half its gravity forces.
+        generalized = self._gravity.dot(plant.CalcMassMatrix(self._context)[
+            self._momentum_rows])
         soles = self._soles
         support = int(round(float(self._support_port.Eval(context)[0])))
         left = right = None  # single support puts the load on one sole, wherever it is
@@ -73,7 +83,7 @@ class ServoFeedforward(LeafSystem):
             if fraction == 0.0:
                 continue
             J = plant.CalcJacobianTranslationalVelocity(
-                self._context, JacobianWrtVariable.kV, sole, np.zeros(3), world, world)
+                self._context, JacobianWrtVariable.kV, sole, self._origin, world, world)
             generalized = generalized + J.T @ (fraction * reaction)
         discrete_state.get_mutable_vector(self._torques).SetFromVector(
             -generalized[self._actuated_v])
