@@ -8,6 +8,8 @@ tangential force over the normal force (on a 3 degree slope climbed for 2 m the 
 is 10 cm up, and F_x / F_z reaches 0.1 while the CoM accelerates: 1 cm).
 """
 
+import math
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import ContactResults
@@ -101,6 +103,7 @@ class ZmpEstimator(LeafSystem):
         super().__init__()
         self._on_contact_surface = bool(on_contact_surface)
         self._feet = [plant.GetBodyByName(name).index() for name in sole_body_names]
+        self._foot_of = {int(body): k for k, body in enumerate(self._feet)}  # body -> k
         self._min_normal_force = min_normal_force
         self._contact_port = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
@@ -145,19 +148,28 @@ class ZmpEstimator(LeafSystem):
         # contact in Python floats: a handful of contacts, where numpy's per-call cost
         # on (N, 3) arrays outweighs the arithmetic.
         sums = [[0.0] * _SUMS, [0.0] * _SUMS]
-        feet = self._feet
+        foot_of = self._foot_of
         for i in range(count):
             info = results.point_pair_contact_info(i)
-            body_a, body_b = info.bodyA_index(), info.bodyB_index()
-            for k, foot in enumerate(feet):
-                if foot == body_b or foot == body_a:
-                    force = info.contact_force()
-                    if offsets is not None:
-                        force = force + offsets[i]
-                    if foot != body_b:
-                        force = -force
-                    add_contact(sums[k], info.contact_point().tolist(), force.tolist())
-                    break
+            # A contact counts for the first foot (in the feet's order) that is one of
+            # its two bodies; its force is the one on body B. (Body B is read first: it
+            # is the foot on the ground, and when it is the first foot body A cannot
+            # come before it.)
+            b = foot_of.get(int(info.bodyB_index()))
+            a = None if b == 0 else foot_of.get(int(info.bodyA_index()))
+            if a is not None and (b is None or a < b):
+                k, on_b = a, False
+            elif b is not None:
+                k, on_b = b, True
+            else:
+                continue
+            force = info.contact_force()
+            if offsets is not None:
+                force = force + offsets[i]
+            fx, fy, fz = force.tolist()
+            if not on_b:
+                fx, fy, fz = -fx, -fy, -fz
+            add_contact(sums[k], info.contact_point().tolist(), (fx, fy, fz))
         on_surface, minimum = self._on_contact_surface, self._min_normal_force
         cops, normal_forces = [], []
         for foot_sums in sums:
@@ -165,8 +177,9 @@ class ZmpEstimator(LeafSystem):
             cops.append(cop)
             normal_forces.append(fz)
         zmp, _ = zmp_of_sums([a + b for a, b in zip(*sums)], on_surface, minimum)
-        value.set_value(dict(zmp=zmp, valid=bool(np.all(np.isfinite(zmp))), cop=cops,
-                             normal_forces=np.array(normal_forces)))
+        zmp_x, zmp_y = zmp.tolist()
+        value.set_value(dict(zmp=zmp, valid=math.isfinite(zmp_x) and math.isfinite(zmp_y),
+                             cop=cops, normal_forces=np.array(normal_forces)))
 
 
 # The sums `add_contact` keeps: F_x, F_y, F_z, sum y f_z, sum z f_y, sum z f_x,
@@ -197,9 +210,9 @@ def zmp_of_sums(sums, on_contact_surface: bool,
     `zmp_on_ground`, from the sums instead of the (N, 3) arrays (equal to round-off)."""
     fx, fy, fz, y_fz, z_fy, z_fx, x_fz, z_fz, count = sums
     if count == 0:
-        return np.full(2, np.nan), 0.0
+        return np.array([math.nan, math.nan]), 0.0
     if fz < min_normal_force:
-        return np.full(2, np.nan), float(max(fz, 0.0))
+        return np.array([math.nan, math.nan]), float(max(fz, 0.0))
     moment_x, moment_y = y_fz - z_fy, z_fx - x_fz
     zmp_x, zmp_y = -moment_y / fz, moment_x / fz
     height = z_fz / fz if on_contact_surface else 0.0
