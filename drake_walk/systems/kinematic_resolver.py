@@ -278,8 +278,9 @@ class KinematicResolver(LeafSystem):
 
     def _update(self, context, discrete_state):
         plant, gains, kin = self._plant, self._gains, self._kinematics
-        q = context.get_discrete_state(self._q_index).value().copy()
-        base = int(context.get_discrete_state(self._base_index).value()[0])
+        state = context.get_discrete_state()  # one pybind11 call for every group read
+        q = state.value(self._q_index).copy()
+        base = int(state.value(self._base_index)[0])
         plant.SetPositions(self._context, q)
         kin.update(self._context)  # the kinematics snapshot (Eq. 14-27) at q
 
@@ -291,14 +292,13 @@ class KinematicResolver(LeafSystem):
             # pose), or where it landed.
             old_base, base = base, wanted_base
             if self._anchor_landed:
-                old_anchor = self._anchor_pose(
-                    context.get_discrete_state(self._anchor_index).value())
+                old_anchor = self._anchor_pose(state.value(self._anchor_index))
                 anchor_vector = self._landed_anchor(context, old_base, base,
                                                     old_anchor, kin.sole_pose[base])
             else:
                 anchor_vector = _pose_to_vector(kin.sole_pose[base])
         else:
-            anchor_vector = context.get_discrete_state(self._anchor_index).value()
+            anchor_vector = state.value(self._anchor_index)
         sinks, share_left = (0.0, 0.0), 0.5
         if self._shares_load:
             share_left = self._share_left(context, support)
@@ -319,7 +319,12 @@ class KinematicResolver(LeafSystem):
         else:
             com_velocity = np.array(
                 [u[0], u[1], gains.com_height * (self._com_height - kin.com[2])])
-        R_body = RollPitchYaw(self._rpy_port.Eval(context)).ToRotationMatrix().matrix()
+        rpy = self._rpy_port.Eval(context)
+        roll, pitch, yaw = rpy.tolist()
+        if roll == 0.0 and pitch == 0.0:  # upright, as the walk's plans keep the body
+            R_body = RotationMatrix.MakeZRotation(yaw).matrix()
+        else:
+            R_body = RollPitchYaw(rpy).ToRotationMatrix().matrix()
         body_angular_velocity = gains.body_orientation * rotation_error_fast(
             R_body, kin.body_rotation)
 
