@@ -195,6 +195,9 @@ class ZmpComPlan:
         self._kinds_tuple = None
         self._starts_list = None
         self._rows = None
+        # (time, PlanSample) of the last `sample`: the ZMP and CoM planners of one
+        # diagram share the plan and sample it at the same times.
+        self._last_sample = (None, None)
 
     @property
     def _kinds(self) -> tuple:
@@ -373,15 +376,21 @@ class ZmpComPlan:
 
     def sample(self, t: float) -> "PlanSample":
         """Everything the planners output at one time t [s] (the per-tick path of the
-        Drake systems: one segment lookup, scalar math, no array broadcasting)."""
+        Drake systems: one segment lookup, scalar math, no array broadcasting). The
+        sample is shared with the next caller at the same time: do not modify it."""
+        last_time, last = self._last_sample
+        if t == last_time:
+            return last
         zx, zy, cx, cy, vx, vy, ax, ay, support, pz, cz, vz, az = self._scalar(t)
-        return PlanSample(
+        sample = PlanSample(
             zmp=np.array([zx, zy]),
             com=np.array([cx, cy, cz]),
             com_velocity=np.array([vx, vy, vz]),
             com_acceleration=np.array([ax, ay, az]),
             support_phase=support,
             zmp_height=pz)
+        self._last_sample = (t, sample)
+        return sample
 
     def support_phase(self, t) -> np.ndarray:
         """SupportPhase values (0 double, 1 left, 2 right), (N,) ints."""

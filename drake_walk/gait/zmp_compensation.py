@@ -37,7 +37,7 @@ is kept as it is, re-expressed on the refined grid (the same function of time).
 
 import bisect
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -83,9 +83,8 @@ class CompensatedPlan(ZmpComPlan):
         return x0 + sx * tau, y0 + sy * tau
 
     def sample(self, t: float) -> PlanSample:
-        s = ZmpComPlan.sample(self, t)
-        s.zmp = np.array(self._desired_scalar(t))
-        return s
+        return replace(ZmpComPlan.sample(self, t),
+                       zmp=np.array(self._desired_scalar(t)))
 
 
 def _refined_grid(base: ZmpComPlan, offset_t: np.ndarray):

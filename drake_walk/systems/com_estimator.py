@@ -108,7 +108,6 @@ class ComEstimator(LeafSystem):
         anchor = self._anchor_port.Eval(context)
         if not self._sole_tilt:
             return anchor
-        R = anchor.rotation().matrix()
         filtered = (context.get_discrete_state(self._tilt_index).value()
                     if self._filtered else None)
         if filtered is not None and filtered[3] > 0.0:
@@ -121,7 +120,8 @@ class ComEstimator(LeafSystem):
             if weight == 0.0:  # a flat walk's usual case: the anchor as it is
                 return anchor
             tilt = tilt * weight
-        return RigidTransform(RotationMatrix(rotation_from_vector(tilt) @ R),
+        return RigidTransform(RotationMatrix(rotation_from_vector(tilt)
+                                             @ anchor.rotation().matrix()),
                               anchor.translation())
 
     def _measured_tilt(self, context, base: int, R_WS=None):
@@ -152,11 +152,14 @@ class ComEstimator(LeafSystem):
         output.SetFromVector(X_WA[:, :3].dot(c_S) + X_WA[:, 3])
 
     def _update_tilt(self, context, discrete_state):
-        tilt = self._measured_tilt(context, self._set_measured(context))
-        filtered = context.get_discrete_state(self._tilt_index).value()
-        if filtered[3] > 0.0:
-            tilt = filtered[:3] + self._filter_gain * (tilt - filtered[:3])
-        discrete_state.set_value(self._tilt_index, [*tilt, 1.0])
+        x, y, z = self._measured_tilt(context, self._set_measured(context)).tolist()
+        # In Python floats (the same arithmetic as numpy's on 3-vectors, without its
+        # per-call cost).
+        fx, fy, fz, started = context.get_discrete_state(self._tilt_index).value().tolist()
+        if started > 0.0:
+            a = self._filter_gain
+            x, y, z = fx + a * (x - fx), fy + a * (y - fy), fz + a * (z - fz)
+        discrete_state.set_value(self._tilt_index, [x, y, z, 1.0])
 
     def _calc_tilt(self, context, output):
         output.SetFromVector(self._measured_tilt(context, self._set_measured(context)))

@@ -23,7 +23,8 @@ class GroundContactMonitor(LeafSystem):
         super().__init__()
         feet = {plant.GetBodyByName(name, model_instance).index()
                 for name in sole_body_names}
-        self._robot_bodies = {index for index in plant.GetBodyIndices(model_instance)
+        # As ints: a BodyIndex hashes and compares through pybind11.
+        self._robot_bodies = {int(index) for index in plant.GetBodyIndices(model_instance)
                               if index not in feet}
         self._contact_port = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults()))
@@ -35,6 +36,7 @@ class GroundContactMonitor(LeafSystem):
         count = 0
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)  # fetched once per contact
-            if info.bodyA_index() in robot_bodies or info.bodyB_index() in robot_bodies:
+            if (int(info.bodyA_index()) in robot_bodies
+                    or int(info.bodyB_index()) in robot_bodies):
                 count += 1
         output.SetFromVector([float(count)])
