@@ -386,7 +386,9 @@ class SteppedSimulator:
                 value = np.zeros(port.size())  # a hold's state before its first sample
             else:
                 value = port.Eval(self._controller_at(t - lag))
-            self._samples[name].append(np.array(value, dtype=float))
+            # A vector port's Eval returns a new float array (a copy of its value):
+            # kept as it is.
+            self._samples[name].append(value)
         self._controller_at(controller_time)
         self._log_times.append(t)
 

@@ -53,12 +53,17 @@ def control_input(com_desired, com_velocity_desired, zmp_desired, com_measured,
     All arguments are per-axis arrays of the same length (2 for x, y) in SI units;
     k_p, k_c [1/s] may be scalars or per-axis arrays.
     """
-    cd = np.asarray(com_desired, dtype=float)
-    vd = np.asarray(com_velocity_desired, dtype=float)
-    pd = np.asarray(zmp_desired, dtype=float)
-    c = np.asarray(com_measured, dtype=float)
-    p = np.asarray(zmp_measured, dtype=float)
-    return vd - np.asarray(k_p, dtype=float) * (pd - p) + np.asarray(k_c, dtype=float) * (cd - c)
+    return control_law(*(np.asarray(value, dtype=float) for value in (
+        com_desired, com_velocity_desired, zmp_desired, com_measured, zmp_measured, k_p,
+        k_c)))
+
+
+def control_law(com_desired, com_velocity_desired, zmp_desired, com_measured,
+                zmp_measured, k_p, k_c):
+    """Eq. (31) as `control_input`, on Python floats (one axis) or arrays alike, without
+    converting them: the walking controller's per-tick form."""
+    return (com_velocity_desired - k_p * (zmp_desired - zmp_measured)
+            + k_c * (com_desired - com_measured))
 
 
 def _require_finite(name, value):

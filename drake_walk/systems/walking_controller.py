@@ -12,7 +12,7 @@ from drake_walk.control.gains import (
     AXES,
     GainConditionWarning,
     check_gains,
-    control_input,
+    control_law,
     per_axis,
     require_omega,
 )
@@ -57,6 +57,7 @@ class WalkingController(LeafSystem):
         super().__init__()
         self._k_p = per_axis("k_p", k_p)
         self._k_c = per_axis("k_c", k_c)
+        self._gains = (self._k_p.tolist(), self._k_c.tolist())
         self._omega_n = require_omega(omega_n)
         self._feedforward_only = bool(feedforward_only)
         if self._feedforward_only:
@@ -99,7 +100,13 @@ class WalkingController(LeafSystem):
         if self._feedforward_only:
             output.SetFromVector(velocity_desired)
             return
-        output.SetFromVector(control_input(
-            self._com_desired.Eval(context)[:2], velocity_desired,
-            self._zmp_desired.Eval(context), self._com_measured.Eval(context)[:2],
-            self._zmp_measured.Eval(context), self._k_p, self._k_c))
+        # Eq. (31) per axis in Python floats (numpy's per-call cost on 2-vectors is
+        # most of it; the arithmetic is the same, in the same order).
+        cx, cy, _ = self._com_desired.Eval(context).tolist()
+        vx, vy = velocity_desired.tolist()
+        dx, dy = self._zmp_desired.Eval(context).tolist()
+        mx, my, _ = self._com_measured.Eval(context).tolist()
+        px, py = self._zmp_measured.Eval(context).tolist()
+        (kpx, kpy), (kcx, kcy) = self._gains
+        output.SetFromVector([control_law(cx, vx, dx, mx, px, kpx, kcx),
+                              control_law(cy, vy, dy, my, py, kpy, kcy)])

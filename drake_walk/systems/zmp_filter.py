@@ -46,6 +46,6 @@ class ZmpFilter(LeafSystem):
         x, y = self._measured.Eval(context).tolist()
         if math.isfinite(x) and math.isfinite(y):
             alpha = self._alpha
-            fx, fy = context.get_discrete_state(self._state).value().tolist()
+            fx, fy = context.get_discrete_state_vector().value().tolist()  # one group
             discrete_state.set_value(self._state, [fx + alpha * (x - fx),
                                                    fy + alpha * (y - fy)])
