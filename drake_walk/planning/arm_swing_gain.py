@@ -36,8 +36,9 @@ def planned_free_moment(scenario: Scenario, model, q0: np.ndarray, footsteps, pl
     about the plan's desired ZMP, NaN in double support."""
     gait = scenario.gait
     t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
-                             scenario.walk.step_height,
-                             scenario.resolver, COM_GAIN, arm_references=arm_references)
+                             step_height=scenario.walk.step_height,
+                             gains=scenario.resolver, com_gain=COM_GAIN,
+                             arm_references=arm_references)
     breaks = phase_boundaries(footsteps)
     _, momentum = momentum_of_positions(model.plant, t, q, breaks, com=com)
     P_dot = piecewise_gradient(momentum.linear, t, breaks)

@@ -86,8 +86,8 @@ def planned_motion(scenario: Scenario, footsteps: FootstepPlan, plan: ZmpComPlan
         com = None
     else:
         t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
-                                 scenario.walk.step_height,
-                                 scenario.resolver, com_gain,
+                                 step_height=scenario.walk.step_height,
+                                 gains=scenario.resolver, com_gain=com_gain,
                                  arm_references=arm_references)
     v, momentum = momentum_of_positions(model.plant, t, q, phase_boundaries(footsteps),
                                         com=com)

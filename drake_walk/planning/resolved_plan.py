@@ -40,8 +40,8 @@ from drake_walk.robots import Robot
 
 
 def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
-                 plan: ZmpComPlan, control_period: float, step_height: float, gains: ResolverGains, com_gain: float,
-                 arm_references=None):
+                 plan: ZmpComPlan, control_period: float, *, step_height: float,
+                 gains: ResolverGains, com_gain: float, arm_references=None):
     """(t (N,), q (N, nq), com (N, 3)) of the resolver fed `plan` open loop from q0.
 
     Sample k is the configuration before the update at t_k = k * control_period (what

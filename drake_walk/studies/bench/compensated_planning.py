@@ -68,9 +68,9 @@ def _breakdown(sw, scenario, footsteps, base) -> dict:
     description = sw.time(scenario.robot_description)[1]
     (_, model), plant_s = sw.time(make_robot_plant, scenario.robot_description())
     q0 = nominal_posture(model, gait.com_height, gait.half_step_width)
-    (t, q, com), loop_s = sw.time(
-        resolve_plan, model, q0, footsteps, base, scenario.control_period,
-        gait.com_height, scenario.walk.step_height, scenario.resolver, COM_GAIN)
+    (t, q, com), loop_s = sw.time(lambda: resolve_plan(
+        model, q0, footsteps, base, scenario.control_period,
+        step_height=scenario.walk.step_height, gains=scenario.resolver, com_gain=COM_GAIN))
     breaks = phase_boundaries(footsteps)
 
     def zmp():
