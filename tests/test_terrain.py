@@ -116,6 +116,24 @@ def test_preflight_refuses_a_rise_the_legs_do_not_reach():
     check_runnable(scenario, "walk")
 
 
+def test_preflight_refuses_a_ramp_whose_plan_straightens_a_leg():
+    # G1 at its own 0.67 m on a +8 degree ramp: the plan's motion needs the resolution's
+    # damping from t = 5.6 s (a leg straight), and the walk falls at 8.6 s; 3 cm lower
+    # it walks (docs/terrain.md), and the plan needs no damping.
+    g1 = load_scenario(SCENARIOS / "ramp.yaml", robot="g1")
+    g1.ground.ramps[0].start, g1.ground.ramps[0].angle_degrees = 0.43, 8.0
+    with pytest.raises(InputError, match=r"^ground.ramps\[0\].angle_degrees = 8.0: the "
+                                         r"plan would straighten the left_leg of robot "
+                                         r"'g1' at gait.com_height = 0.67 .*; lower "
+                                         r"gait.com_height$"):
+        check_runnable(g1, "walk")
+    g1.gait.com_height = 0.64
+    check_runnable(g1, "walk")
+    g1.ground.ramps[0].angle_degrees = -8.0  # down it walks at 0.67 m
+    g1.gait.com_height = 0.67
+    check_runnable(g1, "walk")
+
+
 def test_preflight_refuses_a_slope_beyond_the_ankles_range():
     # G1's ankle roll reaches +-0.262 rad; standing on a 12 degree sideways ramp its
     # left sole would need 0.273 rad. The humanoid's +-0.5 rad take it.

@@ -41,7 +41,8 @@ from drake_walk.robots import Robot
 
 def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
                  plan: ZmpComPlan, control_period: float, *, step_height: float,
-                 gains: ResolverGains, com_gain: float, arm_references=None):
+                 gains: ResolverGains, com_gain: float, arm_references=None,
+                 damped: list | None = None):
     """(t (N,), q (N, nq), com (N, 3)) of the resolver fed `plan` open loop from q0.
 
     Sample k is the configuration before the update at t_k = k * control_period (what
@@ -50,7 +51,9 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
     c the model's CoM, its height held on the plan's c_z^d; the soles and the body heading follow `footsteps` (swing arcs
     of `step_height`), the arms are held at q0 or, with `arm_references` (positions,
     velocities), each (N, arm joints) at the ticks' times, follow them as the
-    resolver's arm ports would feed them.
+    resolver's arm ports would feed them. `damped`, a list, gets (t_k, limb name,
+    lambda) for each tick whose resolution was damped (a Jacobian near singular: a leg
+    near straight, beyond what the plan asks of it without damping).
     """
     plant = model.plant
     context = plant.CreateDefaultContext()
@@ -137,6 +140,10 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
             arm_qdot = arm_references[1][k] + k_arm * (arm_references[0][k] - q[arm_q])
         v = kin.resolve(leg_names[base], com_velocity, body_angular_velocity,
                         swing_velocity, arm_qdot)
+        if damped is not None:
+            limb, damping = max(kin.damping.items(), key=lambda item: item[1])
+            if damping > 0.0:
+                damped.append((float(t_all[k]), limb, float(damping)))
         q[limb_q] += dt * v[limb_v]  # the limb joints, forward Euler
         q = anchor_floating_base(plant, context, q, sole_frames[base], body_frame,
                                  body_center, anchor)

@@ -162,6 +162,7 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
     _check_terrain(scenario, robot, q0)
     _check_ankle_range(scenario, robot, q0)
     footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
+    _check_planned_reach(scenario, robot, q0, footsteps, plan)
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
     check_arm_motion(scenario, robot, q0, footsteps, plan)
@@ -225,6 +226,56 @@ def _check_terrain(scenario: Scenario, robot, q0: np.ndarray) -> None:
                 f"{field_name} = {rise!r}: beyond what the legs of {name} reach (the "
                 f"lower leg would need {need:.3f} m of its {L:.3f} m; at most "
                 f"{max(highest, 0.0):.3f} m; lower gait.com_height)")
+
+
+def _check_planned_reach(scenario: Scenario, robot, q0: np.ndarray, footsteps,
+                         plan) -> None:
+    """On known terrain, the plan's kinematic motion (the resolver fed the plan open
+    loop, `resolve_plan`) must not need the resolution's damping: a damped tick means
+    a Jacobian near singular, a leg straightened beyond what the plan asks of it, which
+    the walk cannot follow (G1 on a +8 degree ramp at its own 0.67 m: its trailing knee
+    at its limit, and a fall). Flat plans never come near it (their CoM height is the
+    nominal posture's), so they skip the check and its cost."""
+    if plan.flat:
+        return
+    from drake_walk.planning.multibody_plan import COM_GAIN
+    from drake_walk.planning.resolved_plan import resolve_plan
+
+    damped = []
+    resolve_plan(robot, q0, footsteps, plan, scenario.control_period,
+                 step_height=scenario.walk.step_height, gains=scenario.resolver,
+                 com_gain=COM_GAIN, damped=damped)
+    if not damped:
+        return
+    t, limb, _ = damped[0]
+    field, value = _feature_near(scenario.ground, float(plan.com(t)[0, 0]))
+    raise InputError(
+        f"{field} = {value!r}: the plan would straighten the {limb} of robot "
+        f"'{robot.description.name}' at gait.com_height = {scenario.gait.com_height!r} "
+        f"(at t = {t:.2f} s its resolution turns singular: beyond the leg's reach); "
+        f"lower gait.com_height")
+
+
+def _feature_near(ground, x: float) -> tuple[str, float]:
+    """(field, value) of the known terrain feature nearest x [m] along the walk: a
+    ramp's angle, a stair's rise, a platform's height."""
+    spans = []
+    for i, ramp in enumerate(ground.ramps):
+        if ramp.known:
+            name = "angle_degrees" if ramp.angle_degrees != 0 else "cross_angle_degrees"
+            spans.append((ramp.start, ramp.start + ramp.length,
+                          f"ground.ramps[{i}].{name}", getattr(ramp, name)))
+    for i, stairs in enumerate(ground.stairs):
+        if stairs.known:
+            spans.append((stairs.start, stairs.start + stairs.count * stairs.run,
+                          f"ground.stairs[{i}].rise", stairs.rise))
+    for i, step in enumerate(ground.steps):
+        if step.known:
+            spans.append((step.start, step.start + step.length,
+                          f"ground.steps[{i}].height", step.height))
+    start, end, field, value = min(
+        spans, key=lambda span: max(span[0] - x, x - span[1], 0.0))
+    return field, value
 
 
 def _step_label(scenario: Scenario, j: int) -> str:
