@@ -124,8 +124,8 @@ def test_preflight_refuses_a_ramp_whose_plan_straightens_a_leg():
     g1.ground.ramps[0].start, g1.ground.ramps[0].angle_degrees = 0.43, 8.0
     with pytest.raises(InputError, match=r"^ground.ramps\[0\].angle_degrees = 8.0: the "
                                          r"plan would straighten the left_leg of robot "
-                                         r"'g1' at gait.com_height = 0.67 .*; lower "
-                                         r"gait.com_height$"):
+                                         r"'g1' at gait.com_height = 0.67 .*: beyond "
+                                         r"the leg's reach; lower gait.com_height\)$"):
         check_runnable(g1, "walk")
     g1.gait.com_height = 0.64
     check_runnable(g1, "walk")

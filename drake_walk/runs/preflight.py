@@ -242,18 +242,28 @@ def _check_planned_reach(scenario: Scenario, robot, q0: np.ndarray, footsteps,
     from drake_walk.planning.resolved_plan import resolve_plan
 
     damped = []
-    resolve_plan(robot, q0, footsteps, plan, scenario.control_period,
-                 step_height=scenario.walk.step_height, gains=scenario.resolver,
-                 com_gain=COM_GAIN, damped=damped)
+    times, q, _ = resolve_plan(robot, q0, footsteps, plan, scenario.control_period,
+                               step_height=scenario.walk.step_height,
+                               gains=scenario.resolver, com_gain=COM_GAIN, damped=damped)
     if not damped:
         return
     t, limb, _ = damped[0]
     field, value = _feature_near(scenario.ground, float(plan.com(t)[0, 0]))
+    # Straight or folded: the body center's distance from that leg's sole against the
+    # straight leg's (the two singular postures a leg has).
+    plant = robot.plant
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q[int(np.searchsorted(times, t))])
+    distance = np.linalg.norm(plant.CalcRelativeTransform(
+        context, robot.end_frame(limb), robot.body_center_frame()).translation())
+    _, straight = leg_reach(robot, q0)
+    how, fix = (("straighten", "beyond the leg's reach; lower gait.com_height")
+                if distance > 0.9 * straight else
+                ("fold", "the leg folded; raise gait.com_height"))
     raise InputError(
-        f"{field} = {value!r}: the plan would straighten the {limb} of robot "
+        f"{field} = {value!r}: the plan would {how} the {limb} of robot "
         f"'{robot.description.name}' at gait.com_height = {scenario.gait.com_height!r} "
-        f"(at t = {t:.2f} s its resolution turns singular: beyond the leg's reach); "
-        f"lower gait.com_height")
+        f"(at t = {t:.2f} s its resolution turns singular: {fix})")
 
 
 def _feature_near(ground, x: float) -> tuple[str, float]:
