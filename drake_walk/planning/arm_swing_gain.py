@@ -34,7 +34,6 @@ def planned_free_moment(scenario: Scenario, model, q0: np.ndarray, footsteps, pl
                         arm_references=None) -> tuple[np.ndarray, np.ndarray]:
     """(t (N,), tau_z (N,) [N m]) of the plan's multibody motion (module docstring),
     about the plan's desired ZMP, NaN in double support."""
-    gait = scenario.gait
     t, q, com = resolve_plan(model, q0, footsteps, plan, scenario.control_period,
                              step_height=scenario.walk.step_height,
                              gains=scenario.resolver, com_gain=COM_GAIN,

@@ -25,12 +25,12 @@ TREAD_MARGIN = 0.01
 # A swing must clear every edge it passes over by this much [m].
 SWING_EDGE_MARGIN = EDGE_CLEARANCE
 GLIDE_LIFTS = (0.0, 0.01, 0.02, 0.03)
-DESCENT_KEEPING_ITS_END = 0.04
-"""A swing that lands more than this [m] lower than it left keeps its own window's
-landing end (`_descends`); a smaller drop (a ramp's crest, a kerb) widens it too."""
 """The lifts [m] above walk.step_height a glide is tried with, lowest first: over a
 crest a glide a little higher still moves the whole swing long, where the
 lift-move-set-down swing would squeeze its horizontal motion into half of it."""
+DESCENT_KEEPING_ITS_END = 0.04
+"""A swing that lands more than this [m] lower than it left keeps its own window's
+landing end (`_descends`); a smaller drop (a ramp's crest, a kerb) widens it too."""
 
 
 def known_terrain(scenario: Scenario) -> TerrainProfile | None:
@@ -126,8 +126,9 @@ def glide_where_clear(scenario: Scenario, plan: FootstepPlan,
     """The plan with each swing between differently tilted footprints (a ramp's foot or
     crest) marked to glide (drake_walk.gait.swing) where the glide, lifted by the
     lowest of GLIDE_LIFTS that does, clears the terrain by SWING_EDGE_MARGIN wherever
-    the terrain rises into its path, and touches nothing else. Swings between level footprints or along one plane already glide; swings
-    over a riser keep the lift-move-set-down swing."""
+    the terrain rises into its path, and touches nothing else. Swings between level
+    footprints or along one plane already glide; swings over a riser keep the
+    lift-move-set-down swing."""
     soles = soles or sole_sizes(scenario)
     steps = list(plan.steps)
     for j, step in enumerate(steps):

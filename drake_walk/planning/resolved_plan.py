@@ -48,8 +48,8 @@ def resolve_plan(model: Robot, q0: np.ndarray, footsteps: FootstepPlan,
     Sample k is the configuration before the update at t_k = k * control_period (what
     planned_motion's logger reads), for t_k up to plan.duration; com is its CoM.
     The CoM velocity command is cdot^d + com_gain (c^d - c) (Eq. 31 with k_p = 0),
-    c the model's CoM, its height held on the plan's c_z^d; the soles and the body heading follow `footsteps` (swing arcs
-    of `step_height`), the arms are held at q0 or, with `arm_references` (positions,
+    c the model's CoM, its height held on the plan's c_z^d; the soles and the body
+    heading follow `footsteps` (swing arcs of `step_height`), the arms are held at q0 or, with `arm_references` (positions,
     velocities), each (N, arm joints) at the ticks' times, follow them as the
     resolver's arm ports would feed them. `damped`, a list, gets (t_k, limb name,
     lambda) for each tick whose resolution was damped (a Jacobian near singular: a leg

@@ -36,6 +36,7 @@ from drake_walk.plant.disturbances import push_start_time
 from drake_walk.runs.arm_checks import check_arm_joint_motion, check_arm_motion
 from drake_walk.dance.arm_waves import arm_motion
 from drake_walk.common.errors import InputError
+from drake_walk.config.terrain import RampConfig, StairsConfig, feature_extents
 from drake_walk.gait.footsteps import Side
 from drake_walk.robots import make_robot_plant, nominal_posture
 from drake_walk.robots.checks import check_or_refuse
@@ -267,25 +268,20 @@ def _check_planned_reach(scenario: Scenario, robot, q0: np.ndarray, footsteps,
 
 
 def _feature_near(ground, x: float) -> tuple[str, float]:
-    """(field, value) of the known terrain feature nearest x [m] along the walk: a
-    ramp's angle, a stair's rise, a platform's height."""
-    spans = []
-    for i, ramp in enumerate(ground.ramps):
-        if ramp.known:
-            name = "angle_degrees" if ramp.angle_degrees != 0 else "cross_angle_degrees"
-            spans.append((ramp.start, ramp.start + ramp.length,
-                          f"ground.ramps[{i}].{name}", getattr(ramp, name)))
-    for i, stairs in enumerate(ground.stairs):
-        if stairs.known:
-            spans.append((stairs.start, stairs.start + stairs.count * stairs.run,
-                          f"ground.stairs[{i}].rise", stairs.rise))
-    for i, step in enumerate(ground.steps):
-        if step.known:
-            spans.append((step.start, step.start + step.length,
-                          f"ground.steps[{i}].height", step.height))
-    start, end, field, value = min(
-        spans, key=lambda span: max(span[0] - x, x - span[1], 0.0))
-    return field, value
+    """(field, value) of the known terrain feature whose extent (`feature_extents`) is
+    nearest x [m] along the walk: a ramp's angle, a stair's rise, a platform's
+    height."""
+    features = {f"ground.{kind}[{i}]": feature for kind in ("ramps", "stairs", "steps")
+                for i, feature in enumerate(getattr(ground, kind))}
+    _, _, name = min(
+        (extent for extent in feature_extents(ground) if features[extent[2]].known),
+        key=lambda extent: max(extent[0] - x, x - extent[1], 0.0))
+    feature = features[name]
+    if isinstance(feature, RampConfig):
+        field = "angle_degrees" if feature.angle_degrees != 0 else "cross_angle_degrees"
+    else:
+        field = "rise" if isinstance(feature, StairsConfig) else "height"
+    return f"{name}.{field}", getattr(feature, field)
 
 
 def _step_label(scenario: Scenario, j: int) -> str:
