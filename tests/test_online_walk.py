@@ -1,5 +1,6 @@
 """Pure math: exact replanning, footsteps from a walk command, an online walk."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -23,7 +24,15 @@ from drake_walk.gait.online_footsteps import (
     sole_corners_in,
     steps_ahead,
 )
-from drake_walk.gait.online_walk import advance_walk, initial_walk_state, is_standing
+from drake_walk.gait.footsteps import place_on_terrain
+from drake_walk.gait.online_walk import (
+    START_RETRY_PERIODS,
+    KnownTerrain,
+    advance_walk,
+    initial_walk_state,
+    is_standing,
+)
+from drake_walk.gait.parameters import GRAVITY
 from drake_walk.gait.replanning import continuity_jump, replan_zmp_and_com
 
 GAIT = GaitParameters()
@@ -300,24 +309,160 @@ def test_stop_and_go_backwards_restarts_from_rest_without_a_jump():
     assert final.reference[0] < 0.4 + 1e-9  # it went back from where it stopped
 
 
-def test_replanning_refuses_footsteps_that_are_not_on_flat_ground():
-    """The vertical has no ZMP freedom in single support: heights are planned from rest."""
-    plan = straight_walk(GAIT, 4)
+RAMP_START, RAMP_SLOPE = 0.25, 0.1  # [m], rise over run: flat, then a ramp up
+
+
+def ramp_height(x, y=0.0):
+    return RAMP_SLOPE * max(float(x) - RAMP_START, 0.0)
+
+
+def ramp_normal(x, y=0.0):
+    return np.array([-RAMP_SLOPE if x > RAMP_START else 0.0, 0.0, 1.0])
+
+
+def _on_the_ramp(plan: FootstepPlan) -> FootstepPlan:
+    return place_on_terrain(plan, ramp_height, ramp_normal)
+
+
+def _from_liftoff_on_terrain(plan: FootstepPlan, j: int, steps) -> FootstepPlan:
+    """_from_liftoff, the feet keeping the surfaces they stand on."""
+    t0 = plan.steps[j].liftoff_time
+    surfaces = plan.foot_surfaces(t0)
+    return dataclasses.replace(_from_liftoff(plan, j, steps),
+                               initial_left_surface=surfaces[Side.LEFT],
+                               initial_right_surface=surfaces[Side.RIGHT])
+
+
+def _check_height_exact(zc, t0):
+    """On [t0, end]: the 3D point-mass ZMP equation, c_z on the ODE of x and y, c_z and
+    its velocity continuous, at rest h above the final soles, the feet pushing."""
+    t = np.linspace(t0, zc.duration, 20001)
+    c, cdd, p = zc.com(t), zc.com_acceleration(t), zc.zmp_3d(t)
+    realised = c[:, :2] - (c[:, 2:] - p[:, 2:]) * cdd[:, :2] / (GRAVITY + cdd[:, 2:])
+    assert np.abs(p[:, :2] - realised).max() < 1e-9
+    assert np.abs(cdd[:, 2] - zc.omega ** 2 * (c[:, 2] - p[:, 2] - GAIT.com_height)
+                  ).max() < 1e-9
+    tb = zc.boundary_times
+    tb = tb[tb > t0]
+    assert np.abs(zc.com(tb - 1e-12) - zc.com(tb)).max() < 1e-9
+    assert np.abs(zc.com_velocity(tb - 1e-12) - zc.com_velocity(tb)).max() < 1e-9
+    assert zc.com(zc.duration)[0, 2] == pytest.approx(
+        zc.plan.final_midpoint_height() + GAIT.com_height, abs=1e-12)
+    assert np.abs(zc.com_velocity(zc.duration)).max() < 1e-12
+    assert zc.min_vertical_force_ratio(t) > 0.5
+
+
+@pytest.mark.parametrize("j, delay", [(0, 0.0), (2, 0.0), (3, 0.3), (5, 0.1)])
+def test_replan_on_a_ramp_with_the_same_footsteps_is_the_plan_itself(j, delay):
+    plan = _on_the_ramp(straight_walk(GAIT, 8))
     zc = plan_zmp_and_com(plan, GAIT)
-    t_r = plan.steps[1].liftoff_time
+    t_r = plan.steps[j].liftoff_time + delay
     s = zc.sample(t_r)
-    up = [Footstep(Side.RIGHT, 0.5, -0.09, 0.0, z=0.12), Footstep(Side.LEFT, 0.5, 0.09, 0.0)]
-    with pytest.raises(InputError, match="flat ground"):
-        replan_zmp_and_com(_from_liftoff(plan, 1, up), GAIT, t_r, s.com, s.com_velocity)
-    # The online walk refuses them too, when it starts and when it replans.
+    replan = replan_zmp_and_com(_from_liftoff_on_terrain(plan, j, plan.steps[j:]), GAIT,
+                                t_r, s.com, s.com_velocity)
+    t = np.linspace(t_r, zc.duration, 5001)
+    assert np.abs(replan.plan.com(t) - zc.com(t)).max() < 1e-12
+    assert np.abs(replan.plan.zmp_3d(t) - zc.zmp_3d(t)).max() < 1e-12
+
+
+@pytest.mark.parametrize("name", ["turn", "sideways", "backward"])
+def test_replan_to_new_heights_ahead_is_exact_and_ends_at_rest_on_them(name):
+    """New footsteps onto the ramp: the double support after the current single
+    support absorbs the height change (replanning, "Height")."""
+    plan = _on_the_ramp(straight_walk(GAIT, 8))
+    zc = plan_zmp_and_com(plan, GAIT)
+    j = 2
+    t_r = plan.steps[j].liftoff_time
+    s = zc.sample(t_r)
+    steps = [Footstep(Side(side), x, y, yaw) for side, x, y, yaw in NEW_STEPS[name]]
+    new = _on_the_ramp(_from_liftoff_on_terrain(plan, j, steps))
+    replan = replan_zmp_and_com(new, GAIT, t_r, s.com, s.com_velocity)
+    assert continuity_jump(zc, replan.plan, t_r) <= 1e-9
+    _check_exact(replan.plan, t_r)
+    _check_height_exact(replan.plan, t_r)
+    # The horizontal replan does not depend on the heights, bit for bit.
+    flat = replan_zmp_and_com(_from_liftoff(straight_walk(GAIT, 8), j, steps), GAIT, t_r,
+                              s.com[:2], s.com_velocity[:2])
+    assert np.array_equal(replan.plan.parameters(), flat.plan.parameters())
+    # The new heights do change the vertical: the old plan ends elsewhere.
+    assert abs(replan.plan.com(replan.plan.duration)[0, 2]
+               - zc.com(zc.duration)[0, 2]) > 0.01
+
+
+def test_replan_refuses_new_heights_with_no_double_support_ahead():
+    plan = _on_the_ramp(straight_walk(GAIT, 8))
+    zc = plan_zmp_and_com(plan, GAIT)
+    t_r = plan.steps[2].liftoff_time
+    s = zc.sample(t_r)
+    last = _on_the_ramp(_from_liftoff_on_terrain(
+        plan, 2, [Footstep(Side.LEFT, 0.9, 0.09, 0.0)]))  # far up the ramp, and stop
+    with pytest.raises(InputError, match="no double support"):
+        replan_zmp_and_com(last, GAIT, t_r, s.com, s.com_velocity)
+    with pytest.raises(InputError, match=r"\(x, y, z\)"):
+        replan_zmp_and_com(_on_the_ramp(_from_liftoff_on_terrain(plan, 2, plan.steps[2:])),
+                           GAIT, t_r, s.com[:2], s.com_velocity[:2])
+
+
+RAMP = KnownTerrain(_on_the_ramp, SOLE_LENGTH, SOLE_WIDTH)
+
+
+def _walk(state, command, until: float, t: float = 0.0):
+    states = [state]
+    while t < until:
+        state = advance_walk(state, t, DT, command, GAIT, LIMITS)
+        states.append(state)
+        t += DT
+    return states, t
+
+
+def test_an_online_walk_on_known_terrain_climbs_the_ramp_exactly():
+    state = initial_walk_state((0.0, 0.09, 0.0), (0.0, -0.09, 0.0), GAIT, terrain=RAMP)
+    states, t = _walk(state, (0.2, 0.0, 0.05), 8.0)
+    states, t = _walk(states[-1], (0.0, 0.0, 0.0), t + 4.0, t)
+    final = states[-1]
+    assert final.replans >= 8 and final.rejected == 0
+    assert final.max_jump <= 1e-9
+    assert is_standing(final.piece, t)
+    # Every landing on the ramp's surface, tilted with it; the CoM at rest h above the
+    # final soles, which are well up the ramp.
+    for step in final.piece.footsteps.steps:
+        assert step.z == pytest.approx(ramp_height(step.x), abs=1e-12)
+    feet = final.piece.footsteps
+    assert feet.final_midpoint_height() > 0.08
+    assert final.piece.plan.sample(t).com[2] == pytest.approx(
+        feet.final_midpoint_height() + GAIT.com_height, abs=1e-9)
+    _check_height_exact(final.piece.plan, final.piece.footsteps.steps[0].liftoff_time)
+
+
+def test_an_online_walk_stands_where_the_terrain_refuses_its_landing():
+    def refuse(plan):
+        if plan.steps and max(step.x for step in plan.steps) > 0.6:
+            raise InputError("the landing lies across an edge")
+        return plan
+
+    state = initial_walk_state((0.0, 0.09, 0.0), (0.0, -0.09, 0.0), GAIT,
+                               terrain=KnownTerrain(refuse, SOLE_LENGTH, SOLE_WIDTH))
+    states, t = _walk(state, (0.2, 0.0, 0.0), 10.0)
+    final = states[-1]
+    assert final.rejected >= 2 and "across an edge" in final.last_report.reason
+    assert is_standing(final.piece, t)
+    com = np.array([s.piece.plan.sample(k * DT).com for k, s in enumerate(states[1:])])
+    assert np.abs(np.diff(com, axis=0)).max() < 0.3 * DT  # no jump on the way
+    assert final.replans >= 1  # it walked up to there
+    assert max(pose[0] for pose in final.piece.final_feet().values()) <= 0.6
+    # Refused starts are retried every half step period, not at every tick.
+    assert final.rejected <= 10.0 / (START_RETRY_PERIODS * GAIT.step_period) + 2
+
+
+def test_online_footsteps_with_a_surface_of_their_own_are_refused():
     from drake_walk.gait.online_walk import replan_walk, start_walk
     state = initial_walk_state((0.0, 0.09, 0.0), (0.0, -0.09, 0.0), GAIT)
     climb = (Footstep(Side.LEFT, 0.2, 0.09, 0.0, z=0.1),)
-    with pytest.raises(InputError, match="flat ground only"):
+    with pytest.raises(InputError, match="the known terrain gives each sole"):
         start_walk(state.piece, 0.5, state.reference, (0, 0, 0), GAIT, LIMITS,
                    footsteps=climb)
     walking = start_walk(state.piece, 0.5, state.reference, (0.1, 0, 0), GAIT, LIMITS)
     swing = walking.footsteps.steps[walking.next_step].side
-    with pytest.raises(InputError, match="flat ground only"):
+    with pytest.raises(InputError, match="the known terrain gives each sole"):
         replan_walk(walking, state.reference, (0.1, 0, 0), GAIT, LIMITS,
                     footsteps=(Footstep(swing, 0.3, 0.09, 0.0, pitch=0.1),))

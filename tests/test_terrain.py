@@ -24,16 +24,16 @@ from drake_walk.config.terrain import (
     RampConfig,
     StairsConfig,
     StepConfig,
-    check_flat_for_steering,
     terrain_profile,
 )
-from drake_walk.gait.footsteps import Side
+from drake_walk.gait.footsteps import Side, footstep_plan_from_list
 from drake_walk.planning.gait_plan import (
     DESCENT_KEEPING_ITS_END,
     SWING_EDGE_MARGIN,
     TREAD_MARGIN,
     make_footstep_plan,
     move_onto_tread,
+    online_known_terrain,
 )
 from drake_walk.plant.ground import add_ground, feature_boxes
 from drake_walk.runs.preflight import check_runnable
@@ -176,16 +176,37 @@ def test_the_ankle_angles_on_a_tilt_turn_the_sole_exactly():
             assert change[1 - turned] == pytest.approx(0.0, abs=1e-9)
 
 
-def test_a_steered_walk_on_known_terrain_is_refused():
-    with pytest.raises(InputError, match=r"ground.stairs\[0\].known = True: a steered "
-                                         r"walk"):
-        check_flat_for_steering(stairs_ground())
-    check_flat_for_steering(stairs_ground(known=False))  # a surprise: allowed
+def test_a_steered_walk_puts_its_footsteps_on_the_known_terrain():
     scenario = Scenario()
     scenario.walk.commands = [WalkCommand(time=1.0, forward=0.2), WalkCommand(time=4.0)]
-    scenario.ground = stairs_ground()
-    with pytest.raises(InputError, match=r"ground.stairs\[0\].known = True"):
-        scenario.validate()
+    scenario.ground = stairs_ground(rise=0.06)
+    scenario.validate()
+    check_runnable(scenario, "walk")  # walk.steps' plan, never walked, is not checked
+    terrain = online_known_terrain(scenario)
+    assert terrain.sole_length == SOLE[0] and terrain.sole_width == SOLE[1]
+    assert online_known_terrain(Scenario()) is None  # flat ground: nothing to place
+    # A landing across the second nosing (x = 1.25) is moved back onto the first
+    # tread, TREAD_MARGIN from its edge, at its height.
+    rows = [(Side.LEFT, 0.2, 0.09, 0.0), (Side.RIGHT, 0.45, -0.09, 0.0),
+            (Side.LEFT, 0.7, 0.09, 0.0), (Side.RIGHT, 0.95, -0.09, 0.0),
+            (Side.LEFT, 1.2, 0.09, 0.0)]
+    placed = terrain.place(footstep_plan_from_list(scenario.gait, rows))
+    last = placed.steps[-1]
+    assert last.x == pytest.approx(1.25 - 0.5 * SOLE[0] - TREAD_MARGIN)
+    assert last.z == pytest.approx(0.06) and last.pitch == 0.0
+    # Astride that nosing, no tread holds the sole within a quarter stride: a fixed
+    # plan refuses it, a steered walk shortens the step onto the first tread (its
+    # later steps catch up with the command).
+    rows[-1] = (Side.LEFT, 1.25, 0.09, 0.0)
+    assert move_onto_tread(terrain_profile(scenario.ground), 1.25, 0.09, 0.0, *SOLE,
+                           0.1) is None
+    placed = terrain.place(footstep_plan_from_list(scenario.gait, rows))
+    assert placed.steps[-1].x == pytest.approx(1.25 - 0.5 * SOLE[0] - TREAD_MARGIN)
+    # What cannot be placed is refused (a swing too low for the riser), and the
+    # online walk then stands (tests/test_online_walk.py).
+    scenario.walk.step_height = 0.02
+    with pytest.raises(InputError, match="step_height = 0.02"):
+        online_known_terrain(scenario).place(footstep_plan_from_list(scenario.gait, rows))
 
 
 # ----- the surface queries ----------------------------------------------------------------

@@ -204,3 +204,25 @@ def test_commands_beyond_the_limits_are_clipped_and_never_a_fall(tmp_path):
     assert metrics["command_max_clipping"][2] == pytest.approx(1.0 - 0.4248, abs=1e-3)
     assert metrics["steps_completed"] == metrics["steps_planned"]
     assert math.isfinite(metrics["com_speed_at_rest_max_m_s"])
+
+
+def test_a_steered_walk_climbs_and_turns_on_a_known_ramp(tmp_path):
+    """The online planner on known terrain, in closed loop: every landing put on the
+    ramp, every replan accepted with its height, the CoM up with the feet."""
+    scenario = load_scenario(scenarios_dir() / "steered_ramp.yaml")
+    metrics = run_walk(scenario, tmp_path / "ramp", replay=False)
+    assert not metrics["fell"]
+    assert metrics["steps_completed"] == metrics["steps_planned"] >= 12
+    assert metrics["replans_refused"] == 0 and metrics["replan_max_com_jump"] <= 1e-9
+    assert max(metrics["zmp_rms_error_m"]) <= 0.015
+    assert metrics["zmp_inside_support_fraction"] >= 0.99
+    log = load_log(tmp_path / "ramp")
+    assert log["reference_pose"][-1, 2] > 0.3  # it turned on the ramp
+    ramp = scenario.ground.ramps[0]
+    slope = math.tan(math.radians(ramp.angle_degrees))
+    final_x = log["footsteps"][-2:, 1].mean()
+    rise = slope * (final_x - ramp.start)
+    assert rise > 0.06  # well up the ramp
+    com = log["com_desired"][-1, 2]
+    assert com == pytest.approx(scenario.gait.com_height + rise, abs=0.01)
+    assert log["com_estimated"][-1, 2] == pytest.approx(com, abs=0.01)

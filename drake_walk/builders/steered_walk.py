@@ -14,6 +14,7 @@ import numpy as np
 
 from drake_walk.gait import FootstepPlan, ZmpComPlan
 from drake_walk.gait.online_footsteps import StepLimits
+from drake_walk.planning.gait_plan import online_known_terrain
 from drake_walk.robots import SoleSize
 from drake_walk.config.scenario import Scenario, WalkCommand
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
@@ -76,7 +77,8 @@ def add_commanded_planner(builder, scenario: Scenario,
     limits = step_limits(scenario)
     planner = builder.AddNamedSystem("commanded_footstep_planner", CommandedFootstepPlanner(
         gait, limits, scenario.control_period, walk.step_height,
-        final_standing_time=walk.final_standing_time))
+        final_standing_time=walk.final_standing_time,
+        terrain=online_known_terrain(scenario)))
     if walk_command_source is None:
         rows = [(c.time, c.forward, c.lateral, c.yaw_rate) for c in walk.commands]
         for i, row in enumerate(rows):

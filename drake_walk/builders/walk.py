@@ -35,7 +35,6 @@ from drake_walk.plant import (
 )
 from drake_walk.robots import Robot, make_robot_plant, nominal_posture
 from drake_walk.config.scenario import Scenario
-from drake_walk.config.terrain import check_flat_for_steering
 from drake_walk.systems.kinematic_resolver import connect_planned_limb_motions
 from drake_walk.systems import (
     ComEstimator,
@@ -108,8 +107,6 @@ def build_walk_diagram(scenario: Scenario, steps: int | None = None,
     commanded = None
     steered = bool(scenario.walk.commands) or walk_command_source is not None
     scenario.check_plan_compensation(steered)
-    if steered:
-        check_flat_for_steering(scenario.ground)
     if steered:
         # One online planner stands in for the three fixed-plan planners.
         commanded = add_commanded_planner(builder, scenario, walk_command_source)

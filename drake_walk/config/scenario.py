@@ -29,7 +29,6 @@ from drake_walk.kinematics.resolver_gains import ResolverGains
 from drake_walk.config.limits import MAX_STEPS
 from drake_walk.config.perturbations import GroundConfig, ModelErrorConfig, SensorConfig
 from drake_walk.kinematics.sole_tilt import SOLE_TILT_REFERENCES
-from drake_walk.config.terrain import check_flat_for_steering
 from drake_walk.robots import (
     DEFAULT_ROBOT,
     RobotDescription,
@@ -467,8 +466,6 @@ class Scenario:
                 f"log_period = {self.log_period!r}: must be in (0, {MAX_LOG_PERIOD}] s "
                 f"(the metrics need several samples per step)")
         self.check_plan_compensation(steered=bool(self.walk.commands))
-        if self.walk.commands:
-            check_flat_for_steering(self.ground)
         check_plant_config(self.plant)
         check_simulator_config(self.simulator)
         loops = [(f"resolver.{f.name}", getattr(self.resolver, f.name))

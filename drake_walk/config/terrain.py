@@ -279,14 +279,3 @@ def terrain_profile(ground, known_only: bool = True) -> TerrainProfile:
     # The first surface is level at 0: its z0 is its height everywhere.
     return TerrainProfile(tuple(surfaces))
 
-
-def check_flat_for_steering(ground) -> None:
-    """InputError if a steered walk (walk.commands, steer) is asked on known terrain:
-    its footsteps are planned online, on flat ground only."""
-    for kind in ("ramps", "stairs", "steps"):
-        for i, feature in enumerate(getattr(ground, kind)):
-            if feature.known:
-                raise InputError(
-                    f"ground.{kind}[{i}].known = True: a steered walk (walk.commands or "
-                    f"steer) plans its footsteps online on flat ground only; walk a "
-                    f"fixed plan (walk.steps, walk.footsteps) or mark it known: false")

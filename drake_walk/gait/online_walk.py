@@ -17,12 +17,18 @@ landing of the foot that lifts off is decided and the preview ahead is remade:
 With a zero command, the foot that lifts off lands at the reference and the other one
 closes beside it: the robot stands still within two steps, then stays at rest.
 
-Flat ground only: the replan has no freedom for the CoM height (replanning), so
-footsteps given with a height or a tilt are refused with an InputError.
+On known terrain (a `KnownTerrain`), every plan's footsteps are put on the surface
+under them by the terrain's `place` (moved off edges, at the surface's height and
+tilt, their swings checked against the edges), and the replan follows the heights
+ahead (replanning, "Height"). A landing that `place` refuses is never walked: a
+replan keeps the old piece, which stops at rest; a start from rest is retried after
+half a step period. Footsteps given with a height or a tilt of their own are refused
+with an InputError: the terrain decides where a sole rests.
 """
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -44,6 +50,22 @@ from drake_walk.gait.swing import DEFAULT_STEP_HEIGHT, SwingFootTrajectory
 ZMP_SOLE_MARGIN = 0.02
 # The largest CoM jump [m, m/s] a replan may make (round-off is ~1e-16).
 MAX_CONTINUITY_JUMP = 1e-9
+
+
+@dataclass(frozen=True)
+class KnownTerrain:
+    """What an online walk needs of the terrain it knows: `place` puts a plan's
+    footsteps on the surfaces under them (raising InputError where it cannot), and the
+    swing soles' size [m] shapes the swings over raised edges."""
+
+    place: Callable[[FootstepPlan], FootstepPlan]
+    sole_length: float
+    sole_width: float
+
+
+# A start from rest that the terrain refused is tried again after this fraction of a
+# step period (not at every control tick: placing footsteps costs milliseconds).
+START_RETRY_PERIODS = 0.5
 
 
 @dataclass(frozen=True)
@@ -82,21 +104,29 @@ class ReplanReport:
 
 
 def _piece(footsteps: FootstepPlan, plan: ZmpComPlan, step_height: float,
-           next_step: int) -> WalkPiece:
-    swings = tuple(SwingFootTrajectory(footsteps, side, step_height)
+           next_step: int, terrain: KnownTerrain | None = None) -> WalkPiece:
+    soles = {} if terrain is None else dict(sole_length=terrain.sole_length,
+                                            sole_width=terrain.sole_width)
+    swings = tuple(SwingFootTrajectory(footsteps, side, step_height, **soles)
                    for side in (Side.LEFT, Side.RIGHT))
     return WalkPiece(footsteps, plan, swings, next_step)
 
 
 def _flat_footsteps(footsteps) -> tuple:
-    """The footsteps, after checking that they are on flat ground (module docstring)."""
+    """The footsteps, after checking that none has a surface of its own (module
+    docstring)."""
     steps = tuple(footsteps)
     for j, step in enumerate(steps):
         if isinstance(step, Footstep) and step.surface != FLAT:
             raise InputError(
                 f"footsteps[{j}] surface (z, roll, pitch) = {step.surface!r}: an online "
-                f"walk is replanned on flat ground only (z = 0, level soles)")
+                f"walk's footsteps are (side, x, y, yaw); the known terrain gives each "
+                f"sole its height and tilt")
     return steps
+
+
+def _placed(footsteps: FootstepPlan, terrain: KnownTerrain | None) -> FootstepPlan:
+    return footsteps if terrain is None else terrain.place(footsteps)
 
 
 def _timing(gait: GaitParameters, final_standing_time: float) -> dict:
@@ -107,12 +137,14 @@ def _timing(gait: GaitParameters, final_standing_time: float) -> dict:
 
 def standing_piece(left, right, gait: GaitParameters,
                    step_height: float = DEFAULT_STEP_HEIGHT,
-                   final_standing_time: float = 1.0) -> WalkPiece:
+                   final_standing_time: float = 1.0,
+                   terrain: KnownTerrain | None = None) -> WalkPiece:
     """Standing at rest over the feet `left`, `right` (x, y, yaw) from t = 0."""
-    footsteps = FootstepPlan(tuple(left), tuple(right), (), initial_standing_time=0.0,
-                             start_shift_time=gait.step_period / 2,
-                             **_timing(gait, final_standing_time))
-    return _piece(footsteps, plan_zmp_and_com(footsteps, gait), step_height, 0)
+    footsteps = _placed(FootstepPlan(tuple(left), tuple(right), (),
+                                     initial_standing_time=0.0,
+                                     start_shift_time=gait.step_period / 2,
+                                     **_timing(gait, final_standing_time)), terrain)
+    return _piece(footsteps, plan_zmp_and_com(footsteps, gait), step_height, 0, terrain)
 
 
 def is_standing(piece: WalkPiece, t: float) -> bool:
@@ -124,9 +156,10 @@ def is_standing(piece: WalkPiece, t: float) -> bool:
 
 def start_walk(piece: WalkPiece, t: float, reference, command, gait: GaitParameters,
                limits: StepLimits, preview_steps: int = 2,
-               footsteps: tuple = ()) -> WalkPiece:
+               footsteps: tuple = (), terrain: KnownTerrain | None = None) -> WalkPiece:
     """A walk from rest at time t [s]: from the command (reference: R at t) or, if given,
-    the footstep list (its first step swings first)."""
+    the footstep list (its first step swings first). On known terrain, InputError if
+    the terrain refuses the footsteps."""
     if not is_standing(piece, t):
         raise InputError(f"start_walk at t = {t!r} s: the robot is not standing")
     feet = piece.final_feet()
@@ -136,15 +169,20 @@ def start_walk(piece: WalkPiece, t: float, reference, command, gait: GaitParamet
     else:
         steps = tuple(steps_ahead(feet, first_swing_for(command), reference, command,
                                   t + T / 2, t, T, limits, preview_steps))
-    new = FootstepPlan(feet[Side.LEFT], feet[Side.RIGHT], steps, initial_standing_time=t,
-                       start_shift_time=T / 2,
-                       **_timing(gait, piece.footsteps.final_standing_time))
-    return _piece(new, plan_zmp_and_com(new, gait), piece.swings[0].step_height, 0)
+    old = piece.footsteps
+    new = _placed(FootstepPlan(
+        feet[Side.LEFT], feet[Side.RIGHT], steps, initial_standing_time=t,
+        start_shift_time=T / 2, initial_left_surface=old.final_left_surface,
+        initial_right_surface=old.final_right_surface,
+        **_timing(gait, old.final_standing_time)), terrain)
+    return _piece(new, plan_zmp_and_com(new, gait), piece.swings[0].step_height, 0,
+                  terrain)
 
 
 def replan_walk(piece: WalkPiece, reference, command, gait: GaitParameters,
                 limits: StepLimits, preview_steps: int = 2,
-                footsteps: tuple = ()) -> tuple[WalkPiece, ReplanReport]:
+                footsteps: tuple = (), terrain: KnownTerrain | None = None
+                ) -> tuple[WalkPiece, ReplanReport]:
     """At the piece's next liftoff: the new steps ahead and their exact replan.
 
     reference: R at that liftoff; footsteps, if given, replace the command's steps (the
@@ -166,13 +204,17 @@ def replan_walk(piece: WalkPiece, reference, command, gait: GaitParameters,
     else:
         steps = tuple(steps_ahead(feet, swing, reference, command, t_r, t_r, T, limits,
                                   preview_steps))
-    # The first liftoff at exactly t_r: initial stand + start shift = t_r / 2 + t_r / 2.
-    new = FootstepPlan(tuple(feet[Side.LEFT]), tuple(feet[Side.RIGHT]), steps,
-                       initial_standing_time=t_r / 2, start_shift_time=t_r / 2,
-                       **_timing(gait, old.final_standing_time))
+    surfaces = old.foot_surfaces(t_r)
     state = piece.plan.sample(t_r)
     advanced = WalkPiece(piece.footsteps, piece.plan, piece.swings, piece.next_step + 1)
     try:
+        # The first liftoff at exactly t_r: initial stand + start shift = t_r / 2 + t_r / 2.
+        new = _placed(FootstepPlan(
+            tuple(feet[Side.LEFT]), tuple(feet[Side.RIGHT]), steps,
+            initial_standing_time=t_r / 2, start_shift_time=t_r / 2,
+            initial_left_surface=surfaces[Side.LEFT],
+            initial_right_surface=surfaces[Side.RIGHT],
+            **_timing(gait, old.final_standing_time)), terrain)
         replan = replan_zmp_and_com(new, gait, t_r, state.com, state.com_velocity)
     except InputError as e:
         return advanced, ReplanReport(t_r, False, math.nan, np.full(2, np.nan), steps,
@@ -187,7 +229,7 @@ def replan_walk(piece: WalkPiece, reference, command, gait: GaitParameters,
     if not jump <= MAX_CONTINUITY_JUMP:
         return advanced, ReplanReport(t_r, False, jump, replan.zmp_offset, steps,
                                       "the CoM would jump")
-    return (_piece(new, replan.plan, piece.swings[0].step_height, 1),
+    return (_piece(new, replan.plan, piece.swings[0].step_height, 1, terrain),
             ReplanReport(t_r, True, jump, replan.zmp_offset, steps))
 
 
@@ -213,6 +255,12 @@ class OnlineWalkState:
     last_report: ReplanReport | None = None
     clipping: tuple = ()  # the last command clipped to the limits (raw), () if none
     clipped_ticks: int = 0  # control ticks with a clipped command
+    terrain: KnownTerrain | None = None  # the known terrain the footsteps are put on
+    start_retry_time: float = -math.inf  # [s] no start from rest before (refused)
+    # The terrain refused a landing: the reference waits between the feet the walk
+    # stops on, until a plan is accepted (a reference that ran on would ask for a
+    # landing as far ahead as the time stood).
+    held: bool = False
 
     def __deepcopy__(self, memo) -> "OnlineWalkState":
         # Immutable (frozen, and nothing in it is ever written after construction):
@@ -232,12 +280,14 @@ class OnlineWalkState:
 
 def initial_walk_state(left, right, gait: GaitParameters,
                        step_height: float = DEFAULT_STEP_HEIGHT,
-                       final_standing_time: float = 1.0) -> OnlineWalkState:
-    """Standing over `left`, `right`; the reference is the pose between the feet."""
-    piece = standing_piece(left, right, gait, step_height, final_standing_time)
+                       final_standing_time: float = 1.0,
+                       terrain: KnownTerrain | None = None) -> OnlineWalkState:
+    """Standing over `left`, `right`; the reference is the pose between the feet. On
+    known terrain (`terrain`) every footstep is put on its surface (module docstring)."""
+    piece = standing_piece(left, right, gait, step_height, final_standing_time, terrain)
     mid = 0.5 * (np.array(left[:2]) + np.array(right[:2]))
     heading = 0.5 * (left[2] + right[2])
-    return OnlineWalkState(piece, np.array([mid[0], mid[1], heading]))
+    return OnlineWalkState(piece, np.array([mid[0], mid[1], heading]), terrain=terrain)
 
 
 def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
@@ -254,7 +304,8 @@ def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
     moving = bool(np.any(np.asarray(command) != 0.0))
     if due is not None and due <= t + 0.5 * dt:
         new_piece, report = replan_walk(piece, reference, command, gait, limits,
-                                        preview_steps, footsteps=queue)
+                                        preview_steps, footsteps=queue,
+                                        terrain=state.terrain)
         if report.accepted:
             step = new_piece.footsteps.steps[0]
             changes.update(replans=state.replans + 1,
@@ -264,6 +315,7 @@ def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
         else:
             step = piece.footsteps.steps[piece.next_step]
             changes.update(rejected=state.rejected + 1)
+        changes.update(held=state.terrain is not None and not report.accepted)
         if queue:
             queue = queue[1:]
             if not queue:  # the list is done: the command goes on from where it left
@@ -272,16 +324,33 @@ def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
         piece = new_piece
         changes.update(last_report=report, committed=(
             float(step.side), step.x, step.y, step.yaw, step.touchdown_time))
-    elif (moving or queue) and is_standing(piece, t):
-        started = start_walk(piece, t, reference, command, gait, limits, preview_steps,
-                             footsteps=queue)
-        # Both at rest over the same feet: the CoM does not move (kept in the record).
-        changes.update(max_jump=max(state.max_jump,
-                                    continuity_jump(piece.plan, started.plan, t)))
-        piece = started
-    return dataclasses.replace(
-        state, piece=piece, reference=integrate_pose(reference, command, dt),
-        queue=queue, **changes)
+    elif (moving or queue) and is_standing(piece, t) and t >= state.start_retry_time:
+        try:
+            started = start_walk(piece, t, reference, command, gait, limits,
+                                 preview_steps, footsteps=queue, terrain=state.terrain)
+        except InputError as e:
+            if state.terrain is None:
+                raise
+            # The terrain refuses these footsteps: stand, and try again a little later.
+            changes.update(rejected=state.rejected + 1, start_retry_time=t + (
+                START_RETRY_PERIODS * gait.step_period), held=True,
+                last_report=ReplanReport(t, False, math.nan, np.full(2, np.nan), (),
+                                         str(e)))
+        else:
+            # Both at rest over the same feet: the CoM does not move (kept in the record).
+            changes.update(max_jump=max(state.max_jump,
+                                        continuity_jump(piece.plan, started.plan, t)),
+                           held=False)
+            piece = started
+    if changes.get("held", state.held):
+        feet = piece.final_feet()
+        reference = np.array([*(0.5 * (np.array(feet[Side.LEFT][:2])
+                                       + np.array(feet[Side.RIGHT][:2]))),
+                              0.5 * (feet[Side.LEFT][2] + feet[Side.RIGHT][2])])
+    else:
+        reference = integrate_pose(reference, command, dt)
+    return dataclasses.replace(state, piece=piece, reference=reference, queue=queue,
+                               **changes)
 
 
 def footsteps_from_rows(rows) -> tuple:

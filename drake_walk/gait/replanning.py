@@ -44,12 +44,21 @@ The sweep. Per segment, (zeta_in, xi_out) -> (zeta_out, xi_in):
 A forward pass from zeta(t_1) then gives every boundary state and each segment's
 coefficients. x and y ride together as the real and imaginary parts of complex numbers.
 
-Flat ground only. The CoM height obeys the same ODE as x and y (com_plan), so a height
-replan would need the same kind of freedom; but in a single support the ZMP height is
-pinned to the support sole's surface (a ZMP off the sole is not a contact), so the
-vertical has none to absorb a change of the heights ahead. `replan_zmp_and_com`
-therefore refuses footsteps that are not all level at z = 0 (InputError); plans with
-heights are made from rest with `com_plan.plan_zmp_and_com`.
+Height (soles above or below z = 0, or tilted). The CoM height obeys the same ODE as
+x and y (com_plan: cddot_z = w^2 (c_z - p_z - h)), but the freedom used above is not
+there: in a single support p_z is pinned to the support sole's surface (a ZMP off the
+sole is not a contact). The double support after the current single support has it
+instead. There c_xy is linear (ZMP = CoM), so the contact force is vertical whatever
+c_z does, and the xy equations hold exactly for any c_z with g + cddot_z > 0; p_z is
+only a label on that vertical line. Its four vertical parameters (p0, p1, alpha, beta)
+are therefore all free. They must meet three conditions: zeta_z and xi_z at its start
+(the current single support run from the state at t_r), and xi_z = A zeta_z + B at its
+end, the chain of the later segments to rest over the final soles' mean height. A and
+B are from the same sweep as x's, with the sole heights in place of the centers. Of
+the one-parameter family the replan takes the least vertical acceleration (alpha,
+beta) (least norm). That is (0, 0), the old plan itself, when the heights ahead have
+not changed. Every other segment keeps com_plan's vertical. Without a double support
+before the stop (one step ahead) a change of the heights is refused (InputError).
 """
 
 import math
@@ -64,6 +73,7 @@ from drake_walk.gait.com_plan import (
     _SS,
     _STOP,
     ZmpComPlan,
+    _heights,
     _timeline,
     _xy,
 )
@@ -73,6 +83,8 @@ from drake_walk.gait.parameters import GaitParameters, natural_frequency
 # A replan needs time to act on the divergent component: at least this fraction of the
 # single support must remain (the denominator above vanishes as h_0 -> 0).
 MIN_REMAINING_FRACTION = 0.25
+# [m] How far a state may be off the chain to rest before a replan must absorb it.
+HEIGHT_CONSISTENCY = 1e-9
 
 
 @dataclass(frozen=True)
@@ -95,11 +107,9 @@ def replan_zmp_and_com(footsteps: FootstepPlan, gait: GaitParameters, t_replan: 
     """
     if not isinstance(footsteps, FootstepPlan) or not footsteps.steps:
         raise InputError("footsteps: a replan needs a FootstepPlan with at least one step")
-    if not footsteps.is_flat:
-        raise InputError(
-            "footsteps: a replan needs flat ground (every sole level at z = 0); soles at "
-            "heights or tilted have no ZMP freedom for the CoM height in single support "
-            "(plan them from rest with plan_zmp_and_com)")
+    if not footsteps.is_flat and (len(com) < 3 or len(com_velocity) < 3):
+        raise InputError("com, com_velocity: a replan of footsteps at heights or tilted "
+                         "needs the CoM's height and vertical velocity (x, y, z)")
     gait.validate()
     w = natural_frequency(gait.com_height)
     starts, h, codes, supports, n, mid0, mid1, feet = _timeline(footsteps)
@@ -137,28 +147,15 @@ def replan_zmp_and_com(footsteps: FootstepPlan, gait: GaitParameters, t_replan: 
     G = -kappa1 * (1.0 - lam1)
 
     # Backward sweep: xi = A zeta + B at the start of each segment 1 .. stop.
-    A = [0.0] * S
-    B = [0j] * S
-    A[stop], B[stop] = G, mid1 * (1.0 - G)
-    ss_of = {}  # segment index -> its support sole center (complex)
+    ss_of = {}  # segment index -> its single support's index among the plan's
     j = 0
     for k in range(S):
         if codes_list[k] == _SS:
-            ss_of[k] = feet_list[j]
+            ss_of[k] = j
             j += 1
-    for k in range(stop - 1, 0, -1):
-        A_out, B_out = A[k + 1], B[k + 1]
-        if codes_list[k] == _SS:
-            e, f = E[k], ss_of[k]
-            q = f * (1.0 - e)
-            A[k], B[k] = e * e * A_out, e * (A_out * q + B_out) + q
-        else:  # double support, ZMP = CoM
-            assert codes_list[k] == _DS
-            r = 0.5 * w * h_list[k]
-            a = 1.0 / (1.0 + r)
-            b = r * a
-            den = 1.0 - b * A_out
-            A[k], B[k] = b + a * a * A_out / den, a * B_out / den
+    A = _sweep_gains(w, E, h_list, codes_list, stop, G)
+    centers = {k: feet_list[i] for k, i in ss_of.items()}
+    B = _sweep_offsets(w, E, h_list, codes_list, stop, G, A, centers, mid1, 0j)
 
     p0 = np.zeros(S, dtype=complex)
     p1 = np.zeros(S, dtype=complex)
@@ -166,20 +163,79 @@ def replan_zmp_and_com(footsteps: FootstepPlan, gait: GaitParameters, t_replan: 
     beta = np.zeros(S, dtype=complex)
 
     # The first segment: ZMP constant p = f + d, from the given state.
-    f = ss_of[0]
+    f = centers[0]
     E0 = E[0]
     A1, B1 = (A[1], B[1]) if stop > 1 else (A[stop], B[stop])
     p = (A1 * E0 * E0 * zeta_r + B1 * E0 - xi_r) / (E0 - 1.0 - A1 * E0 * (1.0 - E0))
-    p0[0] = p1[0] = p
-    alpha[0] = 0.5 * (zeta_r - p)
-    beta[0] = 0.5 * (xi_r - p) / E0
-    zeta = p + (zeta_r - p) * E0  # at the end of segment 0
+    zeta = _support_from_state(0, p, zeta_r, xi_r, E0, p0, p1, alpha, beta)
+    _forward(w, E, h_list, codes_list, A, B, centers, 1, stop, last, zeta, mid1,
+             kappa1, p0, p1, alpha, beta)
+    values = np.stack([p0, p1, alpha, beta])
+    if not np.isfinite(values).all():
+        raise InputError("replan: the ZMP/CoM solution is not finite; check the durations")
+    height = None if footsteps.is_flat else _replan_height(
+        footsteps, w, gait.com_height, E, h_list, codes_list, A, ss_of, stop, last,
+        G, kappa1, com, com_velocity)
+    plan = ZmpComPlan._from_arrays(
+        footsteps, w, gait.com_height, starts, h, codes, supports.astype(int),
+        *(np.ascontiguousarray(_xy(np.ascontiguousarray(values[i]))) for i in range(4)),
+        height)
+    return Replan(plan=plan, zmp_offset=np.array([(p - f).real, (p - f).imag]),
+                  support_center=np.array([f.real, f.imag]))
 
-    # Forward pass over segments 1 .. stop - 1, then the stop shift.
-    for k in range(1, stop):
+
+def _sweep_gains(w, E, h_list, codes_list, stop, G) -> list:
+    """The backward sweep's A (xi = A zeta + B at the start of each segment 1 .. stop):
+    the timing's alone, the same for every axis."""
+    A = [0.0] * (stop + 1)
+    A[stop] = G
+    for k in range(stop - 1, 0, -1):
+        A_out = A[k + 1]
+        if codes_list[k] == _SS:
+            A[k] = E[k] * E[k] * A_out
+        else:  # double support, ZMP = CoM
+            r = 0.5 * w * h_list[k]
+            a = 1.0 / (1.0 + r)
+            b = r * a
+            A[k] = b + a * a * A_out / (1.0 - b * A_out)
+    return A
+
+
+def _sweep_offsets(w, E, h_list, codes_list, stop, G, A, centers, mid1, zero) -> list:
+    """The backward sweep's B for one axis (complex x + i y, or the height): centers
+    maps each single support's segment index to its ZMP, mid1 is the final one."""
+    B = [zero] * (stop + 1)
+    B[stop] = mid1 * (1.0 - G)
+    for k in range(stop - 1, 0, -1):
+        A_out, B_out = A[k + 1], B[k + 1]
+        if codes_list[k] == _SS:
+            e, f = E[k], centers[k]
+            q = f * (1.0 - e)
+            B[k] = e * (A_out * q + B_out) + q
+        else:
+            r = 0.5 * w * h_list[k]
+            a = 1.0 / (1.0 + r)
+            B[k] = a * B_out / (1.0 - r * a * A_out)
+    return B
+
+
+def _support_from_state(k, p, zeta, xi, e, p0, p1, alpha, beta):
+    """Segment k with its ZMP held at p from the state (zeta, xi) at its start; returns
+    zeta at its end."""
+    p0[k] = p1[k] = p
+    alpha[k] = 0.5 * (zeta - p)
+    beta[k] = 0.5 * (xi - p) / e
+    return p + (zeta - p) * e
+
+
+def _forward(w, E, h_list, codes_list, A, B, centers, first, stop, last, zeta, mid1,
+             kappa1, p0, p1, alpha, beta) -> None:
+    """The forward pass from zeta at the start of segment `first` over the segments
+    first .. stop - 1, then the stop shift (rest at mid1) and the final stand."""
+    for k in range(first, stop):
         xi_in = A[k] * zeta + B[k]
         if codes_list[k] == _SS:
-            e, fk = E[k], ss_of[k]
+            e, fk = E[k], centers[k]
             zeta_out = e * zeta + fk * (1.0 - e)
             xi_out = A[k + 1] * zeta_out + B[k + 1]
             p0[k] = p1[k] = fk
@@ -194,21 +250,58 @@ def replan_zmp_and_com(footsteps: FootstepPlan, gait: GaitParameters, t_replan: 
             p0[k] = 0.5 * (zeta + xi_in)
             p1[k] = 0.5 * (zeta_out + xi_out)
         zeta = zeta_out
+    h1 = h_list[stop]
     start = mid1 - kappa1 * (zeta - mid1)
     m_w = (mid1 - start) / (w * h1)
     p0[stop], p1[stop] = start, mid1
     alpha[stop], beta[stop] = 0.5 * (zeta - start + m_w), -0.5 * m_w
-    if last < S:
+    if last < len(p0):
         p0[-1] = p1[-1] = mid1
 
-    values = np.stack([p0, p1, alpha, beta])
-    if not np.isfinite(values).all():
-        raise InputError("replan: the ZMP/CoM solution is not finite; check the durations")
-    plan = ZmpComPlan._from_arrays(
-        footsteps, w, gait.com_height, starts, h, codes, supports.astype(int),
-        *(np.ascontiguousarray(_xy(np.ascontiguousarray(values[i]))) for i in range(4)))
-    return Replan(plan=plan, zmp_offset=np.array([(p - f).real, (p - f).imag]),
-                  support_center=np.array([f.real, f.imag]))
+
+def _replan_height(footsteps, w, com_height, E, h_list, codes_list, A, ss_of, stop,
+                   last, G, kappa1, com, com_velocity) -> tuple:
+    """The vertical of a replan (module docstring, "Height"): (p0, p1, alpha, beta) of
+    p_z and c_z - h per segment, from the CoM's height and vertical velocity at t_r."""
+    _, z_mid1, z_feet = _heights(footsteps)
+    mid1 = z_mid1.real
+    centers = {k: float(z_feet[i].real) for k, i in ss_of.items()}
+    S = len(h_list)
+    p0, p1, alpha, beta = (np.zeros(S) for _ in range(4))
+    y, v = float(com[2]) - com_height, float(com_velocity[2])
+    E0 = E[0]
+    zeta = _support_from_state(0, centers[0], y - v / w, y + v / w, E0, p0, p1, alpha,
+                               beta)
+    xi = centers[0] + 2.0 * beta[0]  # at the end of the first single support
+    B = _sweep_offsets(w, E, h_list, codes_list, stop, G, A, centers, mid1, 0.0)
+    if stop == 1:  # the stop shift follows: it has no freedom left for the height
+        if abs(xi - (A[1] * zeta + B[1])) > HEIGHT_CONSISTENCY:
+            raise InputError(
+                "footsteps: the CoM height cannot follow new heights ahead of a last "
+                "single support (no double support to absorb them); plan two steps or "
+                "more ahead")
+        _forward(w, E, h_list, codes_list, A, B, centers, 1, stop, last, zeta, mid1,
+                 kappa1, p0, p1, alpha, beta)
+        return p0, p1, alpha, beta
+    # The double support after it, all four free: it starts from the state (zeta, xi)
+    # and ends on the chain xi = A2 zeta + B2; of the solutions the least vertical
+    # acceleration (alpha, beta), which is the old plan's (0, 0) if nothing changed.
+    e1, h1 = E[1], h_list[1]
+    A2, B2 = A[2], B[2]
+    s0 = 0.5 * w * (xi - zeta)
+    constant = (1.0 - A2) * (zeta + s0 / w + s0 * h1) + (1.0 + A2) * s0 / w - B2
+    c_alpha = (1.0 - A2) * (w * h1 - 1.0) + (1.0 + A2) - 2.0 * A2 * e1
+    c_beta = 2.0 - (1.0 - A2) * e1 * (1.0 + w * h1) - (1.0 + A2) * e1
+    norm = c_alpha * c_alpha + c_beta * c_beta
+    a1, b1 = -constant * c_alpha / norm, -constant * c_beta / norm
+    slope = s0 + w * (a1 - e1 * b1)
+    p0[1] = zeta + s0 / w - a1 - e1 * b1
+    p1[1] = p0[1] + slope * h1
+    alpha[1], beta[1] = a1, b1
+    zeta = p1[1] - slope / w + 2.0 * a1 * e1
+    _forward(w, E, h_list, codes_list, A, B, centers, 2, stop, last, zeta, mid1,
+             kappa1, p0, p1, alpha, beta)
+    return p0, p1, alpha, beta
 
 
 def continuity_jump(old: ZmpComPlan, new: ZmpComPlan, t: float) -> float:

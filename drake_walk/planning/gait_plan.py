@@ -9,6 +9,7 @@ from drake_walk.common.errors import InputError
 from drake_walk.config.scenario import Scenario
 from drake_walk.config.terrain import TerrainProfile, terrain_profile
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
+from drake_walk.gait.online_walk import KnownTerrain
 from drake_walk.gait.footsteps import (
     FootstepPlan,
     Side,
@@ -49,11 +50,14 @@ def sole_sizes(scenario: Scenario) -> dict:
 
 
 def move_onto_tread(profile: TerrainProfile, x: float, y: float, yaw: float,
-                    length: float, width: float, max_shift: float) -> float | None:
+                    length: float, width: float, max_shift: float,
+                    max_back: float | None = None) -> float | None:
     """The shift d [m] along the heading (cos yaw, sin yaw) that puts a sole across an
     edge wholly on the nearest surface, TREAD_MARGIN from its edges (centered on a
     surface too short for that margin); 0 if it already lies on one surface; None if
-    no surface within max_shift [m] holds it, or the heading runs along the edges."""
+    no surface within max_shift [m] ahead or max_back [m] back (max_shift if None)
+    holds it, or the heading runs along the edges."""
+    max_back = max_shift if max_back is None else max_back
     if profile.sole_surface(x, y, yaw, length, width) is not None:
         return 0.0
     c = math.cos(yaw)
@@ -69,13 +73,14 @@ def move_onto_tread(profile: TerrainProfile, x: float, y: float, yaw: float,
                 continue
         target = min(max(x, low), high)
         d = (target - x) / c
-        if abs(d) <= max_shift and (best is None or abs(d) < abs(best)):
+        if -max_back <= d <= max_shift and (best is None or abs(d) < abs(best)):
             best = d
     return best
 
 
 def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
-                           profile: TerrainProfile) -> FootstepPlan:
+                           profile: TerrainProfile, soles: dict | None = None,
+                           step_name=None, shorten: bool = False) -> FootstepPlan:
     """The plan's footsteps on the known terrain.
 
     Rule: a footstep whose sole rectangle lies across an edge of the terrain (a stair's
@@ -86,10 +91,16 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
     step is refused (InputError naming it). The initial feet must stand on one surface as
     they are. Then every sole takes the height and tilt of its surface
     (`place_on_terrain`), and every swing must clear the edges it passes over by
-    SWING_EDGE_MARGIN (`swing_clearance`), or the step is refused.
+    SWING_EDGE_MARGIN (`swing_clearance`), or the step is refused. soles: as
+    `sole_sizes` (read from the scenario if not given); step_name(j) names step j in
+    the errors (the scenario's walk.steps or walk.footsteps by default). With
+    `shorten` (an online walk, whose later steps catch up with its command) a step may
+    also be shortened, down to no progress along its heading from where that foot
+    stood: a landing short of an edge is better than none.
     """
     max_shift = abs(scenario.gait.half_step_length)
-    soles = sole_sizes(scenario)
+    soles = soles or sole_sizes(scenario)
+    step_name = step_name or (lambda j: _step_name(scenario, j))
     for name, pose in (("initial_left", plan.initial_left),
                        ("initial_right", plan.initial_right)):
         side = Side.LEFT if name == "initial_left" else Side.RIGHT
@@ -98,12 +109,21 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
                              f"{pose[0]:.3f} m starts across an edge of the terrain; "
                              f"start the features ahead of the feet")
     steps = []
+    stood = {Side.LEFT: plan.initial_left, Side.RIGHT: plan.initial_right}
     for j, step in enumerate(plan.steps):
         length, width = soles[step.side]
-        d = move_onto_tread(profile, step.x, step.y, step.yaw, length, width, max_shift)
+        ahead, back = max_shift, max_shift
+        if shorten:
+            before = stood[step.side]
+            progress = (math.cos(step.yaw) * (step.x - before[0])
+                        + math.sin(step.yaw) * (step.y - before[1]))
+            ahead, back = max(ahead, -progress), max(back, progress)
+        stood[step.side] = (step.x, step.y, step.yaw)
+        d = move_onto_tread(profile, step.x, step.y, step.yaw, length, width, ahead,
+                            back)
         if d is None:
             raise InputError(
-                f"{_step_name(scenario, j)}: the {step.side.name.lower()} sole at x = "
+                f"{step_name(j)}: the {step.side.name.lower()} sole at x = "
                 f"{step.x:.3f} m lands across an edge of the terrain and no surface "
                 f"within {max_shift:.3g} m along its heading holds it; fit "
                 f"gait.half_step_length to the terrain (a stair's run) or move the "
@@ -116,8 +136,27 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
     placed = widen_swing_windows(scenario, glide_where_clear(
         scenario, place_on_terrain(moved, profile.height, profile.normal), profile,
         soles), profile, soles)
-    check_swing_clearance(scenario, placed, profile, soles)
+    check_swing_clearance(scenario, placed, profile, soles, step_name)
     return placed
+
+
+def online_known_terrain(scenario: Scenario) -> KnownTerrain | None:
+    """How a steered walk (the online planner, steer) puts its footsteps on the
+    scenario's known terrain: `place_on_known_terrain` at every plan it makes, steps
+    shortened where that lands them short of an edge, named by their place ahead;
+    None on flat ground."""
+    profile = known_terrain(scenario)
+    if profile is None:
+        return None
+    soles = sole_sizes(scenario)
+
+    def place(plan: FootstepPlan) -> FootstepPlan:
+        return place_on_known_terrain(scenario, plan, profile, soles,
+                                      lambda j: f"the steered walk's footstep {j} ahead",
+                                      shorten=True)
+
+    return KnownTerrain(place, max(size[0] for size in soles.values()),
+                        max(size[1] for size in soles.values()))
 
 
 def glide_where_clear(scenario: Scenario, plan: FootstepPlan,
@@ -236,10 +275,12 @@ def _previous_level(steps, plan: FootstepPlan, j: int) -> bool:
 
 
 def check_swing_clearance(scenario: Scenario, plan: FootstepPlan,
-                          profile: TerrainProfile, soles: dict | None = None) -> None:
+                          profile: TerrainProfile, soles: dict | None = None,
+                          step_name=None) -> None:
     """InputError naming the first step whose swing passes less than SWING_EDGE_MARGIN
     over an edge of the terrain or goes into it."""
     soles = soles or sole_sizes(scenario)
+    step_name = step_name or (lambda j: _step_name(scenario, j))
     for side in (Side.LEFT, Side.RIGHT):
         length, width = soles[side]
         trajectory = SwingFootTrajectory(plan, side, scenario.walk.step_height,
@@ -247,7 +288,7 @@ def check_swing_clearance(scenario: Scenario, plan: FootstepPlan,
         clearance = swing_clearance(trajectory, profile.height, length, width)
         if not clearance.clears(SWING_EDGE_MARGIN):
             raise InputError(
-                f"{_step_name(scenario, clearance.step)}: its swing passes "
+                f"{step_name(clearance.step)}: its swing passes "
                 f"{min(clearance.edge_clearance, clearance.penetration):.3f} m over the "
                 f"terrain (at t = {clearance.time:.2f} s), less than the "
                 f"{SWING_EDGE_MARGIN:g} m margin; raise walk.step_height")

@@ -31,7 +31,8 @@ import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_walk.planning.gait_plan import make_gait_plan
+from drake_walk.builders.steered_walk import commands_duration
+from drake_walk.planning.gait_plan import known_terrain, make_gait_plan
 from drake_walk.plant.disturbances import push_start_time
 from drake_walk.runs.arm_checks import check_arm_joint_motion, check_arm_motion
 from drake_walk.dance.arm_waves import arm_motion
@@ -162,6 +163,11 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
                               f"walk.final_standing_time = {walk.final_standing_time!r} s")
     _check_terrain(scenario, robot, q0)
     _check_ankle_range(scenario, robot, q0)
+    if walk.commands and known_terrain(scenario) is not None:
+        # A steered walk makes its footsteps online, each plan put on the terrain as
+        # it is made (a landing the terrain refuses is not walked): walk.steps' plan,
+        # which it never walks, is not its to pass.
+        return commands_duration(scenario)
     footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
     _check_planned_reach(scenario, robot, q0, footsteps, plan)
     _check_feet_apart(scenario, robot, footsteps)

@@ -4,20 +4,22 @@ It stands in for the three fixed-plan planners (FootstepZmpPlanner, ComPlanner,
 SwingFootPlanner) with the same output ports, so the rest of the walking diagram is
 unchanged. Its state is an online walk (`drake_walk.gait.online_walk`): the footsteps
 ahead are remade at every liftoff from the command and the ZMP/CoM plan is replanned
-exactly from the planned CoM state.
+exactly from the planned CoM state. On known terrain (a `KnownTerrain`) every landing is
+put on the surface under it and the CoM plan follows the heights ahead.
 """
 
 import logging
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from drake_walk.common.errors import InputError
 from drake_walk.gait.footsteps import Side
 from drake_walk.gait.online_footsteps import StepLimits
 from drake_walk.gait.online_walk import (
+    KnownTerrain,
     OnlineWalkState,
     advance_walk,
     footsteps_from_rows,
@@ -25,6 +27,7 @@ from drake_walk.gait.online_walk import (
     is_standing,
 )
 from drake_walk.gait.parameters import GaitParameters
+from drake_walk.gait.swing import angular_velocity_of_rpy_rates, rotation_rpy
 
 _log = logging.getLogger("drake_walk")
 
@@ -64,7 +67,8 @@ class CommandedFootstepPlanner(LeafSystem):
 
     def __init__(self, gait: GaitParameters, limits: StepLimits, control_period: float,
                  step_height: float, initial_left=None, initial_right=None,
-                 preview_steps: int = 2, final_standing_time: float = 1.0):
+                 preview_steps: int = 2, final_standing_time: float = 1.0,
+                 terrain: KnownTerrain | None = None):
         super().__init__()
         gait.validate()
         A = gait.half_step_width
@@ -73,7 +77,8 @@ class CommandedFootstepPlanner(LeafSystem):
         self._gait, self._limits = gait, limits
         self._dt = float(control_period)
         self._preview = int(preview_steps)
-        initial = initial_walk_state(left, right, gait, step_height, final_standing_time)
+        initial = initial_walk_state(left, right, gait, step_height, final_standing_time,
+                                     terrain)
         self.initial_state = initial
         self._state_index = self.DeclareAbstractState(AbstractValue.Make(initial))
         self.DeclarePeriodicUnrestrictedUpdateEvent(self._dt, 0.0, self._update)
@@ -194,8 +199,16 @@ def _status(walk: OnlineWalkState) -> list[float]:
 
 
 def _pose(state):
-    return RigidTransform(RollPitchYaw(0, 0, state.yaw), state.position)
+    if state.roll == 0.0 and state.pitch == 0.0:
+        return RigidTransform(RollPitchYaw(0, 0, state.yaw), state.position)
+    return RigidTransform(RotationMatrix(rotation_rpy(state.roll, state.pitch,
+                                                      state.yaw)), state.position)
 
 
 def _velocity(state):
-    return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
+    if state.roll == 0.0 and state.pitch == 0.0 and state.roll_rate == 0.0 \
+            and state.pitch_rate == 0.0:
+        return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
+    omega = angular_velocity_of_rpy_rates(state.pitch, state.yaw, state.roll_rate,
+                                          state.pitch_rate, state.yaw_rate)
+    return np.array([*omega, *state.velocity])
