@@ -185,28 +185,53 @@ def test_a_steered_walk_puts_its_footsteps_on_the_known_terrain():
     terrain = online_known_terrain(scenario)
     assert terrain.sole_length == SOLE[0] and terrain.sole_width == SOLE[1]
     assert online_known_terrain(Scenario()) is None  # flat ground: nothing to place
-    # A landing across the second nosing (x = 1.25) is moved back onto the first
-    # tread, TREAD_MARGIN from its edge, at its height.
-    rows = [(Side.LEFT, 0.2, 0.09, 0.0), (Side.RIGHT, 0.45, -0.09, 0.0),
-            (Side.LEFT, 0.7, 0.09, 0.0), (Side.RIGHT, 0.95, -0.09, 0.0),
-            (Side.LEFT, 1.2, 0.09, 0.0)]
-    placed = terrain.place(footstep_plan_from_list(scenario.gait, rows))
-    last = placed.steps[-1]
-    assert last.x == pytest.approx(1.25 - 0.5 * SOLE[0] - TREAD_MARGIN)
-    assert last.z == pytest.approx(0.06) and last.pitch == 0.0
-    # Astride that nosing, no tread holds the sole within a quarter stride: a fixed
-    # plan refuses it, a steered walk shortens the step onto the first tread (its
-    # later steps catch up with the command).
-    rows[-1] = (Side.LEFT, 1.25, 0.09, 0.0)
-    assert move_onto_tread(terrain_profile(scenario.ground), 1.25, 0.09, 0.0, *SOLE,
-                           0.1) is None
-    placed = terrain.place(footstep_plan_from_list(scenario.gait, rows))
-    assert placed.steps[-1].x == pytest.approx(1.25 - 0.5 * SOLE[0] - TREAD_MARGIN)
+    # Up the stairs in steps of 0.2 m: the landing astride the first riser (x = 1.0)
+    # is more than the 0.1 m a fixed plan may move it from a tread (refused there), so
+    # the steered step is shortened short of it; the other foot then steps onto the
+    # first tread from beside it, and the next one over the second riser the same way
+    # (at most the longest step ahead of the other foot, it would land astride it).
+    profile = terrain_profile(scenario.ground)
+    assert move_onto_tread(profile, 1.0, 0.09, 0.0, *SOLE, 0.1) is None
+    rows = [(Side(k % 2), 0.2 * (k + 1), 0.09 if k % 2 == 0 else -0.09, 0.0)
+            for k in range(7)]
+    placed = terrain.place(footstep_plan_from_list(scenario.gait, rows)).steps
+    flat_end = 1.0 - 0.5 * SOLE[0] - TREAD_MARGIN
+    crossing = SOLE[0] + 2 * TREAD_MARGIN
+    assert [s.x for s in placed] == pytest.approx(
+        [0.2, 0.4, 0.6, 0.8, flat_end, flat_end + crossing, flat_end + 2 * crossing])
+    assert [s.z for s in placed] == pytest.approx([0.0] * 5 + [0.06, 0.12])
+    for step in placed:
+        assert profile.sole_surface(step.x, step.y, step.yaw, *SOLE) is not None
     # What cannot be placed is refused (a swing too low for the riser), and the
     # online walk then stands (tests/test_online_walk.py).
     scenario.walk.step_height = 0.02
     with pytest.raises(InputError, match="step_height = 0.02"):
         online_known_terrain(scenario).place(footstep_plan_from_list(scenario.gait, rows))
+
+
+def test_a_steered_step_catches_up_by_at_most_a_step_and_crosses_an_edge():
+    """After a step shortened short of an edge, the next lands at most the longest step
+    ahead of it; where that would shorten it too, it steps over the edge from there
+    (sole length and two tread margins ahead) instead of stopping for good."""
+    scenario = Scenario()
+    scenario.walk.commands = [WalkCommand(time=1.0, forward=0.2)]
+    scenario.ground = GroundConfig(ramps=[RampConfig(start=1.0, length=2.0,
+                                                     angle_degrees=5.0)])
+    terrain = online_known_terrain(scenario)
+    rows = [(Side.LEFT, 0.2, 0.09, 0.0), (Side.RIGHT, 0.4, -0.09, 0.0),
+            (Side.LEFT, 0.6, 0.09, 0.0), (Side.RIGHT, 0.8, -0.09, 0.0),
+            (Side.LEFT, 1.0, 0.09, 0.0), (Side.RIGHT, 1.2, -0.09, 0.0),
+            (Side.LEFT, 1.4, 0.09, 0.0)]
+    placed = terrain.place(footstep_plan_from_list(scenario.gait, rows)).steps
+    flat_end = 1.0 - 0.5 * SOLE[0] - TREAD_MARGIN
+    longest = max(2 * abs(scenario.gait.half_step_length), SOLE[0])  # StepLimits'
+    assert [s.x for s in placed[:4]] == pytest.approx([0.2, 0.4, 0.6, 0.8])
+    assert placed[4].x == pytest.approx(flat_end)  # shortened, short of the ramp
+    assert placed[5].x == pytest.approx(flat_end + SOLE[0] + 2 * TREAD_MARGIN)
+    assert placed[6].x == pytest.approx(placed[5].x + longest)
+    profile = terrain_profile(scenario.ground)
+    for step in placed:
+        assert profile.sole_surface(step.x, step.y, step.yaw, *SOLE) is not None
 
 
 # ----- the surface queries ----------------------------------------------------------------

@@ -9,6 +9,7 @@ from drake_walk.common.errors import InputError
 from drake_walk.config.scenario import Scenario
 from drake_walk.config.terrain import TerrainProfile, terrain_profile
 from drake_walk.gait.com_plan import ZmpComPlan, plan_zmp_and_com
+from drake_walk.gait.online_footsteps import StepLimits
 from drake_walk.gait.online_walk import KnownTerrain
 from drake_walk.gait.footsteps import (
     FootstepPlan,
@@ -23,6 +24,8 @@ from drake_walk.gait.swing import EDGE_CLEARANCE, SwingFootTrajectory, swing_cle
 
 # A sole moved off an edge keeps this much tread [m] between its rim and each edge.
 TREAD_MARGIN = 0.01
+# [m] The slack of a steered step's shift bounds.
+ROUND_OFF = 1e-9
 # A swing must clear every edge it passes over by this much [m].
 SWING_EDGE_MARGIN = EDGE_CLEARANCE
 GLIDE_LIFTS = (0.0, 0.01, 0.02, 0.03)
@@ -80,7 +83,9 @@ def move_onto_tread(profile: TerrainProfile, x: float, y: float, yaw: float,
 
 def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
                            profile: TerrainProfile, soles: dict | None = None,
-                           step_name=None, shorten: bool = False) -> FootstepPlan:
+                           step_name=None, shorten: bool = False,
+                           max_advance: tuple = (math.inf, math.inf, math.inf)
+                           ) -> FootstepPlan:
     """The plan's footsteps on the known terrain.
 
     Rule: a footstep whose sole rectangle lies across an edge of the terrain (a stair's
@@ -96,7 +101,10 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
     the errors (the scenario's walk.steps or walk.footsteps by default). With
     `shorten` (an online walk, whose later steps catch up with its command) a step may
     also be shortened, down to no progress along its heading from where that foot
-    stood: a landing short of an edge is better than none.
+    stood: a landing short of an edge is better than none. max_advance (forward,
+    backward, forward onto another surface) [m] bounds then how far a landing lies
+    ahead of (behind) the other foot along its heading: the step after a shortened one
+    catches up by no more than the longest step (`_steered_shift`).
     """
     max_shift = abs(scenario.gait.half_step_length)
     soles = soles or sole_sizes(scenario)
@@ -112,15 +120,12 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
     stood = {Side.LEFT: plan.initial_left, Side.RIGHT: plan.initial_right}
     for j, step in enumerate(plan.steps):
         length, width = soles[step.side]
-        ahead, back = max_shift, max_shift
         if shorten:
-            before = stood[step.side]
-            progress = (math.cos(step.yaw) * (step.x - before[0])
-                        + math.sin(step.yaw) * (step.y - before[1]))
-            ahead, back = max(ahead, -progress), max(back, progress)
-        stood[step.side] = (step.x, step.y, step.yaw)
-        d = move_onto_tread(profile, step.x, step.y, step.yaw, length, width, ahead,
-                            back)
+            d = _steered_shift(profile, step, stood[step.side], stood[step.side.other()],
+                               length, width, max_shift, max_advance)
+        else:
+            d = move_onto_tread(profile, step.x, step.y, step.yaw, length, width,
+                                max_shift)
         if d is None:
             raise InputError(
                 f"{step_name(j)}: the {step.side.name.lower()} sole at x = "
@@ -131,6 +136,7 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
         if d != 0.0:
             step = dataclasses.replace(step, x=step.x + d * math.cos(step.yaw),
                                        y=step.y + d * math.sin(step.yaw))
+        stood[step.side] = (step.x, step.y, step.yaw)
         steps.append(step)
     moved = dataclasses.replace(plan, steps=tuple(steps))
     placed = widen_swing_windows(scenario, glide_where_clear(
@@ -138,6 +144,42 @@ def place_on_known_terrain(scenario: Scenario, plan: FootstepPlan,
         soles), profile, soles)
     check_swing_clearance(scenario, placed, profile, soles, step_name)
     return placed
+
+
+def _steered_shift(profile: TerrainProfile, step, same, other, length: float,
+                   width: float, max_shift: float, max_advance: tuple) -> float | None:
+    """A steered step's shift along its heading (place_on_known_terrain's `shorten`):
+    first pulled back (forward, walking backwards) to at most max_advance[0] ahead of
+    (max_advance[1] behind) the other foot `other`, then onto a tread within max_shift,
+    or shortened down to no progress from `same`, where that foot stood. Where that
+    shortens it, or places it nowhere, the same with max_advance[2] ahead, if that
+    places it without shortening: the step over an edge from a foot stopped short of
+    it (a foot that only ever shortens would never cross)."""
+    c, s = math.cos(step.yaw), math.sin(step.yaw)
+    progress = c * (step.x - same[0]) + s * (step.y - same[1])
+    advance = c * (step.x - other[0]) + s * (step.y - other[1])
+    backward_limit = max_advance[1]
+
+    def shift(forward_limit):
+        """(the shift, how much of it shortens the step beyond the pull) or None."""
+        pull = min(forward_limit - advance, 0.0) + max(-backward_limit - advance, 0.0)
+        moved, ahead_of_other = progress + pull, advance + pull
+        # (ROUND_OFF: a bound met exactly, as a foot shortened to where it stood, must
+        # not fail by an ulp.)
+        ahead = min(max(max_shift, -moved), forward_limit - ahead_of_other) + ROUND_OFF
+        back = min(max(max_shift, moved), backward_limit + ahead_of_other) + ROUND_OFF
+        d = move_onto_tread(profile, step.x + pull * c, step.y + pull * s, step.yaw,
+                            length, width, ahead, back)
+        return None if d is None else (d + pull, max(-d if moved >= 0 else d, 0.0))
+
+    within = shift(max_advance[0])
+    if within is None or within[1] > ROUND_OFF:
+        # Shortened, or not placed at all: rather the step over the edge, if that
+        # lands whole without shortening.
+        crossing = shift(max_advance[2])
+        if crossing is not None and (within is None or crossing[1] <= ROUND_OFF):
+            return crossing[0]
+    return None if within is None else within[0]
 
 
 def online_known_terrain(scenario: Scenario) -> KnownTerrain | None:
@@ -149,11 +191,17 @@ def online_known_terrain(scenario: Scenario) -> KnownTerrain | None:
     if profile is None:
         return None
     soles = sole_sizes(scenario)
+    limits = StepLimits.for_robot(list(soles.values()), scenario.gait)
+    # Across an edge a landing needs a sole length and two tread margins ahead of a
+    # foot stopped short of it; a robot whose longest step is less would never cross.
+    crossing = max(size[0] for size in soles.values()) + 2 * TREAD_MARGIN
+    steps = (limits.max_forward_step, limits.max_backward_step,
+             max(limits.max_forward_step, crossing))
 
     def place(plan: FootstepPlan) -> FootstepPlan:
         return place_on_known_terrain(scenario, plan, profile, soles,
                                       lambda j: f"the steered walk's footstep {j} ahead",
-                                      shorten=True)
+                                      shorten=True, max_advance=steps)
 
     return KnownTerrain(place, max(size[0] for size in soles.values()),
                         max(size[1] for size in soles.values()))
