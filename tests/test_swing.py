@@ -282,16 +282,32 @@ def test_tilted_soles_pose_and_angular_velocity():
                     atol=1e-15)
 
 
-@pytest.mark.parametrize("make", [stairs_up_and_down, ramp_plan])
+def _bundled_terrain_plan(name):
+    """A bundled terrain scenario's placed plan (glides, widened windows, tilts)."""
+    from drake_walk.common.paths import scenarios_dir
+    from drake_walk.config.scenario import load_scenario
+    from drake_walk.planning.gait_plan import make_footstep_plan
+    return make_footstep_plan(load_scenario(scenarios_dir() / name))
+
+
+@pytest.mark.parametrize("make", [
+    stairs_up_and_down, ramp_plan,
+    *(lambda name=name: _bundled_terrain_plan(name)
+      for name in ("ramp.yaml", "sideways_ramp.yaml", "stairs.yaml", "step.yaml"))])
 def test_scalar_state_with_heights_equals_the_vectorised_one(make):
+    """state_at's float path on terrain is evaluate's, to the bit."""
     plan = make()
     for side in Side:
-        trajectory = SwingFootTrajectory(plan, side)
-        for t in np.linspace(-0.2, plan.duration + 0.2, 301):
+        trajectory = SwingFootTrajectory(plan, side, sole_length=SOLE_LENGTH,
+                                         sole_width=SOLE_WIDTH)
+        for t in np.linspace(-0.2, plan.duration + 0.2, 1201):
             state, sample = trajectory.state_at(t), trajectory.evaluate(t)
-            assert_allclose(state.position, sample.position[0], atol=1e-14)
-            assert_allclose(state.velocity, sample.velocity[0], atol=1e-13)
-            assert state.yaw == sample.yaw[0] and state.pitch == sample.pitch[0]
+            assert np.array_equal(state.position, sample.position[0])
+            assert np.array_equal(state.velocity, sample.velocity[0])
+            assert (state.yaw, state.roll, state.pitch) == (
+                sample.yaw[0], sample.roll[0], sample.pitch[0])
+            assert (state.yaw_rate, state.roll_rate, state.pitch_rate) == (
+                sample.yaw_rate[0], sample.roll_rate[0], sample.pitch_rate[0])
 
 
 def test_swing_clears_the_stair_edges_by_the_margin():

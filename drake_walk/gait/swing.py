@@ -97,6 +97,13 @@ def quintic_blend(tau):
     return s, ds
 
 
+def _blend(tau: float) -> tuple[float, float]:
+    """quintic_blend for one tau, in Python floats, to the bit (numpy squares by a
+    product, Python's ** 2 by pow)."""
+    u = 1 - tau
+    return tau ** 3 * (10 - 15 * tau + 6 * tau * tau), 30 * tau * tau * (u * u)
+
+
 def height_profile(tau):
     """64 tau^3 (1 - tau)^3 (peak 1 at tau = 1/2) and its derivative in tau."""
     tau = np.asarray(tau, dtype=float)
@@ -246,6 +253,10 @@ class SwingFootTrajectory:
         if not self.flat:
             self._surfaces = surfaces
             self._shape = self._swing_shapes(poses, surfaces)
+            # state_at's rows in Python floats: (x, y, yaw, z, roll, pitch) of each
+            # footprint, and each swing's shape.
+            self._footprint_rows = np.column_stack([poses, surfaces]).tolist()
+            self._shape_rows = self._shape.tolist()
 
     def _swing_shapes(self, poses, surfaces) -> np.ndarray:
         """Per swing (rows): shaped (1), level at one height (0) or a glide (2), z_top,
@@ -386,10 +397,7 @@ class SwingFootTrajectory:
     def state_at(self, t: float) -> "FootState":
         """The pose and velocity at one time t [s] (scalar math: the per-tick path)."""
         if not self.flat:
-            s = self._evaluate_with_heights(float(t))
-            return FootState(s.position[0], float(s.yaw[0]), s.velocity[0],
-                             float(s.yaw_rate[0]), float(s.roll[0]), float(s.pitch[0]),
-                             float(s.roll_rate[0]), float(s.pitch_rate[0]))
+            return self._state_with_heights(float(t))
         t = float(t)
         j = bisect.bisect_right(self._liftoff_list, t) - 1
         if j < 0:
@@ -413,6 +421,41 @@ class SwingFootTrajectory:
             yaw0 + s * dyaw,
             np.array([rate * dx, rate * dy, self.step_height * height_rate / duration]),
             rate * dyaw)
+
+    def _state_with_heights(self, t: float) -> "FootState":
+        """state_at on footprints at heights or tilted: _evaluate_with_heights' formulas
+        in Python floats (numpy's overhead on one time was ~200 us a call)."""
+        j = bisect.bisect_right(self._liftoff_list, t) - 1
+        rows = self._footprint_rows
+        if j < 0 or t >= self._touchdown_list[j]:
+            x, y, yaw, z, roll, pitch = rows[0 if j < 0 else j + 1]
+            return FootState(np.array([x, y, z]), yaw, np.zeros(3), 0.0, roll, pitch)
+        duration = self._touchdown_list[j] - self._liftoff_list[j]
+        tau = min(max((t - self._liftoff_list[j]) / duration, 0.0), 1.0)
+        shaped, z_top, tau_a, tau_b, lift = self._shape_rows[j]
+        start, end = rows[j], rows[j + 1]
+        z0, z1 = start[3], end[3]
+        if shaped == 1.0:  # between heights: rise, plateau, set down
+            r = RISE_FRACTION
+            q_up, dq_up = _blend(min(max(tau / r, 0.0), 1.0))
+            q_down, dq_down = _blend(min(max((tau - (1 - r)) / r, 0.0), 1.0))
+            z = z0 + (z_top - z0) * q_up + (z1 - z_top) * q_down
+            dz = ((z_top - z0) * dq_up + (z1 - z_top) * dq_down) / r
+            window = tau_b - tau_a
+            s, ds = _blend(min(max((tau - tau_a) / window, 0.0), 1.0))
+            ds = ds / window
+        else:  # level, or along one plane: the flat blend with the lift on top
+            s, ds = _blend(tau)
+            u = 1 - tau
+            hz = 64 * tau ** 3 * u ** 3
+            dhz = 192 * tau * tau * u * u * (u - tau)
+            z = z0 + s * (z1 - z0) + lift * hz
+            dz = ds * (z1 - z0) + lift * dhz
+        rate = ds / duration
+        x, y, yaw, _, roll, pitch = (a + s * (b - a) for a, b in zip(start, end))
+        dx, dy, dyaw, _, droll, dpitch = (rate * (b - a) for a, b in zip(start, end))
+        return FootState(np.array([x, y, z]), yaw, np.array([dx, dy, dz / duration]),
+                         dyaw, roll, pitch, droll, dpitch)
 
     def pose(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(R, p) at time t: the sole's rotation matrix (yaw about world z; roll and
