@@ -1,6 +1,7 @@
 """`drake-walk steer` without a browser: the test sets the Meshcat sliders."""
 
 import json
+import math
 
 import msgpack
 import numpy as np
@@ -11,7 +12,8 @@ from pydrake.systems.analysis import Simulator
 from drake_walk.analysis.report import load_log
 from drake_walk.runs.steer import run_steer
 from drake_walk.cli import main
-from drake_walk.config.scenario import Scenario
+from drake_walk.common.paths import scenarios_dir
+from drake_walk.config.scenario import Scenario, load_scenario
 from drake_walk.systems.meshcat_walk_command import STOP_BUTTON, MeshcatWalkCommand
 
 FORWARD, LATERAL, YAW = "forward [m/s]", "lateral [m/s]", "yaw rate [rad/s]"
@@ -74,3 +76,25 @@ def test_steer_command_line_runs_for_its_duration(tmp_path, capfd):
     assert code == 0, err
     assert "Space stops" in err
     assert json.loads((out / "metrics.json").read_text())["sim_time_s"] == pytest.approx(0.3)
+
+
+def test_steer_walks_up_a_known_ramp(meshcat, tmp_path):
+    """`steer` on known terrain: the landings on the ramp, the CoM up with them."""
+    scenario = load_scenario(scenarios_dir() / "steered_ramp.yaml")
+    scenario.walk.commands = []  # the sliders steer
+    scenario.ground.ramps[0].start = 0.3
+
+    def drive(simulator, t):
+        meshcat.SetSliderValue(FORWARD, 0.15 if t < 6.0 else 0.0)
+
+    out = tmp_path / "steer_ramp"
+    metrics = run_steer(scenario, out_dir=out, duration=9.0, meshcat=meshcat,
+                        on_slice=drive, realtime_rate=0.0)
+    assert not metrics["fell"]
+    assert metrics["steps_completed"] == metrics["steps_planned"] >= 5
+    assert metrics["replans_refused"] == 0
+    log = load_log(out)
+    rise = math.tan(math.radians(5.0)) * (log["footsteps"][-2:, 1].mean() - 0.3)
+    assert rise > 0.03
+    assert log["com_desired"][-1, 2] == pytest.approx(scenario.gait.com_height + rise,
+                                                      abs=0.005)
