@@ -31,7 +31,6 @@ import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_walk.builders.steered_walk import commands_duration
 from drake_walk.planning.gait_plan import known_terrain, make_gait_plan
 from drake_walk.plant.disturbances import push_start_time
 from drake_walk.runs.arm_checks import check_arm_joint_motion, check_arm_motion
@@ -163,13 +162,18 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
                               f"walk.final_standing_time = {walk.final_standing_time!r} s")
     _check_terrain(scenario, robot, q0)
     _check_ankle_range(scenario, robot, q0)
-    if walk.commands and known_terrain(scenario) is not None:
+    steered_on_terrain = bool(walk.commands) and known_terrain(scenario) is not None
+    if steered_on_terrain:
         # A steered walk makes its footsteps online, each plan put on the terrain as
-        # it is made (a landing the terrain refuses is not walked): walk.steps' plan,
-        # which it never walks, is not its to pass.
-        return commands_duration(scenario)
-    footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
-    _check_planned_reach(scenario, robot, q0, footsteps, plan)
+        # it is made (a landing the terrain refuses is not walked): the plan-based
+        # checks below see walk.steps' plan on flat ground, as for a steered walk on
+        # flat ground; the terrain's own checks are above.
+        flat = copy.deepcopy(scenario)
+        flat.ground.ramps, flat.ground.stairs, flat.ground.steps = [], [], []
+        footsteps, plan = make_gait_plan(flat, None if walk.footsteps else count)
+    else:
+        footsteps, plan = make_gait_plan(scenario, None if walk.footsteps else count)
+        _check_planned_reach(scenario, robot, q0, footsteps, plan)
     _check_feet_apart(scenario, robot, footsteps)
     _check_swing_speed(scenario, robot, q0, footsteps, plan)
     check_arm_motion(scenario, robot, q0, footsteps, plan)
