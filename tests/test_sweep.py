@@ -196,6 +196,24 @@ def test_a_walk_that_raises_inside_the_trial_is_an_error_row():
     assert row["error"].startswith("InputError") and "yaw" in row["error"]
 
 
+def test_a_steered_trial_counts_the_landings_its_planner_decided():
+    """A campaign of walk.commands: its rows count the online planner's landings and
+    carry the command figures, as `drake-walk walk`'s metrics.json does."""
+    from pydrake.common.yaml import yaml_dump_typed, yaml_load
+
+    from drake_walk.config.scenario import Scenario, WalkCommand
+    steered = Scenario()
+    steered.walk.commands = [WalkCommand(0.5, 0.2), WalkCommand(2.5)]
+    steered.walk.final_standing_time = 0.5
+    row = run_trial(yaml_load(data=yaml_dump_typed(steered)), False)
+    assert row["outcome"] == "completed", row["error"]
+    assert row["steps_completed"] == row["steps_planned"] >= 3
+    assert row["replans_refused"] == 0 and row["replan_max_com_jump"] <= 1e-9
+    # At rest where its last two landings put it, not back at the start.
+    assert row["final_position_error_m"] < 0.02
+    assert row["distance_travelled_m"] > 0.3
+
+
 def test_a_trial_the_walk_command_would_refuse_is_an_error_row_not_a_fall():
     # JVRC-1 at a 0.76 m CoM: its knees need more than the robot's checks allow, which
     # `drake-walk walk` refuses before simulating; a sweep's trial must not simulate it.

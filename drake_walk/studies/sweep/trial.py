@@ -45,6 +45,7 @@ def walk_row(scenario, feedforward_only: bool) -> dict:
     """Simulates the scenario's walk (no replay, no files) and returns its metrics."""
     from drake_walk.analysis.walk_metrics import walk_metrics
     from drake_walk.builders.simulation import simulate
+    from drake_walk.builders.steered_walk import commanded_log
     from drake_walk.builders.walk import build_walk_diagram
     from drake_walk.builders.fall_monitor import fall_monitor
     from drake_walk.runs.preflight import check_runnable
@@ -57,11 +58,17 @@ def walk_row(scenario, feedforward_only: bool) -> dict:
     run = simulate(walk.diagram, walk.plant, walk.initial_q, walk.duration, scenario,
                    walk.loggers, monitor=fall_monitor(walk), setup=walk.setup)
     log = walk_log(walk, run, scenario, feedforward_only)
+    if walk.commanded is not None:
+        # The landings the online planner decided, as `drake-walk walk` logs them
+        # (walk.footsteps is only the standing plan it started from).
+        log.update(commanded_log(run, walk.footsteps))
     metrics = walk_metrics(log, walk.robot.description)
     com = log["com_measured"]
     estimated = log["com_estimated"]
-    # Against the plan's end (the final feet's midpoint), also for a walk cut short.
-    planned_end = np.asarray(walk.footsteps.final_midpoint())[:2]
+    # Against the plan's end (the final feet's midpoint), also for a walk cut short;
+    # a steered walk's is between the last two landings it decided.
+    planned_end = (np.asarray(walk.footsteps.final_midpoint())[:2]
+                   if walk.commanded is None else log["footsteps"][-2:, 1:3].mean(axis=0))
     metrics["final_position_error_m"] = float(np.linalg.norm(com[-1, :2] - planned_end))
     metrics["com_estimate_final_error_m"] = float(np.linalg.norm(
         estimated[-1, :2] - com[-1, :2]))
