@@ -4,8 +4,10 @@ description: >-
   then forward, stop; 14 steps) on every bundled robot, the ramp -8 to +8 degrees over
   2 m from x = 0.62 m. The online planner puts each landing on the ramp and replans the
   CoM's height at every liftoff; the compensations for the compliant ground are on
-  (the plan's multibody compensation needs a fixed plan). Target, as for a fixed plan
-  on +-8 degree ramps: every walk survives with ZMP RMS <= 2 cm per axis.
+  (the plan's multibody compensation needs a fixed plan). G1 walks with its CoM at
+  0.64 m, as in slopes.yaml: at its own 0.67 m it falls on the +8 degree ramp (12 of
+  13 landings). Target, as for a fixed plan on +-8 degree ramps: every walk survives
+  with ZMP RMS <= 2 cm per axis.
 scenario:
   walk:
     commands:
@@ -27,3 +29,5 @@ grid:
     texts: [humanoid, g1, talos, jvrc1]
   - field: ground.ramps[0].angle_degrees
     values: [-8.0, -5.0, 5.0, 8.0]
+per_robot:
+  g1: {gait: {com_height: 0.64}}
