@@ -13,6 +13,7 @@ from pydrake.systems.framework import DiagramBuilder
 
 from drake_walk.analysis.report import load_log
 from drake_walk.builders.steered_walk import add_commanded_planner, step_limits
+from drake_walk.runs.preflight import check_runnable
 from drake_walk.runs.walk import run_walk
 from drake_walk.cli import main
 from drake_walk.common.errors import InputError
@@ -226,3 +227,23 @@ def test_a_steered_walk_climbs_and_turns_on_a_known_ramp(tmp_path):
     com = log["com_desired"][-1, 2]
     assert com == pytest.approx(scenario.gait.com_height + rise, abs=0.01)
     assert log["com_estimated"][-1, 2] == pytest.approx(com, abs=0.01)
+
+
+def test_scripted_commands_the_terrain_would_stop_are_refused_before_the_run(tmp_path,
+                                                                           capfd):
+    """A landing the known terrain refuses (a swing too low for the riser) would leave
+    the scripted walk standing in front of the stairs: refused before simulating."""
+    path = tmp_path / "stuck.yaml"
+    path.write_text("walk:\n  step_height: 0.02\n  commands: [{time: 1.0, forward: 0.2},"
+                    " {time: 6.0}]\nground:\n  stairs: [{start: 1.0, rise: 0.06, run: 0.25,"
+                    " count: 2}]\n")
+    code, out, err = _run_main(["walk", "--scenario", path, "--out", tmp_path / "out"],
+                               capfd)
+    assert code == 2, err
+    line = [text for text in err.splitlines() if "error" in text]
+    assert len(line) == 1 and "Traceback" not in err, err
+    assert "walk.commands: at t = " in line[0] and "step_height = 0.02" in line[0]
+    assert not (tmp_path / "out").exists()
+    # With a swing high enough the same commands climb: no refusal.
+    path.write_text(path.read_text().replace("0.02", "0.05"))
+    check_runnable(load_scenario(path), "walk")

@@ -14,7 +14,7 @@ import numpy as np
 
 from drake_walk.gait import FootstepPlan, ZmpComPlan
 from drake_walk.gait.online_footsteps import StepLimits
-from drake_walk.planning.gait_plan import online_known_terrain
+from drake_walk.planning.gait_plan import STOP_PERIODS, online_known_terrain
 from drake_walk.robots import SoleSize
 from drake_walk.config.scenario import Scenario, WalkCommand
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
@@ -22,9 +22,6 @@ from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 
 _log = logging.getLogger("drake_walk")
 
-# After the last command the run goes on for this many step periods (a stop takes at
-# most two steps after the next liftoff) plus walk.final_standing_time.
-STOP_PERIODS = 4
 
 
 @dataclass

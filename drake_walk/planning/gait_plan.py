@@ -389,3 +389,41 @@ def make_gait_plan(scenario: Scenario, steps: int | None = None
 
         plan = compensated_plan(scenario, footsteps, plan).plan
     return footsteps, plan
+
+
+def first_terrain_refusal(scenario: Scenario) -> tuple[float, str] | None:
+    """(t [s], why) of the first landing that the known terrain refuses in the walk
+    the online planner makes of the scenario's walk.commands, or None. The planner is
+    run without a simulator: its footsteps depend on the commands and its own plan
+    only, not on the robot's motion, so this is what the steered walk would meet."""
+    from drake_walk.gait.online_walk import advance_walk, initial_walk_state
+
+    terrain = online_known_terrain(scenario)
+    if terrain is None or not scenario.walk.commands:
+        return None
+    gait, walk = scenario.gait, scenario.walk
+    limits = StepLimits.for_robot(list(sole_sizes(scenario).values()), gait)
+    A = gait.half_step_width
+    state = initial_walk_state((0.0, A, 0.0), (0.0, -A, 0.0), gait, walk.step_height,
+                               walk.final_standing_time, terrain)
+    commands = [(c.time, limits.clip((c.forward, c.lateral, c.yaw_rate),
+                                     gait.step_period)) for c in walk.commands]
+    end = commands[-1][0] + STOP_PERIODS * gait.step_period
+    dt = scenario.control_period
+    report = None
+    for k in range(int(math.ceil(end / dt)) + 1):
+        t = k * dt
+        command = next((u for time, u in reversed(commands) if t >= time), (0, 0, 0))
+        state = advance_walk(state, t, dt, command, gait, limits)
+        if state.last_report is not report:
+            report = state.last_report
+            # Refused by an InputError (the terrain's placement or the height replan),
+            # not by the ZMP's room in the sole, which flat ground has too.
+            if not report.accepted and math.isnan(report.continuity_jump):
+                return report.time, report.reason
+    return None
+
+
+STOP_PERIODS = 4
+"""A scripted steered walk goes on for this many step periods after its last command
+(a stop takes at most two steps after the next liftoff), then its final stand."""

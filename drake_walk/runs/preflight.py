@@ -31,7 +31,11 @@ import numpy as np
 from pydrake.math import RollPitchYaw, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_walk.planning.gait_plan import known_terrain, make_gait_plan
+from drake_walk.planning.gait_plan import (
+    first_terrain_refusal,
+    known_terrain,
+    make_gait_plan,
+)
 from drake_walk.plant.disturbances import push_start_time
 from drake_walk.runs.arm_checks import check_arm_joint_motion, check_arm_motion
 from drake_walk.dance.arm_waves import arm_motion
@@ -167,7 +171,12 @@ def _check_walk(scenario: Scenario, robot, q0: np.ndarray, count: int,
         # A steered walk makes its footsteps online, each plan put on the terrain as
         # it is made (a landing the terrain refuses is not walked): the plan-based
         # checks below see walk.steps' plan on flat ground, as for a steered walk on
-        # flat ground; the terrain's own checks are above.
+        # flat ground; the terrain's own checks are above. A landing the terrain
+        # would refuse stops a scripted walk where it stands: refused here instead.
+        refusal = first_terrain_refusal(scenario)
+        if refusal is not None:
+            raise InputError(f"walk.commands: at t = {refusal[0]:.2f} s the known terrain "
+                             f"refuses the steered walk's next landing: {refusal[1]}")
         flat = copy.deepcopy(scenario)
         flat.ground.ramps, flat.ground.stairs, flat.ground.steps = [], [], []
         footsteps, plan = make_gait_plan(flat, None if walk.footsteps else count)
