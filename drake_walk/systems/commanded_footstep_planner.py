@@ -12,7 +12,7 @@ import logging
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.systems.framework import LeafSystem, ValueProducer
 
 from drake_walk.common.errors import InputError
@@ -27,7 +27,7 @@ from drake_walk.gait.online_walk import (
     is_standing,
 )
 from drake_walk.gait.parameters import GaitParameters
-from drake_walk.gait.swing import angular_velocity_of_rpy_rates, rotation_rpy
+from drake_walk.systems.swing_foot_planner import sole_pose, sole_velocity
 
 _log = logging.getLogger("drake_walk")
 
@@ -112,10 +112,10 @@ class CommandedFootstepPlanner(LeafSystem):
                 f"{prefix}_sole_pose_desired",
                 lambda: AbstractValue.Make(RigidTransform()),
                 lambda context, output, side=side: output.set_value(
-                    _pose(self._sample.Eval(context)[1][side])),
+                    sole_pose(self._sample.Eval(context)[1][side])),
                 prerequisites_of_calc=depends)
             vector(f"{prefix}_sole_velocity_desired", 6,
-                   lambda s, side=side: _velocity(s[1][side]))
+                   lambda s, side=side: sole_velocity(s[1][side]))
         vector("body_orientation_desired", 3,
                lambda s: [0.0, 0.0, 0.5 * (s[1][0].yaw + s[1][1].yaw)])
         self.DeclareVectorOutputPort(
@@ -197,18 +197,3 @@ def _status(walk: OnlineWalkState) -> list[float]:
     return [float(walk.replans), float(walk.rejected), walk.max_jump,
             walk.max_zmp_offset]
 
-
-def _pose(state):
-    if state.roll == 0.0 and state.pitch == 0.0:
-        return RigidTransform(RollPitchYaw(0, 0, state.yaw), state.position)
-    return RigidTransform(RotationMatrix(rotation_rpy(state.roll, state.pitch,
-                                                      state.yaw)), state.position)
-
-
-def _velocity(state):
-    if state.roll == 0.0 and state.pitch == 0.0 and state.roll_rate == 0.0 \
-            and state.pitch_rate == 0.0:
-        return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
-    omega = angular_velocity_of_rpy_rates(state.pitch, state.yaw, state.roll_rate,
-                                          state.pitch_rate, state.yaw_rate)
-    return np.array([*omega, *state.velocity])

@@ -52,12 +52,12 @@ class SwingFootPlanner(LeafSystem):
                 f"{prefix}_sole_pose_desired",
                 lambda: AbstractValue.Make(RigidTransform()),
                 lambda context, output, side=side: output.set_value(
-                    self._pose(self._samples.Eval(context)[side])),
+                    sole_pose(self._samples.Eval(context)[side])),
                 prerequisites_of_calc=time_only)
             self.DeclareVectorOutputPort(
                 f"{prefix}_sole_velocity_desired", 6,
                 lambda context, output, side=side: output.SetFromVector(
-                    self._velocity(self._samples.Eval(context)[side])),
+                    sole_velocity(self._samples.Eval(context)[side])),
                 prerequisites_of_calc=time_only)
         self.DeclareVectorOutputPort(
             "body_orientation_desired", 3,
@@ -65,20 +65,23 @@ class SwingFootPlanner(LeafSystem):
                 state.yaw for state in self._samples.Eval(context))]),
             prerequisites_of_calc=time_only)
 
-    @staticmethod
-    def _pose(state):
-        if state.roll == 0.0 and state.pitch == 0.0:
-            # The rotation about z by the yaw: RollPitchYaw(0, 0, yaw)'s matrix, built
-            # directly (half the pybind11 calls).
-            return RigidTransform(RotationMatrix.MakeZRotation(state.yaw), state.position)
-        return RigidTransform(RotationMatrix(rotation_rpy(state.roll, state.pitch,
-                                                          state.yaw)), state.position)
 
-    @staticmethod
-    def _velocity(state):
-        if state.roll == 0.0 and state.pitch == 0.0 and state.roll_rate == 0.0 \
-                and state.pitch_rate == 0.0:
-            return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
-        omega = angular_velocity_of_rpy_rates(state.pitch, state.yaw, state.roll_rate,
-                                              state.pitch_rate, state.yaw_rate)
-        return np.array([*omega, *state.velocity])
+def sole_pose(state) -> RigidTransform:
+    """The sole frame in world of a FootState (gait.swing): R_WS = Rz(yaw) Ry(pitch)
+    Rx(roll), a rotation about z alone on level footprints."""
+    if state.roll == 0.0 and state.pitch == 0.0:
+        # The rotation about z by the yaw: RollPitchYaw(0, 0, yaw)'s matrix to the bit,
+        # built directly (half the pybind11 calls).
+        return RigidTransform(RotationMatrix.MakeZRotation(state.yaw), state.position)
+    return RigidTransform(RotationMatrix(rotation_rpy(state.roll, state.pitch,
+                                                      state.yaw)), state.position)
+
+
+def sole_velocity(state) -> np.ndarray:
+    """The spatial velocity (omega; v) [rad/s, m/s] in world of a FootState."""
+    if state.roll == 0.0 and state.pitch == 0.0 and state.roll_rate == 0.0 \
+            and state.pitch_rate == 0.0:
+        return np.array([0.0, 0.0, state.yaw_rate, *state.velocity])
+    omega = angular_velocity_of_rpy_rates(state.pitch, state.yaw, state.roll_rate,
+                                          state.pitch_rate, state.yaw_rate)
+    return np.array([*omega, *state.velocity])
