@@ -13,9 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drake_walk.gait import FootstepPlan, ZmpComPlan
-from drake_walk.gait.online_footsteps import StepLimits
-from drake_walk.planning.gait_plan import STOP_PERIODS, online_known_terrain
-from drake_walk.robots import SoleSize
+from drake_walk.planning.gait_plan import STOP_PERIODS, online_known_terrain, step_limits
 from drake_walk.config.scenario import Scenario, WalkCommand
 from drake_walk.systems.commanded_footstep_planner import CommandedFootstepPlanner
 from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
@@ -39,13 +37,6 @@ class CommandedPlanner:
                      "replan_status"):
             ports[name] = planner.GetOutputPort(name)
         return ports
-
-
-def step_limits(scenario: Scenario) -> StepLimits:
-    """The scenario robot's step limits (its soles, the scenario's gait)."""
-    soles = [SoleSize(leg.sole.length, leg.sole.width)
-             for leg in scenario.robot_description().legs]
-    return StepLimits.for_robot(soles, scenario.gait)
 
 
 def commands_duration(scenario: Scenario) -> float:

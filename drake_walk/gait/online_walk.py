@@ -285,9 +285,13 @@ def initial_walk_state(left, right, gait: GaitParameters,
     """Standing over `left`, `right`; the reference is the pose between the feet. On
     known terrain (`terrain`) every footstep is put on its surface (module docstring)."""
     piece = standing_piece(left, right, gait, step_height, final_standing_time, terrain)
+    return OnlineWalkState(piece, _between(left, right), terrain=terrain)
+
+
+def _between(left, right) -> np.ndarray:
+    """The path pose (x, y, heading) between two feet (x, y, yaw)."""
     mid = 0.5 * (np.array(left[:2]) + np.array(right[:2]))
-    heading = 0.5 * (left[2] + right[2])
-    return OnlineWalkState(piece, np.array([mid[0], mid[1], heading]), terrain=terrain)
+    return np.array([mid[0], mid[1], 0.5 * (left[2] + right[2])])
 
 
 def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
@@ -344,9 +348,7 @@ def advance_walk(state: OnlineWalkState, t: float, dt: float, command,
             piece = started
     if changes.get("held", state.held):
         feet = piece.final_feet()
-        reference = np.array([*(0.5 * (np.array(feet[Side.LEFT][:2])
-                                       + np.array(feet[Side.RIGHT][:2]))),
-                              0.5 * (feet[Side.LEFT][2] + feet[Side.RIGHT][2])])
+        reference = _between(feet[Side.LEFT], feet[Side.RIGHT])
     else:
         reference = integrate_pose(reference, command, dt)
     return dataclasses.replace(state, piece=piece, reference=reference, queue=queue,

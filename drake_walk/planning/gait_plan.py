@@ -35,6 +35,9 @@ lift-move-set-down swing would squeeze its horizontal motion into half of it."""
 DESCENT_KEEPING_ITS_END = 0.04
 """A swing that lands more than this [m] lower than it left keeps its own window's
 landing end (`_descends`); a smaller drop (a ramp's crest, a kerb) widens it too."""
+STOP_PERIODS = 4
+"""A scripted steered walk goes on for this many step periods after its last command
+(a stop takes at most two steps after the next liftoff), then its final stand."""
 
 
 def known_terrain(scenario: Scenario) -> TerrainProfile | None:
@@ -182,16 +185,24 @@ def _steered_shift(profile: TerrainProfile, step, same, other, length: float,
     return None if within is None else within[0]
 
 
-def online_known_terrain(scenario: Scenario) -> KnownTerrain | None:
+def step_limits(scenario: Scenario, soles: dict | None = None) -> StepLimits:
+    """The scenario robot's step limits (its soles, `sole_sizes` if not given; the
+    scenario's gait)."""
+    return StepLimits.for_robot(list((soles or sole_sizes(scenario)).values()),
+                                scenario.gait)
+
+
+def online_known_terrain(scenario: Scenario, soles: dict | None = None
+                         ) -> KnownTerrain | None:
     """How a steered walk (the online planner, steer) puts its footsteps on the
     scenario's known terrain: `place_on_known_terrain` at every plan it makes, steps
     shortened where that lands them short of an edge, named by their place ahead;
-    None on flat ground."""
+    None on flat ground. soles: as `sole_sizes` (read if not given)."""
     profile = known_terrain(scenario)
     if profile is None:
         return None
-    soles = sole_sizes(scenario)
-    limits = StepLimits.for_robot(list(soles.values()), scenario.gait)
+    soles = soles or sole_sizes(scenario)
+    limits = step_limits(scenario, soles)
     # Across an edge a landing needs a sole length and two tread margins ahead of a
     # foot stopped short of it; a robot whose longest step is less would never cross.
     crossing = max(size[0] for size in soles.values()) + 2 * TREAD_MARGIN
@@ -397,23 +408,26 @@ def first_terrain_refusal(scenario: Scenario) -> tuple[float, str] | None:
     run without a simulator: its footsteps depend on the commands and its own plan
     only, not on the robot's motion, so this is what the steered walk would meet."""
     from drake_walk.gait.online_walk import advance_walk, initial_walk_state
+    from drake_walk.systems.scripted_walk_command import ScriptedWalkCommand
 
-    terrain = online_known_terrain(scenario)
-    if terrain is None or not scenario.walk.commands:
-        return None
     gait, walk = scenario.gait, scenario.walk
-    limits = StepLimits.for_robot(list(sole_sizes(scenario).values()), gait)
+    if not walk.commands or known_terrain(scenario) is None:
+        return None
+    soles = sole_sizes(scenario)
+    limits = step_limits(scenario, soles)
     A = gait.half_step_width
     state = initial_walk_state((0.0, A, 0.0), (0.0, -A, 0.0), gait, walk.step_height,
-                               walk.final_standing_time, terrain)
-    commands = [(c.time, limits.clip((c.forward, c.lateral, c.yaw_rate),
-                                     gait.step_period)) for c in walk.commands]
-    end = commands[-1][0] + STOP_PERIODS * gait.step_period
+                               walk.final_standing_time,
+                               online_known_terrain(scenario, soles))
+    # The command the walking diagram's planner reads at each tick, clipped as it does.
+    script = ScriptedWalkCommand([(c.time, c.forward, c.lateral, c.yaw_rate)
+                                  for c in walk.commands])
+    end = walk.commands[-1].time + STOP_PERIODS * gait.step_period
     dt = scenario.control_period
     report = None
     for k in range(int(math.ceil(end / dt)) + 1):
         t = k * dt
-        command = next((u for time, u in reversed(commands) if t >= time), (0, 0, 0))
+        command = limits.clip(script.command_at(t), gait.step_period)
         state = advance_walk(state, t, dt, command, gait, limits)
         if state.last_report is not report:
             report = state.last_report
@@ -423,7 +437,3 @@ def first_terrain_refusal(scenario: Scenario) -> tuple[float, str] | None:
                 return report.time, report.reason
     return None
 
-
-STOP_PERIODS = 4
-"""A scripted steered walk goes on for this many step periods after its last command
-(a stop takes at most two steps after the next liftoff), then its final stand."""
